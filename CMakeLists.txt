@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.16)
+project(hhpso VERSION 0.1.0 LANGUAGES CXX)
+
+option(HHPSO_BUILD_TESTS "Build the GoogleTest suite (ctest)" OFF)
+option(HHPSO_BUILD_PYTHON "Build the pybind11 module pyhhpso._core" OFF)
+option(HHPSO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+find_package(Threads REQUIRED)
+
+if(HHPSO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The library: every cpp/src/*.cpp is part of it (one concept a file).
+file(GLOB HHPSO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
+add_library(hhpso ${HHPSO_SOURCES})
+add_library(hhpso::hhpso ALIAS hhpso)
+set_target_properties(hhpso PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                       VERSION ${PROJECT_VERSION})
+target_include_directories(hhpso PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(hhpso PUBLIC cxx_std_17)
+# FCL and nlohmann-json are implementation details (no public header includes them),
+# but a static libhhpso still needs fcl at link time, hence PUBLIC for fcl.
+target_link_libraries(hhpso PUBLIC Eigen3::Eigen fcl Threads::Threads
+                            PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(hhpso PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-deprecated-copy>)
+
+install(TARGETS hhpso EXPORT hhpso-targets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY cpp/include/hhpso DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT hhpso-targets NAMESPACE hhpso:: FILE hhpso-targets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hhpso)
+configure_package_config_file(cmake/hhpsoConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/hhpsoConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hhpso)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hhpsoConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hhpsoConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/hhpsoConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hhpso)
+
+if(HHPSO_BUILD_PYTHON)
+  add_subdirectory(bindings)
+endif()
+
+if(HHPSO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()

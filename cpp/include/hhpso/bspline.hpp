@@ -1,0 +1,40 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "hhpso/types.hpp"
+
+namespace hhpso {
+
+/// A clamped uniform cubic B-spline with `control_points` = m + 1 control points, sampled at
+/// `waypoints` = n parameters t_i = i / (n − 1). The sampling is one fixed basis matrix
+/// B (n × (m + 1)), waypoints = B · P, so w_0 = p_0 and w_{n−1} = p_m.
+class BSpline {
+ public:
+  static constexpr int kDegree = 3;
+
+  BSpline(int control_points, int waypoints);
+
+  int control_points() const { return static_cast<int>(basis_.cols()); }
+  int waypoints() const { return static_cast<int>(basis_.rows()); }
+  const Eigen::MatrixXd& basis() const { return basis_; }
+  /// The clamped uniform knot vector (m + 5 knots).
+  const Eigen::VectorXd& knots() const { return knots_; }
+
+  /// Waypoints of a control polygon (control_points × 3).
+  Points evaluate(const Points& control) const;
+  /// Allocation-free form: `control` is (m + 1) × 3 row-major, `out` n × 3 row-major.
+  /// Uses that each row of B has at most 4 non-zeros.
+  void evaluate(const double* control, double* out) const;
+
+  /// Cox–de Boor value of basis function j of degree k at t on the given knots (0/0 = 0).
+  static double basis_function(const Eigen::VectorXd& knots, int j, int k, double t);
+
+ private:
+  Eigen::MatrixXd basis_;
+  Eigen::VectorXd knots_;
+  Eigen::VectorXi first_;      // first non-zero column of each row
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> weights_;  // its 4 weights
+};
+
+}  // namespace hhpso

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "hhpso/no_fly_zone.hpp"
+#include "hhpso/types.hpp"
+
+namespace hhpso {
+
+/// The no-fly zones as FCL collision objects in a dynamic-AABB-tree broad phase.
+/// Used for the exact segment-level checks (strict success) and to cross-check the
+/// analytic point tests of the hot path. Immutable after construction and safe to query
+/// from several threads.
+class CollisionWorld {
+ public:
+  explicit CollisionWorld(const std::vector<NoFlyZone>& zones);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+  CollisionWorld(const CollisionWorld&) = delete;
+  CollisionWorld& operator=(const CollisionWorld&) = delete;
+
+  std::size_t size() const;
+  /// Index of a zone holding point p (FCL query), or −1.
+  int zone_containing(const Vector3& p) const;
+  /// Index of a zone that the segment a→b (a capsule of the given radius) touches, or −1.
+  int zone_hit_by_segment(const Vector3& a, const Vector3& b, double radius = 0.0) const;
+  /// Index of the first segment of the polyline that touches a zone, or −1.
+  int first_segment_hit(const Points& polyline, double radius = 0.0) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hhpso

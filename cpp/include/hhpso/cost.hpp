@@ -1,0 +1,57 @@
+#pragma once
+
+#include <vector>
+
+#include "hhpso/collision.hpp"
+#include "hhpso/evaluation.hpp"
+#include "hhpso/scenario.hpp"
+
+namespace hhpso {
+
+/// The five objectives and four constraints of the paper over a list of waypoints.
+///
+/// Built once per scenario; evaluating allocates nothing. A uniform grid over the map
+/// (the broad phase) lists for each cell the threats and zones that can reach it, so a
+/// waypoint is tested exactly only against those. FCL is used for the segment-level checks
+/// of strict success. Safe to use from several threads at once.
+class CostModel {
+ public:
+  explicit CostModel(const Scenario& scenario);
+
+  const Scenario& scenario() const { return scenario_; }
+  const CollisionWorld& collision_world() const { return world_; }
+
+  /// Hot path: everything but strict_success, for n waypoints stored row-major (n × 3).
+  void evaluate(const double* waypoints, int n, Evaluation& out) const;
+  /// Full evaluation including the strict (segment-level) checks. Validates the array:
+  /// it must be (n, 3) with n >= 2 and finite, else InvalidInput.
+  Evaluation evaluate(const Points& waypoints) const;
+  /// The strict checks alone; fills first_segment_in_nfz and min_polyline_clearance and
+  /// returns whether both pass.
+  bool polyline_clear(const Points& waypoints, Evaluation& out) const;
+
+ private:
+  struct Cell {
+    int begin = 0, end = 0;  // range in items_
+  };
+  enum ItemKind : int { kRadar = 0, kMissile = 1, kZone = 2 };
+  struct Item {
+    int kind;
+    int index;
+  };
+  void build_grid();
+  int cell_of(double x, double y) const;
+
+  Scenario scenario_;
+  CollisionWorld world_;
+  // Broad phase.
+  double cell_size_ = 10.0, gx0_ = 0, gy0_ = 0;
+  int gnx_ = 1, gny_ = 1;
+  std::vector<Cell> cells_;
+  std::vector<Item> items_;
+  // Flat copies for the inner loops.
+  std::vector<double> radar_data_;    // x, y, z, range² per radar
+  std::vector<double> missile_data_;  // x, y, z, range² per missile
+};
+
+}  // namespace hhpso

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "hhpso/bspline.hpp"
+#include "hhpso/cost.hpp"
+
+namespace hhpso {
+
+/// Sizes of the decision problem.
+struct ProblemOptions {
+  int waypoints = 35;       ///< n, sampled along the spline (>= 4)
+  int control_points = 6;   ///< decision control points m − 1 (>= 1); S and T are added
+};
+
+/// The optimization problem of the paper: decision vector ξ = (p_1 … p_{m−1}) flattened
+/// point-major (x1, y1, z1, x2, …), the spline that turns [S, ξ, T] into waypoints, the
+/// search bounds and the cost model. Immutable; each thread brings its own Workspace.
+class Problem {
+ public:
+  /// Per-thread scratch so that fitness() allocates nothing.
+  struct Workspace {
+    explicit Workspace(const Problem& problem);
+    Points control;    // (m + 1) × 3
+    Points waypoints;  // n × 3
+  };
+
+  Problem(const Scenario& scenario, const ProblemOptions& options = {});
+
+  const Scenario& scenario() const { return cost_.scenario(); }
+  const CostModel& cost() const { return cost_; }
+  const BSpline& spline() const { return spline_; }
+  const ProblemOptions& options() const { return options_; }
+  int decision_points() const { return options_.control_points; }
+  int dimension() const { return 3 * options_.control_points; }
+  /// Box bounds of ξ: x and y within the map, z from the lowest ground to the ceiling.
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+
+  /// Penalized fitness F + r·CV of ξ (dimension() values). Allocation-free.
+  double fitness(const double* xi, double r, Workspace& ws) const;
+  /// The hot-path breakdown (no strict checks) of ξ.
+  void evaluate(const double* xi, Workspace& ws, Evaluation& out) const;
+  /// Full breakdown including strict success.
+  Evaluation evaluate(const Eigen::VectorXd& xi) const;
+
+  /// [S, ξ, T] as an (m + 1) × 3 array.
+  Points control_polygon(const Eigen::VectorXd& xi) const;
+  Points waypoints(const Eigen::VectorXd& xi) const;
+
+ private:
+  void fill_control(const double* xi, Points& control) const;
+
+  ProblemOptions options_;
+  CostModel cost_;
+  BSpline spline_;
+  Eigen::VectorXd lower_, upper_;
+};
+
+}  // namespace hhpso

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "hhpso/no_fly_zone.hpp"
+#include "hhpso/terrain.hpp"
+#include "hhpso/threats.hpp"
+#include "hhpso/types.hpp"
+
+namespace hhpso {
+
+/// The planning volume: the map's footprint and the highest altitude the planner may use.
+struct MapBounds {
+  double x_min = 0.0, x_max = 100.0;
+  double y_min = 0.0, y_max = 100.0;
+  double z_max = 100.0;  ///< absolute ceiling for control points (m)
+};
+
+/// The vehicle limits of the constraints (eq. 13–19).
+struct VehicleLimits {
+  double h_safe = 5.0;                          ///< minimum clearance above terrain (m)
+  double theta_max = 0.7853981633974483;        ///< maximum horizontal turn (rad), 45°
+  /// Max climb slope α(z) = c[0] z² + c[1] z + c[2] (eq. 15), z absolute altitude.
+  std::array<double, 3> climb = {-1.5377e-10, -2.6997e-5, 0.4211};
+  /// Min glide slope β(z) = c[0] z² + c[1] z + c[2] (eq. 16).
+  std::array<double, 3> glide = {2.5063e-9, -6.3014e-6, -0.3257};
+
+  double max_climb(double z) const { return (climb[0] * z + climb[1]) * z + climb[2]; }
+  double min_glide(double z) const { return (glide[0] * z + glide[1]) * z + glide[2]; }
+};
+
+/// Everything that defines a planning problem of the paper: the world and the preferences.
+struct Scenario {
+  std::string name = "custom";
+  MapBounds bounds;
+  Vector3 start = Vector3(5, 5, 10);
+  Vector3 goal = Vector3(95, 95, 10);
+  Terrain terrain;
+  std::vector<Radar> radars;
+  std::vector<Missile> missiles;
+  std::vector<NoFlyZone> no_fly_zones;
+  VehicleLimits limits;
+  RadarModel radar_model;
+  /// Objective weights ω1..ω5 (eq. 7): length, altitude, radar, missile, smoothness.
+  std::array<double, 5> weights = {0.2, 0.1, 0.3, 0.3, 0.1};
+
+  /// Throws InvalidInput naming the first bad field. Called by from_json.
+  void validate() const;
+
+  /// Parse and validate a scenario document (format in the README).
+  static Scenario from_json(const std::string& text);
+  /// Read a scenario file; errors name the file.
+  static Scenario load(const std::string& path);
+  /// Serialize. With `frozen`, the terrain is written as its explicit height grid, so that
+  /// loading the result gives exactly the same height(x, y) whatever produced the terrain.
+  std::string to_json(bool frozen = false, int indent = 2) const;
+  /// Write atomically (temporary file, then rename): the file is whole or untouched.
+  void save(const std::string& path, bool frozen = false) const;
+};
+
+/// Write `text` to `path` whole or not at all (temporary file in the same folder + rename).
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace hhpso
