@@ -45,8 +45,9 @@ class CostModel {
   Scenario scenario_;
   CollisionWorld world_;
   // Broad phase.
-  double cell_size_ = 10.0, gx0_ = 0, gy0_ = 0;
+  double cell_size_ = 10.0, gx0_ = 0, gy0_ = 0, gx1_ = 0, gy1_ = 0;
   int gnx_ = 1, gny_ = 1;
+  bool outside_ = true;  // no hazards: every point is outside the grid
   std::vector<Cell> cells_;
   std::vector<Item> items_;
   // Flat copies for the inner loops.

@@ -1,0 +1,72 @@
+#include "hhpso/bspline.hpp"
+
+#include <string>
+
+#include "hhpso/error.hpp"
+
+namespace hhpso {
+
+BSpline::BSpline(int control_points, int waypoints) {
+  if (control_points < kDegree + 1)
+    throw InvalidInput("control_points (including S and T) must be >= 4, got " + std::to_string(control_points));
+  if (waypoints < 2) throw InvalidInput("waypoints must be >= 2, got " + std::to_string(waypoints));
+  const int m = control_points - 1;
+  // Clamped uniform knots: degree + 1 zeros, uniform interior, degree + 1 ones.
+  const int n_knots = m + kDegree + 2;
+  const int spans = m - kDegree + 1;
+  knots_.resize(n_knots);
+  for (int i = 0; i < n_knots; ++i) {
+    const int interior = i - kDegree;
+    knots_[i] = interior <= 0 ? 0.0 : interior >= spans ? 1.0 : static_cast<double>(interior) / spans;
+  }
+  basis_ = Eigen::MatrixXd::Zero(waypoints, control_points);
+  first_.resize(waypoints);
+  weights_.setZero(waypoints, 4);
+  for (int i = 0; i < waypoints; ++i) {
+    const double t = waypoints == 1 ? 0.0 : static_cast<double>(i) / (waypoints - 1);
+    for (int j = 0; j < control_points; ++j) basis_(i, j) = basis_function(knots_, j, kDegree, t);
+    // Record the (at most 4) consecutive non-zeros for the sparse evaluate().
+    int first = 0;
+    while (first < control_points - 1 && basis_(i, first) == 0.0) ++first;
+    first = std::min(first, control_points - 4);
+    first_[i] = first;
+    for (int c = 0; c < 4; ++c) weights_(i, c) = basis_(i, first + c);
+  }
+}
+
+double BSpline::basis_function(const Eigen::VectorXd& knots, int j, int k, double t) {
+  const int last_span = static_cast<int>(knots.size()) - 1;
+  if (k == 0) {
+    // Half-open spans [u_j, u_{j+1}), except that t = 1 belongs to the last non-empty span
+    // so that the clamped curve ends exactly at p_m.
+    const double a = knots[j], b = knots[j + 1];
+    if (a < b && t >= a && (t < b || (t == b && b == knots[last_span]))) return 1.0;
+    return 0.0;
+  }
+  double value = 0.0;
+  const double d1 = knots[j + k] - knots[j];
+  const double d2 = knots[j + k + 1] - knots[j + 1];
+  if (d1 > 0) value += (t - knots[j]) / d1 * basis_function(knots, j, k - 1, t);      // 0/0 = 0
+  if (d2 > 0) value += (knots[j + k + 1] - t) / d2 * basis_function(knots, j + 1, k - 1, t);
+  return value;
+}
+
+Points BSpline::evaluate(const Points& control) const {
+  if (control.rows() != control_points())
+    throw InvalidInput("control points must have " + std::to_string(control_points()) + " rows, got " +
+                       std::to_string(control.rows()));
+  Points out(waypoints(), 3);
+  evaluate(control.data(), out.data());
+  return out;
+}
+
+void BSpline::evaluate(const double* control, double* out) const {
+  const int n = waypoints();
+  for (int i = 0; i < n; ++i) {
+    const double* p = control + 3 * first_[i];
+    const double w0 = weights_(i, 0), w1 = weights_(i, 1), w2 = weights_(i, 2), w3 = weights_(i, 3);
+    for (int d = 0; d < 3; ++d) out[3 * i + d] = w0 * p[d] + w1 * p[3 + d] + w2 * p[6 + d] + w3 * p[9 + d];
+  }
+}
+
+}  // namespace hhpso

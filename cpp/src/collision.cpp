@@ -1,0 +1,140 @@
+#include "hhpso/collision.hpp"
+
+#include <cmath>
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+
+namespace hhpso {
+namespace {
+
+using Object = fcl::CollisionObjectd;
+
+std::shared_ptr<fcl::CollisionGeometryd> prism_geometry(const NoFlyZone& zone) {
+  const double height = zone.z_max() - zone.z_min();
+  switch (zone.shape()) {
+    case NoFlyZone::Shape::Box:
+      return std::make_shared<fcl::Boxd>(zone.length(), zone.width(), height);
+    case NoFlyZone::Shape::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(zone.radius(), height);
+    case NoFlyZone::Shape::Polygon: {
+      // A convex prism about the zone's own frame (centre at the origin): bottom ring,
+      // top ring; faces are the two caps and one quad a side.
+      const Eigen::MatrixX2d& v = zone.vertices();
+      const int k = static_cast<int>(v.rows());
+      auto points = std::make_shared<std::vector<fcl::Vector3d>>();
+      for (int top = 0; top < 2; ++top)
+        for (int i = 0; i < k; ++i)
+          points->emplace_back(v(i, 0) - zone.center().x(), v(i, 1) - zone.center().y(),
+                               top ? height / 2 : -height / 2);
+      auto faces = std::make_shared<std::vector<int>>();
+      faces->push_back(k);  // bottom, seen from below: clockwise in the xy view
+      for (int i = k - 1; i >= 0; --i) faces->push_back(i);
+      faces->push_back(k);  // top
+      for (int i = 0; i < k; ++i) faces->push_back(k + i);
+      for (int i = 0; i < k; ++i) {
+        const int j = (i + 1) % k;
+        faces->insert(faces->end(), {4, i, j, k + j, k + i});
+      }
+      return std::make_shared<fcl::Convexd>(points, k + 2, faces);
+    }
+  }
+  return nullptr;
+}
+
+struct QueryData {
+  int hit = -1;
+  fcl::CollisionRequestd request;
+};
+
+bool collide_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+  auto* query = static_cast<QueryData*>(data);
+  fcl::CollisionResultd result;
+  fcl::collide(a, b, query->request, result);
+  if (!result.isCollision()) return false;
+  // The zone is whichever object carries an index (the probe carries none).
+  void* tag = a->getUserData() ? a->getUserData() : b->getUserData();
+  query->hit = static_cast<int>(reinterpret_cast<std::intptr_t>(tag)) - 1;
+  return true;  // one hit is enough
+}
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  std::vector<std::unique_ptr<Object>> objects;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+
+  int query(Object& probe) const {
+    if (objects.empty()) return -1;
+    probe.computeAABB();
+    QueryData data;
+    // The manager's collide() is logically const; FCL declares it so for queries.
+    const_cast<fcl::DynamicAABBTreeCollisionManagerd&>(manager).collide(&probe, &data, collide_callback);
+    return data.hit;
+  }
+};
+
+CollisionWorld::CollisionWorld(const std::vector<NoFlyZone>& zones) : impl_(std::make_unique<Impl>()) {
+  std::vector<Object*> raw;
+  for (std::size_t i = 0; i < zones.size(); ++i) {
+    const NoFlyZone& zone = zones[i];
+    fcl::Transform3d pose = fcl::Transform3d::Identity();
+    pose.translation() = fcl::Vector3d(zone.center().x(), zone.center().y(),
+                                       (zone.z_min() + zone.z_max()) / 2);
+    if (zone.shape() == NoFlyZone::Shape::Box)
+      pose.linear() = Eigen::AngleAxisd(zone.yaw(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    auto object = std::make_unique<Object>(prism_geometry(zone), pose);
+    // Index + 1 so that a zero tag means "no zone" (the probe).
+    object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i + 1)));
+    object->computeAABB();
+    raw.push_back(object.get());
+    impl_->objects.push_back(std::move(object));
+  }
+  if (!raw.empty()) {
+    impl_->manager.registerObjects(raw);
+    impl_->manager.setup();
+  }
+}
+
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+std::size_t CollisionWorld::size() const { return impl_->objects.size(); }
+
+int CollisionWorld::zone_containing(const Vector3& p) const {
+  // A point is a sphere of negligible radius.
+  Object probe(std::make_shared<fcl::Sphered>(1e-9), fcl::Transform3d(Eigen::Translation3d(p)));
+  return impl_->query(probe);
+}
+
+int CollisionWorld::zone_hit_by_segment(const Vector3& a, const Vector3& b, double radius) const {
+  const Vector3 d = b - a;
+  const double length = d.norm();
+  const double r = std::max(radius, 1e-9);
+  if (length < 1e-12) {
+    Object probe(std::make_shared<fcl::Sphered>(r), fcl::Transform3d(Eigen::Translation3d(a)));
+    return impl_->query(probe);
+  }
+  // FCL's capsule lies along its local z axis, centred at the origin.
+  fcl::Transform3d pose = fcl::Transform3d::Identity();
+  pose.translation() = (a + b) / 2;
+  pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / length).toRotationMatrix();
+  Object probe(std::make_shared<fcl::Capsuled>(r, length), pose);
+  return impl_->query(probe);
+}
+
+int CollisionWorld::first_segment_hit(const Points& polyline, double radius) const {
+  for (Eigen::Index i = 0; i + 1 < polyline.rows(); ++i)
+    if (zone_hit_by_segment(polyline.row(i).transpose(), polyline.row(i + 1).transpose(), radius) >= 0)
+      return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace hhpso

@@ -1,0 +1,145 @@
+#include "hhpso/no_fly_zone.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "hhpso/error.hpp"
+
+namespace hhpso {
+namespace {
+
+void check_z(double z_min, double z_max) {
+  if (!std::isfinite(z_min) || !std::isfinite(z_max) || !(z_max > z_min))
+    throw InvalidInput("no-fly zone z range must be finite with z_max > z_min, got [" +
+                       std::to_string(z_min) + ", " + std::to_string(z_max) + "]");
+}
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+}  // namespace
+
+NoFlyZone NoFlyZone::box(double cx, double cy, double length, double width, double yaw,
+                         double z_min, double z_max) {
+  if (!std::isfinite(cx) || !std::isfinite(cy))
+    throw InvalidInput("no-fly zone center must be finite");
+  if (!(length > 0) || !std::isfinite(length))
+    throw InvalidInput("no-fly zone size[0] must be > 0, got " + std::to_string(length));
+  if (!(width > 0) || !std::isfinite(width))
+    throw InvalidInput("no-fly zone size[1] must be > 0, got " + std::to_string(width));
+  if (!std::isfinite(yaw)) throw InvalidInput("no-fly zone yaw must be finite");
+  check_z(z_min, z_max);
+  NoFlyZone z;
+  z.shape_ = Shape::Box;
+  z.center_ = {cx, cy};
+  z.length_ = length;
+  z.width_ = width;
+  z.yaw_ = yaw;
+  z.z_min_ = z_min;
+  z.z_max_ = z_max;
+  const Eigen::Vector2d ax(std::cos(yaw), std::sin(yaw)), ay(-std::sin(yaw), std::cos(yaw));
+  const double hl = length / 2, hw = width / 2;
+  z.vertices_.resize(4, 2);
+  z.vertices_.row(0) = z.center_ - hl * ax - hw * ay;
+  z.vertices_.row(1) = z.center_ + hl * ax - hw * ay;
+  z.vertices_.row(2) = z.center_ + hl * ax + hw * ay;
+  z.vertices_.row(3) = z.center_ - hl * ax + hw * ay;
+  z.finish();
+  return z;
+}
+
+NoFlyZone NoFlyZone::cylinder(double cx, double cy, double radius, double z_min, double z_max) {
+  if (!std::isfinite(cx) || !std::isfinite(cy))
+    throw InvalidInput("no-fly zone center must be finite");
+  if (!(radius > 0) || !std::isfinite(radius))
+    throw InvalidInput("no-fly zone radius must be > 0, got " + std::to_string(radius));
+  check_z(z_min, z_max);
+  NoFlyZone z;
+  z.shape_ = Shape::Cylinder;
+  z.center_ = {cx, cy};
+  z.radius_ = radius;
+  z.z_min_ = z_min;
+  z.z_max_ = z_max;
+  z.vertices_.resize(0, 2);
+  z.finish();
+  return z;
+}
+
+NoFlyZone NoFlyZone::polygon(const Eigen::MatrixX2d& vertices, double z_min, double z_max) {
+  const Eigen::Index k = vertices.rows();
+  if (k < 3) throw InvalidInput("no-fly zone vertices must hold >= 3 points, got " + std::to_string(k));
+  if (!vertices.allFinite()) throw InvalidInput("no-fly zone vertices must be finite");
+  check_z(z_min, z_max);
+  // Signed area fixes the winding; every turn must then have the same sign (convexity).
+  double area2 = 0;
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Eigen::Vector2d a = vertices.row(i), b = vertices.row((i + 1) % k);
+    area2 += cross(a, b);
+  }
+  if (std::abs(area2) < 1e-12) throw InvalidInput("no-fly zone polygon has zero area");
+  NoFlyZone z;
+  z.shape_ = Shape::Polygon;
+  z.z_min_ = z_min;
+  z.z_max_ = z_max;
+  z.vertices_ = vertices;
+  if (area2 < 0) z.vertices_ = vertices.colwise().reverse();
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Eigen::Vector2d a = z.vertices_.row(i), b = z.vertices_.row((i + 1) % k),
+                          c = z.vertices_.row((i + 2) % k);
+    if (cross(b - a, c - b) < -1e-12) throw InvalidInput("no-fly zone polygon must be convex");
+  }
+  z.center_ = z.vertices_.colwise().mean().transpose();
+  z.finish();
+  return z;
+}
+
+void NoFlyZone::finish() {
+  if (shape_ == Shape::Cylinder) {
+    lo_ = center_.array() - radius_;
+    hi_ = center_.array() + radius_;
+    circumradius_ = radius_;
+    return;
+  }
+  lo_ = vertices_.colwise().minCoeff().transpose();
+  hi_ = vertices_.colwise().maxCoeff().transpose();
+  circumradius_ = 0;
+  for (Eigen::Index i = 0; i < vertices_.rows(); ++i)
+    circumradius_ = std::max(circumradius_, (Eigen::Vector2d(vertices_.row(i)) - center_).norm());
+}
+
+bool NoFlyZone::contains_xy(double x, double y) const {
+  if (shape_ == Shape::Cylinder) {
+    const double dx = x - center_.x(), dy = y - center_.y();
+    return dx * dx + dy * dy <= radius_ * radius_;
+  }
+  // Counter-clockwise convex polygon: inside when left of (or on) every edge.
+  const Eigen::Index k = vertices_.rows();
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Eigen::Index j = i + 1 == k ? 0 : i + 1;
+    const double ex = vertices_(j, 0) - vertices_(i, 0), ey = vertices_(j, 1) - vertices_(i, 1);
+    if (ex * (y - vertices_(i, 1)) - ey * (x - vertices_(i, 0)) < 0) return false;
+  }
+  return true;
+}
+
+Eigen::MatrixX2d NoFlyZone::outline() const {
+  if (shape_ != Shape::Cylinder) return vertices_;
+  constexpr int kSides = 64;
+  Eigen::MatrixX2d out(kSides, 2);
+  for (int i = 0; i < kSides; ++i) {
+    const double a = 2 * M_PI * i / kSides;
+    out(i, 0) = center_.x() + radius_ * std::cos(a);
+    out(i, 1) = center_.y() + radius_ * std::sin(a);
+  }
+  return out;
+}
+
+double NoFlyZone::area() const {
+  if (shape_ == Shape::Cylinder) return M_PI * radius_ * radius_;
+  double area2 = 0;
+  const Eigen::Index k = vertices_.rows();
+  for (Eigen::Index i = 0; i < k; ++i)
+    area2 += cross(vertices_.row(i).transpose(), vertices_.row((i + 1) % k).transpose());
+  return area2 / 2;
+}
+
+}  // namespace hhpso

@@ -1,0 +1,70 @@
+#include "hhpso/problem.hpp"
+
+#include <string>
+
+#include "hhpso/error.hpp"
+
+namespace hhpso {
+
+Problem::Workspace::Workspace(const Problem& problem)
+    : control(problem.decision_points() + 2, 3), waypoints(problem.spline().waypoints(), 3) {}
+
+namespace {
+const ProblemOptions& checked(const ProblemOptions& o) {
+  if (o.waypoints < 4) throw InvalidInput("waypoints must be >= 4, got " + std::to_string(o.waypoints));
+  if (o.control_points < 2)
+    throw InvalidInput("control_points must be >= 2 (decision points between S and T), got " +
+                       std::to_string(o.control_points));
+  return o;
+}
+}  // namespace
+
+Problem::Problem(const Scenario& scenario, const ProblemOptions& options)
+    : options_(checked(options)), cost_(scenario), spline_(options.control_points + 2, options.waypoints) {
+  const int dim = dimension();
+  lower_.resize(dim);
+  upper_.resize(dim);
+  const MapBounds& b = scenario.bounds;
+  for (int j = 0; j < options_.control_points; ++j) {
+    lower_.segment<3>(3 * j) << b.x_min, b.y_min, scenario.terrain.min_height();
+    upper_.segment<3>(3 * j) << b.x_max, b.y_max, b.z_max;
+  }
+}
+
+void Problem::fill_control(const double* xi, Points& control) const {
+  const int m = options_.control_points + 1;
+  control.row(0) = scenario().start.transpose();
+  for (int j = 0; j < options_.control_points; ++j)
+    control.row(j + 1) << xi[3 * j], xi[3 * j + 1], xi[3 * j + 2];
+  control.row(m) = scenario().goal.transpose();
+}
+
+void Problem::evaluate(const double* xi, Workspace& ws, Evaluation& out) const {
+  fill_control(xi, ws.control);
+  spline_.evaluate(ws.control.data(), ws.waypoints.data());
+  cost_.evaluate(ws.waypoints.data(), static_cast<int>(ws.waypoints.rows()), out);
+}
+
+double Problem::fitness(const double* xi, double r, Workspace& ws) const {
+  Evaluation e;
+  evaluate(xi, ws, e);
+  return e.fitness(r);
+}
+
+Evaluation Problem::evaluate(const Eigen::VectorXd& xi) const {
+  return cost_.evaluate(waypoints(xi));
+}
+
+Points Problem::control_polygon(const Eigen::VectorXd& xi) const {
+  if (xi.size() != dimension())
+    throw InvalidInput("decision vector must have " + std::to_string(dimension()) + " values, got " +
+                       std::to_string(xi.size()));
+  if (!xi.allFinite()) throw InvalidInput("decision vector must be finite");
+  Points control(options_.control_points + 2, 3);
+  fill_control(xi.data(), control);
+  return control;
+}
+
+Points Problem::waypoints(const Eigen::VectorXd& xi) const { return spline_.evaluate(control_polygon(xi)); }
+
+}  // namespace hhpso
