@@ -83,19 +83,20 @@ class Hhpso {
   void consider_global(const double* xi, double f, double cv, double r);
   void check_strict_candidate();
   void record_history();
-  void repair(Result& result);
+  void repair(Eigen::VectorXd& xi, Result& result);
 
   const Problem* search_;
   const Problem* report_;
   PlannerOptions options_;
   PlannerOptions::Pieces pieces_;
   HeuristicInitializer init_;
-  Problem::Workspace ws_;
+  Problem::Workspace ws_, report_ws_;
   Evaluation eval_;
   std::mt19937_64 rng_;
   Swarm swarm_;
   long evaluations_ = 0;
-  bool global_changed_ = false;
+  bool global_changed_ = false;  // since the last strict check
+  bool history_dirty_ = false;   // since the last history entry
   // Best strictly successful plan met (segment checks).
   Eigen::VectorXd strict_x_;
   double strict_fitness_ = 0;
@@ -103,7 +104,9 @@ class Hhpso {
   // Indices and scratch for sorting, preallocated.
   std::vector<int> order_, inject_order_;
   Swarm::Matrix new_x_;
-  Eigen::VectorXd new_f_, new_cv_, trial_;
+  Eigen::VectorXd new_f_, new_cv_, trial_, leader_, vmax_;
+  // The global best on the report problem (history), refreshed when it changes.
+  double report_f_ = 0, report_cv_ = 0;
   std::vector<double> history_f_, history_cv_;
 };
 

@@ -1,0 +1,173 @@
+// Planner benchmark: SR (paper success), strict SR, fitness and CV mean ± std, median and
+// 90th-percentile plan time over seeds, per scenario and algorithm, single thread.
+//
+// Build (from the repository root, after building the library into build-opt):
+//   g++ -O2 -std=c++17 -Icpp/include -I/usr/include/eigen3 benchmarks/bench_planner.cpp \
+//       build-opt/libhhpso.a -lfcl -lccd -o build-opt/bench_planner
+// Run:
+//   build-opt/bench_planner                        # the table (seeds 0–99, 1–4)
+//   build-opt/bench_planner --paper                # the paper-exact configuration
+//   build-opt/bench_planner --scenarios 4 --algorithms hhpso --set time_budget_ms=50
+//   build-opt/bench_planner --set control_points=8 --set velocity_clamp=0.2 ...
+// Options: --scenarios LIST, --algorithms LIST, --seeds N (0..N-1), --first-seed S,
+//          --paper, --set KEY=VALUE (repeatable; keys listed in apply()), --quiet.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hhpso/hhpso.hpp"
+#include "hhpso/scenario_generator.hpp"
+
+using namespace hhpso;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep = ',') {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+bool as_bool(const std::string& v) { return v == "1" || v == "true" || v == "on" || v == "yes"; }
+
+void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
+  const double d = std::atof(v.c_str());
+  if (key == "particles") o.particles = std::atoi(v.c_str());
+  else if (key == "iterations") o.iterations = std::atoi(v.c_str());
+  else if (key == "waypoints") o.waypoints = std::atoi(v.c_str());
+  else if (key == "control_points") o.control_points = std::atoi(v.c_str());
+  else if (key == "time_budget_ms") o.time_budget_ms = d;
+  else if (key == "restarts") o.restarts = std::atoi(v.c_str());
+  else if (key == "threads") o.threads = std::atoi(v.c_str());
+  else if (key == "w") o.w = d;
+  else if (key == "c1") o.c1 = d;
+  else if (key == "c2") o.c2 = d;
+  else if (key == "velocity_clamp") o.velocity_clamp = d;
+  else if (key == "bounds") o.bounds = bounds_handling_from_string(v);
+  else if (key == "cauchy_scale") o.cauchy_scale = d;
+  else if (key == "injection_decay") o.injection_decay = d;
+  else if (key == "first_injection") o.first_injection = d;
+  else if (key == "mission_margin") o.mission_margin = d;
+  else if (key == "init_clearance_floor") o.init_clearance_floor = as_bool(v);
+  else if (key == "heuristic_init") o.heuristic_init = as_bool(v);
+  else if (key == "penalty_schedule") o.penalty_schedule = as_bool(v);
+  else if (key == "mutation") o.mutation = as_bool(v);
+  else if (key == "injection") o.injection = as_bool(v);
+  else if (key == "margin_altitude") o.margins.altitude = d;
+  else if (key == "margin_slope") o.margins.slope = d;
+  else if (key == "margin_turn") o.margins.turn = d;
+  else if (key == "margin_nfz") o.margins.nfz = d;
+  else if (key == "feasibility_first") o.feasibility_first = as_bool(v);
+  else if (key == "segment_checks") o.segment_checks = as_bool(v);
+  else if (key == "repair") o.repair = as_bool(v);
+  else {
+    std::fprintf(stderr, "unknown key %s\n", key.c_str());
+    std::exit(2);
+  }
+}
+
+struct Stats {
+  double mean = 0, sd = 0;
+};
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  for (double x : v) s.mean += x;
+  s.mean /= v.size();
+  for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+  s.sd = v.size() > 1 ? std::sqrt(s.sd / (v.size() - 1)) : 0;
+  return s;
+}
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<int> scenarios = {1, 2, 3, 4};
+  std::vector<std::string> algorithms = {"hhpso", "heuristic-pso", "hybrid-pso"};
+  int seeds = 100, first_seed = 0;
+  bool paper = false, quiet = false;
+  std::vector<std::pair<std::string, std::string>> sets;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--scenarios") {
+      scenarios.clear();
+      for (auto& s : split(next())) scenarios.push_back(std::atoi(s.c_str()));
+    } else if (a == "--algorithms") {
+      algorithms = split(next());
+    } else if (a == "--seeds") {
+      seeds = std::atoi(next().c_str());
+    } else if (a == "--first-seed") {
+      first_seed = std::atoi(next().c_str());
+    } else if (a == "--paper") {
+      paper = true;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (a == "--set") {
+      const std::string kv = next();
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) {
+        std::fprintf(stderr, "--set needs KEY=VALUE\n");
+        return 2;
+      }
+      sets.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (!quiet) {
+    std::printf("config: %s", paper ? "paper-exact" : "defaults");
+    for (auto& [k, v] : sets) std::printf(" %s=%s", k.c_str(), v.c_str());
+    std::printf(", seeds %d..%d\n", first_seed, first_seed + seeds - 1);
+    std::printf("%-4s %-14s %6s %7s %16s %16s %9s %9s %7s\n", "scn", "algorithm", "SR%", "strict%",
+                "fitness", "CV", "med ms", "p90 ms", "evals");
+  }
+  for (int sc : scenarios) {
+    const Scenario scenario = generate_scenario(paper_scenario_options(sc));
+    for (const std::string& alg : algorithms) {
+      PlannerOptions o = paper ? PlannerOptions::paper(alg) : PlannerOptions{};
+      o.algorithm = alg;
+      for (auto& [k, v] : sets) apply(o, k, v);
+      std::vector<double> fit, cv, ms;
+      int ok = 0, strict = 0;
+      long evals = 0;
+      for (int s = first_seed; s < first_seed + seeds; ++s) {
+        o.seed = static_cast<std::uint64_t>(s);
+        const auto t0 = std::chrono::steady_clock::now();
+        const Result r = plan(scenario, o);
+        const auto t1 = std::chrono::steady_clock::now();
+        ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        fit.push_back(r.fitness());
+        cv.push_back(r.evaluation.constraint_value);
+        ok += r.success();
+        strict += r.strict_success();
+        evals += r.evaluations;
+      }
+      const Stats f = stats(fit), c = stats(cv);
+      std::printf("%-4d %-14s %6.1f %7.1f %7.3f ± %-6.3f %7.3f ± %-6.3f %9.2f %9.2f %7ld\n", sc,
+                  alg.c_str(), 100.0 * ok / seeds, 100.0 * strict / seeds, f.mean, f.sd, c.mean,
+                  c.sd, quantile(ms, 0.5), quantile(ms, 0.9), evals / seeds);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
