@@ -1,0 +1,182 @@
+// The clamped uniform cubic B-spline basis against an independent de Boor evaluation.
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hhpso/bspline.hpp"
+
+using namespace hhpso;
+
+namespace {
+
+// The clamped uniform knot vector for `count` control points of degree 3:
+// four zeros, the interior knots 1/(count−3), …, four ones.
+std::vector<double> clamped_knots(int count) {
+  const int p = 3, segments = count - p;
+  std::vector<double> u;
+  for (int i = 0; i < p; ++i) u.push_back(0.0);
+  for (int i = 0; i <= segments; ++i) u.push_back(double(i) / segments);
+  for (int i = 0; i < p; ++i) u.push_back(1.0);
+  return u;
+}
+
+// de Boor's algorithm (degree 3) for 3-D control points, written independently of BSpline.
+Vector3 de_boor(const std::vector<double>& u, const std::vector<Vector3>& c, double t) {
+  const int p = 3, m = int(c.size()) - 1;
+  int k = p;  // knot span: u[k] <= t < u[k+1], the last span for t = 1
+  while (k < m && t >= u[k + 1]) ++k;
+  Vector3 d[p + 1];
+  for (int j = 0; j <= p; ++j) d[j] = c[j + k - p];
+  for (int r = 1; r <= p; ++r) {
+    for (int j = p; j >= r; --j) {
+      const double den = u[j + 1 + k - r] - u[j + k - p];
+      const double alpha = den == 0.0 ? 0.0 : (t - u[j + k - p]) / den;
+      d[j] = (1.0 - alpha) * d[j - 1] + alpha * d[j];
+    }
+  }
+  return d[p];
+}
+
+// Basis value N_j(t) by de Boor on the unit control vector e_j.
+double de_boor_basis(const std::vector<double>& u, int count, int j, double t) {
+  std::vector<Vector3> c(count, Vector3::Zero());
+  c[j] = Vector3(1, 0, 0);
+  return de_boor(u, c, t).x();
+}
+
+struct Size {
+  int control_points, waypoints;
+};
+const Size kSizes[] = {{4, 2}, {4, 10}, {5, 35}, {8, 35}, {12, 50}, {20, 7}, {9, 100}};
+
+}  // namespace
+
+TEST(BSpline, KnotsAreClampedUniform) {
+  for (const Size& s : kSizes) {
+    const BSpline sp(s.control_points, s.waypoints);
+    const auto u = clamped_knots(s.control_points);
+    ASSERT_EQ(sp.knots().size(), Eigen::Index(u.size())) << s.control_points;
+    ASSERT_EQ(sp.knots().size(), s.control_points + 4);  // m + 5 knots for m + 1 points
+    for (std::size_t i = 0; i < u.size(); ++i) EXPECT_NEAR(sp.knots()(i), u[i], 1e-15);
+  }
+}
+
+TEST(BSpline, BasisMatchesDeBoor) {
+  for (const Size& s : kSizes) {
+    const BSpline sp(s.control_points, s.waypoints);
+    ASSERT_EQ(sp.control_points(), s.control_points);
+    ASSERT_EQ(sp.waypoints(), s.waypoints);
+    ASSERT_EQ(sp.basis().rows(), s.waypoints);
+    ASSERT_EQ(sp.basis().cols(), s.control_points);
+    const auto u = clamped_knots(s.control_points);
+    for (int i = 0; i < s.waypoints; ++i) {
+      const double t = double(i) / (s.waypoints - 1);
+      for (int j = 0; j < s.control_points; ++j)
+        ASSERT_NEAR(sp.basis()(i, j), de_boor_basis(u, s.control_points, j, t), 1e-12)
+            << "m+1=" << s.control_points << " n=" << s.waypoints << " i=" << i << " j=" << j;
+    }
+  }
+}
+
+TEST(BSpline, CurveMatchesDeBoorOnRandomPolygons) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u01(-50, 150);
+  for (const Size& s : kSizes) {
+    const BSpline sp(s.control_points, s.waypoints);
+    const auto u = clamped_knots(s.control_points);
+    Points P(s.control_points, 3);
+    std::vector<Vector3> c;
+    for (int j = 0; j < s.control_points; ++j) {
+      P.row(j) << u01(rng), u01(rng), u01(rng);
+      c.push_back(P.row(j).transpose());
+    }
+    const Points W = sp.evaluate(P);
+    for (int i = 0; i < s.waypoints; ++i) {
+      const Vector3 ref = de_boor(u, c, double(i) / (s.waypoints - 1));
+      ASSERT_LT((W.row(i).transpose() - ref).norm(), 1e-9) << i;
+    }
+  }
+}
+
+TEST(BSpline, PartitionOfUnityAndNonNegative) {
+  for (const Size& s : kSizes) {
+    const BSpline sp(s.control_points, s.waypoints);
+    for (int i = 0; i < s.waypoints; ++i) {
+      EXPECT_NEAR(sp.basis().row(i).sum(), 1.0, 1e-14) << i;
+      EXPECT_GE(sp.basis().row(i).minCoeff(), 0.0) << i;
+      // Local support: at most degree + 1 = 4 non-zeros a row.
+      int nonzero = 0;
+      for (int j = 0; j < s.control_points; ++j) nonzero += sp.basis()(i, j) != 0.0;
+      EXPECT_LE(nonzero, 4) << i;
+    }
+  }
+}
+
+TEST(BSpline, EndsAreTheEndControlPoints) {
+  for (const Size& s : kSizes) {
+    const BSpline sp(s.control_points, s.waypoints);
+    const int last = s.control_points - 1;
+    EXPECT_DOUBLE_EQ(sp.basis()(0, 0), 1.0);
+    EXPECT_DOUBLE_EQ(sp.basis()(s.waypoints - 1, last), 1.0);
+    for (int j = 1; j <= last; ++j) EXPECT_EQ(sp.basis()(0, j), 0.0);
+    for (int j = 0; j < last; ++j) EXPECT_EQ(sp.basis()(s.waypoints - 1, j), 0.0);
+  }
+  // So the path starts at S and ends at T.
+  const BSpline sp(8, 35);
+  Points P = Points::Random(8, 3) * 40.0;
+  P.row(0) << 5, 5, 10;
+  P.row(7) << 95, 95, 10;
+  const Points W = sp.evaluate(P);
+  EXPECT_EQ(W.row(0), P.row(0));
+  EXPECT_EQ(W.row(34), P.row(7));
+}
+
+TEST(BSpline, EvaluateOverloadsEqualBasisTimesP) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0, 30);
+  for (const Size& s : kSizes) {
+    const BSpline sp(s.control_points, s.waypoints);
+    Points P(s.control_points, 3);
+    for (int j = 0; j < P.rows(); ++j) P.row(j) << g(rng), g(rng), g(rng);
+    const Points ref = sp.basis() * P;
+    const Points W = sp.evaluate(P);
+    ASSERT_EQ(W.rows(), s.waypoints);
+    EXPECT_LT((W - ref).cwiseAbs().maxCoeff(), 1e-11);
+    Points out = Points::Constant(s.waypoints, 3, 1e300);
+    sp.evaluate(P.data(), out.data());
+    EXPECT_LT((out - ref).cwiseAbs().maxCoeff(), 1e-11);
+  }
+}
+
+TEST(BSpline, ReproducesLinesAndConstants) {
+  // A collinear control polygon gives waypoints on the same line (convex hull property),
+  // and a constant polygon the constant curve.
+  const BSpline sp(7, 30);
+  Points P(7, 3);
+  for (int j = 0; j < 7; ++j) P.row(j) = Eigen::RowVector3d(1, 2, 3) + j * Eigen::RowVector3d(4, -1, 0.5);
+  const Points W = sp.evaluate(P);
+  const Eigen::RowVector3d dir = Eigen::RowVector3d(4, -1, 0.5).normalized();
+  for (int i = 0; i < W.rows(); ++i) {
+    const Eigen::RowVector3d v = W.row(i) - P.row(0);
+    EXPECT_LT((v - v.dot(dir) * dir).norm(), 1e-10);
+  }
+  Points C = Points::Zero(7, 3);
+  C.rowwise() += Eigen::RowVector3d(3, 4, 5);
+  const Points Wc = sp.evaluate(C);
+  for (int i = 0; i < Wc.rows(); ++i) EXPECT_LT((Wc.row(i) - C.row(0)).norm(), 1e-12);
+}
+
+TEST(BSpline, BasisFunctionAgreesWithDeBoor) {
+  const int count = 9;
+  const auto u = clamped_knots(count);
+  Eigen::VectorXd knots(u.size());
+  for (std::size_t i = 0; i < u.size(); ++i) knots(i) = u[i];
+  for (double t : {0.0, 0.1, 0.25, 0.3333, 0.5, 0.77, 0.999}) {
+    for (int j = 0; j < count; ++j)
+      EXPECT_NEAR(BSpline::basis_function(knots, j, 3, t), de_boor_basis(u, count, j, t), 1e-12)
+          << "t=" << t << " j=" << j;
+  }
+  // 0/0 = 0: a degenerate (repeated-knot) span contributes nothing.
+  EXPECT_EQ(BSpline::basis_function(knots, 0, 0, 0.5), 0.0);
+}

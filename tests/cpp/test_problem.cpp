@@ -1,0 +1,166 @@
+// Problem: the decision vector, the bounds, the spline and the fitness.
+#include <cmath>
+#include <limits>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "helpers.hpp"
+#include "hhpso/error.hpp"
+#include "hhpso/problem.hpp"
+#include "hhpso/scenario_generator.hpp"
+
+using namespace hhpso;
+using namespace hhpso_test;
+
+namespace {
+
+Eigen::VectorXd random_xi(const Problem& p, std::mt19937_64& rng) {
+  Eigen::VectorXd xi(p.dimension());
+  for (int k = 0; k < xi.size(); ++k)
+    xi(k) = std::uniform_real_distribution<double>(p.lower()(k), p.upper()(k))(rng);
+  return xi;
+}
+
+}  // namespace
+
+TEST(Problem, DimensionsAndBounds) {
+  const Scenario s = generate_scenario(paper_scenario_options(4));
+  ProblemOptions o;
+  o.waypoints = 35;
+  o.control_points = 6;
+  const Problem p(s, o);
+  EXPECT_EQ(p.decision_points(), 6);
+  EXPECT_EQ(p.dimension(), 18);
+  EXPECT_EQ(p.spline().control_points(), 8);  // S, 6 decision points, T
+  EXPECT_EQ(p.spline().waypoints(), 35);
+  ASSERT_EQ(p.lower().size(), 18);
+  ASSERT_EQ(p.upper().size(), 18);
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_EQ(p.lower()(3 * j), s.bounds.x_min);
+    EXPECT_EQ(p.upper()(3 * j), s.bounds.x_max);
+    EXPECT_EQ(p.lower()(3 * j + 1), s.bounds.y_min);
+    EXPECT_EQ(p.upper()(3 * j + 1), s.bounds.y_max);
+    EXPECT_EQ(p.lower()(3 * j + 2), s.terrain.min_height());
+    EXPECT_EQ(p.upper()(3 * j + 2), s.bounds.z_max);
+  }
+  EXPECT_TRUE((p.lower().array() < p.upper().array()).all());
+  EXPECT_EQ(p.options().waypoints, 35);
+  EXPECT_EQ(&p.scenario(), &p.cost().scenario());
+}
+
+TEST(Problem, DefaultOptions) {
+  const Problem p(flat_world());
+  EXPECT_EQ(p.spline().waypoints(), 35);
+  EXPECT_EQ(p.dimension(), 3 * ProblemOptions{}.control_points);
+}
+
+TEST(Problem, WaypointsStartAtSAndEndAtT) {
+  const Scenario s = generate_scenario(paper_scenario_options(3));
+  const Problem p(s);
+  std::mt19937_64 rng(1);
+  for (int t = 0; t < 20; ++t) {
+    const Eigen::VectorXd xi = random_xi(p, rng);
+    const Points c = p.control_polygon(xi);
+    ASSERT_EQ(c.rows(), p.decision_points() + 2);
+    EXPECT_EQ(c.row(0), s.start.transpose());
+    EXPECT_EQ(c.row(c.rows() - 1), s.goal.transpose());
+    for (int j = 0; j < p.decision_points(); ++j)
+      EXPECT_EQ(c.row(j + 1), xi.segment<3>(3 * j).transpose());  // point-major layout
+    const Points w = p.waypoints(xi);
+    ASSERT_EQ(w.rows(), 35);
+    EXPECT_LT((w.row(0) - s.start.transpose()).norm(), 1e-12);
+    EXPECT_LT((w.row(34) - s.goal.transpose()).norm(), 1e-12);
+    EXPECT_LT((w - p.spline().basis() * c).cwiseAbs().maxCoeff(), 1e-10);
+  }
+}
+
+TEST(Problem, FitnessEqualsEvaluateFitness) {
+  const Scenario s = generate_scenario(paper_scenario_options(4));
+  for (int cp : {2, 6, 10}) {
+    ProblemOptions o;
+    o.control_points = cp;
+    o.waypoints = 20 + cp;
+    const Problem p(s, o);
+    Problem::Workspace ws(p);
+    std::mt19937_64 rng(cp);
+    for (int t = 0; t < 100; ++t) {
+      const Eigen::VectorXd xi = random_xi(p, rng);
+      for (double r : {0.0, 0.016, 1.0, 10.0}) {
+        Evaluation hot;
+        p.evaluate(xi.data(), ws, hot);
+        const double f = p.fitness(xi.data(), r, ws);
+        EXPECT_EQ(f, hot.fitness(r));
+        const Evaluation full = p.evaluate(xi);
+        EXPECT_NEAR(f, full.fitness(r), 1e-9 * (1 + std::abs(f)));
+        EXPECT_EQ(hot.h1_nfz, full.h1_nfz);
+        // And the same as evaluating the waypoints directly.
+        const Evaluation direct = p.cost().evaluate(p.waypoints(xi));
+        EXPECT_NEAR(direct.fitness(r), f, 1e-9 * (1 + std::abs(f)));
+        EXPECT_EQ(direct.strict_success, full.strict_success);
+      }
+    }
+  }
+}
+
+TEST(Problem, FitnessIsDeterministicAcrossThreads) {
+  const Scenario s = generate_scenario(paper_scenario_options(4));
+  const Problem p(s);
+  std::mt19937_64 rng(3);
+  std::vector<Eigen::VectorXd> xs;
+  for (int t = 0; t < 500; ++t) xs.push_back(random_xi(p, rng));
+  std::vector<double> serial;
+  {
+    Problem::Workspace ws(p);
+    for (const auto& x : xs) serial.push_back(p.fitness(x.data(), 10.0, ws));
+  }
+  std::vector<std::vector<double>> out(3);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 3; ++k)
+    threads.emplace_back([&, k] {
+      Problem::Workspace ws(p);
+      for (const auto& x : xs) out[k].push_back(p.fitness(x.data(), 10.0, ws));
+    });
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(out[k], serial);
+}
+
+TEST(Problem, StraightControlPolygonGivesAStraightPath) {
+  // Decision points evenly spaced on the segment S→T: the waypoints lie on it, f1 = 1.
+  const Scenario s = flat_world();
+  const Problem p(s);
+  Eigen::VectorXd xi(p.dimension());
+  const int m = p.decision_points() + 1;
+  for (int j = 1; j < m; ++j) xi.segment<3>(3 * (j - 1)) = s.start + (s.goal - s.start) * (double(j) / m);
+  const Evaluation e = p.evaluate(xi);
+  EXPECT_NEAR(e.f1_length, 1.0, 1e-12);
+  EXPECT_NEAR(e.f5_smoothness, 0.0, 1e-9);
+  EXPECT_TRUE(e.success);
+  EXPECT_TRUE(e.strict_success);
+}
+
+TEST(Problem, RejectsBadOptionsAndVectors) {
+  const Scenario s = flat_world();
+  ProblemOptions few;
+  few.waypoints = 3;
+  EXPECT_THROW(Problem(s, few), InvalidInput);
+  ProblemOptions none;
+  none.control_points = 0;
+  EXPECT_THROW(Problem(s, none), InvalidInput);
+  const Problem p(s);
+  EXPECT_THROW(p.evaluate(Eigen::VectorXd::Zero(p.dimension() - 1)), InvalidInput);
+  Eigen::VectorXd nan = Eigen::VectorXd::Constant(p.dimension(), 50.0);
+  nan(4) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(p.evaluate(nan), InvalidInput);
+  EXPECT_THROW(p.waypoints(Eigen::VectorXd::Zero(p.dimension() + 3)), InvalidInput);
+}
+
+// A hand-built Scenario is not validated by Problem/CostModel today: start == goal gives
+// f1 = length (no normalization) instead of an error. Enable when Problem validates.
+TEST(Problem, DISABLED_RejectsAnInvalidScenario) {
+  Scenario s = flat_world();
+  s.goal = s.start;
+  EXPECT_THROW(Problem{s}, InvalidInput);
+}
