@@ -1,0 +1,112 @@
+// Bindings of hhpso/problem.hpp: ProblemOptions, Problem (with the batched fitness).
+
+#include "common.hpp"
+#include "hhpso/problem.hpp"
+
+namespace hhpso_py {
+
+using hhpso::Problem;
+using hhpso::ProblemOptions;
+
+void bind_problem(py::module_& m) {
+  py::class_<ProblemOptions>(m, "ProblemOptions", "Sizes of the decision problem.")
+      .def(py::init([](int waypoints, int control_points) {
+             ProblemOptions o;
+             o.waypoints = waypoints;
+             o.control_points = control_points;
+             return o;
+           }),
+           py::arg("waypoints") = ProblemOptions{}.waypoints,
+           py::arg("control_points") = ProblemOptions{}.control_points)
+      .def_readwrite("waypoints", &ProblemOptions::waypoints, "n, sampled along the spline")
+      .def_readwrite("control_points", &ProblemOptions::control_points,
+                     "decision control points m - 1 (S and T are added)")
+      .def("__repr__", [](const ProblemOptions& o) {
+        return "ProblemOptions(waypoints=" + std::to_string(o.waypoints) +
+               ", control_points=" + std::to_string(o.control_points) + ")";
+      });
+
+  py::class_<Problem>(m, "Problem", R"doc(
+The optimization problem of the paper: the decision vector xi = (p_1 .. p_{m-1}) flattened
+point-major (x1, y1, z1, x2, ...), the spline turning [S, xi, T] into waypoints, the search
+bounds and the cost model.
+)doc")
+      .def(py::init<const hhpso::Scenario&, const ProblemOptions&>(), py::arg("scenario"),
+           py::arg("options") = ProblemOptions{}, py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("scenario", [](const Problem& p) { return p.scenario(); },
+                             "a copy of the scenario")
+      .def_property_readonly("cost", &Problem::cost, py::return_value_policy::reference_internal)
+      .def_property_readonly("spline", &Problem::spline,
+                             py::return_value_policy::reference_internal)
+      .def_property_readonly("options", &Problem::options)
+      .def_property_readonly("decision_points", &Problem::decision_points)
+      .def_property_readonly("dimension", &Problem::dimension, "3 * decision_points")
+      .def_property_readonly("lower", [](const Problem& p) { return Eigen::VectorXd(p.lower()); },
+                             "lower box bound of xi")
+      .def_property_readonly("upper", [](const Problem& p) { return Eigen::VectorXd(p.upper()); },
+                             "upper box bound of xi")
+      .def(
+          "fitness",
+          [](const Problem& p, const py::handle& xi, double r) {
+            Eigen::VectorXd x = to_vector(xi, "xi", p.dimension());
+            py::gil_scoped_release release;
+            Problem::Workspace ws(p);
+            return p.fitness(x.data(), r, ws);
+          },
+          py::arg("xi"), py::arg("r") = hhpso::kFinalPenalty,
+          "Penalized fitness F + r * CV of one decision vector.")
+      .def(
+          "fitness_batch",
+          [](const Problem& p, const py::handle& X, double r) {
+            const py::ssize_t dim = p.dimension();
+            Array a = as_array(X, "X");
+            if (a.ndim() != 2 || a.shape(1) != dim)
+              throw py::value_error("X must be a (k, " + std::to_string(dim) +
+                                    ") array, got shape " + shape_str(a));
+            const py::ssize_t k = a.shape(0);
+            require_finite(a.data(), k, dim, "X");
+            py::array_t<double> out(k);
+            const double* in = a.data();
+            double* o = out.mutable_data();
+            {
+              py::gil_scoped_release release;
+              Problem::Workspace ws(p);
+              for (py::ssize_t i = 0; i < k; ++i) o[i] = p.fitness(in + i * dim, r, ws);
+            }
+            return out;
+          },
+          py::arg("X"), py::arg("r") = hhpso::kFinalPenalty,
+          "Fitness of each row of X (k, dimension), evaluated in C++ with one workspace and "
+          "the GIL released. Returns a (k,) array.")
+      .def(
+          "evaluate",
+          [](const Problem& p, const py::handle& xi, bool strict) {
+            Eigen::VectorXd x = to_vector(xi, "xi", p.dimension());
+            py::gil_scoped_release release;
+            if (strict) return p.evaluate(x);
+            Problem::Workspace ws(p);
+            hhpso::Evaluation e;
+            p.evaluate(x.data(), ws, e);
+            return e;
+          },
+          py::arg("xi"), py::arg("strict") = true,
+          "Breakdown of one decision vector; strict=False skips the segment-level checks.")
+      .def(
+          "control_polygon",
+          [](const Problem& p, const py::handle& xi) {
+            return p.control_polygon(to_vector(xi, "xi", p.dimension()));
+          },
+          py::arg("xi"), "[S, xi, T] as an (m + 1, 3) array.")
+      .def(
+          "waypoints",
+          [](const Problem& p, const py::handle& xi) {
+            return p.waypoints(to_vector(xi, "xi", p.dimension()));
+          },
+          py::arg("xi"), "The (n, 3) waypoints of one decision vector.")
+      .def("__repr__", [](const Problem& p) {
+        return "Problem('" + p.scenario().name + "', dimension=" + std::to_string(p.dimension()) +
+               ", waypoints=" + std::to_string(p.options().waypoints) + ")";
+      });
+}
+
+}  // namespace hhpso_py

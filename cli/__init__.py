@@ -1,0 +1,1 @@
+"""The ``hhpso`` command line (installed as the subpackage ``pyhhpso.cli``)."""

@@ -1,0 +1,50 @@
+"""hhpso: quadcopter path planning with the HHPSO algorithm (Drones 2024, 8(6), 221).
+
+The C++ core (``pyhhpso._core``) holds the scenario model, the terrain, the threats, the
+no-fly zones, the B-spline and the cost model; this package adds loading the built-in
+scenarios, checked evaluation of waypoint arrays, file I/O and plots (``pyhhpso.plots``).
+
+>>> import numpy as np, pyhhpso
+>>> s = pyhhpso.load_scenario("scenario1")
+>>> ev = pyhhpso.evaluate(s, np.linspace(s.start, s.goal, 35))
+>>> ev.f1_length
+1.0
+"""
+
+from ._core import (
+    FINAL_PENALTY,
+    SUCCESS_MAX_CONSTRAINT_VALUE,
+    SUCCESS_MIN_CONDITIONS,
+    BSpline,
+    CollisionWorld,
+    CostModel,
+    Evaluation,
+    GeneratorOptions,
+    InvalidInput,
+    MapBounds,
+    Missile,
+    NoFlyZone,
+    PerlinLayer,
+    Problem,
+    ProblemOptions,
+    Radar,
+    RadarModel,
+    Scenario,
+    Terrain,
+    VehicleLimits,
+    generate_scenario,
+    missile_probability,
+    paper_scenario_options,
+    penalty_factor,
+    radar_probability,
+    write_file_atomically,
+)
+from . import io
+from .evaluate import EVALUATION_KEYS, evaluate, waypoints_from_control_points
+from .scenarios import BUILTIN_NAMES, builtin_path, load_scenario, paper_scenario
+
+# Further parts of the API register here, one line each (e.g. the planner).
+
+__version__ = "0.1.0"
+
+__all__ = [name for name in dir() if not name.startswith("_")]

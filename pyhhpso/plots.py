@@ -1,0 +1,133 @@
+"""Top-view plots of a scenario (and a path) with matplotlib, without pyplot.
+
+Figures are plain :class:`matplotlib.figure.Figure` objects on an Agg canvas, so plotting
+never touches the global pyplot state or needs a display.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Polygon
+
+from ._core import Scenario
+from .evaluate import as_points
+from .io import PathLike, atomic_path
+
+RADAR_COLOR = "tab:orange"
+MISSILE_COLOR = "tab:red"
+ZONE_COLOR = "tab:purple"
+PATH_COLOR = "tab:blue"
+
+
+def new_figure(size: tuple[float, float] = (7.0, 6.2)) -> Figure:
+    """A Figure on an Agg canvas (no pyplot, no display)."""
+    fig = Figure(figsize=size, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def draw_scenario(ax, scenario: Scenario, path=None, *, path_label: str = "path",
+                  contours: bool = True) -> dict[str, list[Any]]:
+    """Draw a top view of ``scenario`` on ``ax``; returns the artists by kind.
+
+    Terrain as shading with contour lines (flat terrain: plain background), radar and
+    missile ranges as circles about their sites, no-fly zone outlines, start and goal, and
+    the path (an (n, 3) array) when given.
+    """
+    artists: dict[str, list[Any]] = {"terrain": [], "radars": [], "missiles": [],
+                                     "zones": [], "endpoints": [], "path": []}
+    b = scenario.bounds
+    t = scenario.terrain
+    if not t.is_flat:
+        extent = (t.x0, t.x0 + t.width, t.y0, t.y0 + t.depth)
+        grid = t.grid
+        image = ax.imshow(grid, origin="lower", extent=extent, cmap="terrain",
+                          interpolation="bilinear", alpha=0.85, zorder=0)
+        artists["terrain"].append(image)
+        if contours and grid.max() > grid.min():
+            cs = ax.contour(t.xs, t.ys, grid, levels=8, colors="k", linewidths=0.4,
+                            alpha=0.5, zorder=1)
+            ax.clabel(cs, fontsize=6, fmt="%.0f m")
+            artists["terrain"].append(cs)
+        ax.figure.colorbar(image, ax=ax, shrink=0.8, label="terrain height (m)")
+    else:
+        ax.set_facecolor("#f2f2ec")
+
+    for k, radar in enumerate(scenario.radars):
+        p = radar.position
+        c = Circle((p[0], p[1]), radar.range, facecolor=RADAR_COLOR, alpha=0.25,
+                   edgecolor=RADAR_COLOR, lw=1.2, zorder=2,
+                   label="radar range" if k == 0 else None)
+        ax.add_patch(c)
+        ax.plot(p[0], p[1], "^", color=RADAR_COLOR, ms=5, zorder=3)
+        artists["radars"].append(c)
+    for k, missile in enumerate(scenario.missiles):
+        p = missile.position
+        c = Circle((p[0], p[1]), missile.range, facecolor="none", edgecolor=MISSILE_COLOR,
+                   lw=1.4, ls="--", zorder=2, label="missile range" if k == 0 else None)
+        ax.add_patch(c)
+        ax.plot(p[0], p[1], "x", color=MISSILE_COLOR, ms=5, zorder=3)
+        artists["missiles"].append(c)
+    for k, zone in enumerate(scenario.no_fly_zones):
+        poly = Polygon(np.asarray(zone.outline()), closed=True, facecolor=ZONE_COLOR,
+                       alpha=0.45, edgecolor="k", lw=1.0, hatch="//", zorder=2,
+                       label="no-fly zone" if k == 0 else None)
+        ax.add_patch(poly)
+        artists["zones"].append(poly)
+
+    s, g = scenario.start, scenario.goal
+    artists["endpoints"].append(ax.plot(s[0], s[1], "o", color="green", ms=9, mec="k",
+                                        zorder=5, label="start")[0])
+    artists["endpoints"].append(ax.plot(g[0], g[1], "*", color="gold", ms=14, mec="k",
+                                        zorder=5, label="goal")[0])
+    if path is not None:
+        w = as_points(path, "path")
+        line = ax.plot(w[:, 0], w[:, 1], "-", color=PATH_COLOR, lw=2, marker=".", ms=4,
+                       zorder=4, label=path_label)[0]
+        artists["path"].append(line)
+
+    ax.set_xlim(b.x_min, b.x_max)
+    ax.set_ylim(b.y_min, b.y_max)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="upper left", fontsize=7, framealpha=0.85)
+    return artists
+
+
+def plot_scenario(scenario: Scenario, path=None, *, title: str | None = None,
+                  path_label: str = "path") -> Figure:
+    """A new Figure with the top view of ``scenario`` (and ``path`` if given)."""
+    fig = new_figure()
+    ax = fig.add_subplot()
+    draw_scenario(ax, scenario, path, path_label=path_label)
+    n = (len(scenario.radars), len(scenario.missiles), len(scenario.no_fly_zones))
+    ax.set_title(title or f"{scenario.name}: {n[0]} radars, {n[1]} missiles, "
+                          f"{n[2]} no-fly zones")
+    return fig
+
+
+def save_figure(fig: Figure, out: PathLike, dpi: int = 120) -> None:
+    """Save ``fig`` atomically; the format follows the extension of ``out`` (png, pdf, svg)."""
+    fmt = Path(os.fspath(out)).suffix.lstrip(".").lower() or "png"
+    supported = fig.canvas.get_supported_filetypes()
+    if fmt not in supported:
+        raise ValueError(f"output {os.fspath(out)!r}: unsupported image format {fmt!r}; "
+                         f"use one of {', '.join(sorted(supported))}")
+    with atomic_path(out, suffix="." + fmt) as tmp:
+        fig.savefig(tmp, format=fmt, dpi=dpi)
+
+
+def save_scenario_plot(scenario: Scenario, out: PathLike, path=None, **kwargs: Any) -> None:
+    """Plot ``scenario`` (and ``path``) and save it atomically to ``out``."""
+    save_figure(plot_scenario(scenario, path, **kwargs), out)
+
+
+__all__ = ["draw_scenario", "new_figure", "plot_scenario", "save_figure",
+           "save_scenario_plot"]
