@@ -10,7 +10,8 @@
 //   build-opt/bench_planner --scenarios 4 --algorithms hhpso --set time_budget_ms=50
 //   build-opt/bench_planner --set control_points=8 --set velocity_clamp=0.2 ...
 // Options: --scenarios LIST, --algorithms LIST, --seeds N (0..N-1), --first-seed S,
-//          --paper, --set KEY=VALUE (repeatable; keys listed in apply()), --quiet.
+//          --paper, --set KEY=VALUE (repeatable; keys listed in apply()), --quiet,
+//          --why (count why plans are not strictly successful).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,6 +69,7 @@ void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   else if (key == "feasibility_first") o.feasibility_first = as_bool(v);
   else if (key == "segment_checks") o.segment_checks = as_bool(v);
   else if (key == "repair") o.repair = as_bool(v);
+  else if (key == "strict_archive") o.strict_archive = as_bool(v);
   else {
     std::fprintf(stderr, "unknown key %s\n", key.c_str());
     std::exit(2);
@@ -97,7 +99,7 @@ int main(int argc, char** argv) {
   std::vector<int> scenarios = {1, 2, 3, 4};
   std::vector<std::string> algorithms = {"hhpso", "heuristic-pso", "hybrid-pso"};
   int seeds = 100, first_seed = 0;
-  bool paper = false, quiet = false;
+  bool paper = false, quiet = false, why = false;
   std::vector<std::pair<std::string, std::string>> sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -119,6 +121,8 @@ int main(int argc, char** argv) {
       first_seed = std::atoi(next().c_str());
     } else if (a == "--paper") {
       paper = true;
+    } else if (a == "--why") {
+      why = true;
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "--set") {
@@ -148,7 +152,8 @@ int main(int argc, char** argv) {
       o.algorithm = alg;
       for (auto& [k, v] : sets) apply(o, k, v);
       std::vector<double> fit, cv, ms;
-      int ok = 0, strict = 0;
+      int ok = 0, strict = 0, why_cv = 0, why_seg = 0, why_clear = 0;
+      int why_g[5] = {0, 0, 0, 0, 0};
       long evals = 0;
       for (int s = first_seed; s < first_seed + seeds; ++s) {
         o.seed = static_cast<std::uint64_t>(s);
@@ -160,12 +165,27 @@ int main(int argc, char** argv) {
         cv.push_back(r.evaluation.constraint_value);
         ok += r.success();
         strict += r.strict_success();
+        if (!r.strict_success()) {
+          why_cv += r.evaluation.constraint_value > 0;
+          why_g[0] += r.evaluation.g1_climb > 0;
+          why_g[1] += r.evaluation.g2_glide > 0;
+          why_g[2] += r.evaluation.g3_turn > 0;
+          why_g[3] += r.evaluation.g4_altitude > 0;
+          why_g[4] += r.evaluation.h1_nfz > 0;
+          why_seg += r.evaluation.first_segment_in_nfz >= 0;
+          why_clear += r.evaluation.min_polyline_clearance < scenario.limits.h_safe;
+        }
         evals += r.evaluations;
       }
       const Stats f = stats(fit), c = stats(cv);
-      std::printf("%-4d %-14s %6.1f %7.1f %7.3f ± %-6.3f %7.3f ± %-6.3f %9.2f %9.2f %7ld\n", sc,
+      std::printf("%-4d %-14s %6.1f %7.1f %7.3f ± %-6.3f %7.3f ± %-6.3f %9.2f %9.2f %7ld", sc,
                   alg.c_str(), 100.0 * ok / seeds, 100.0 * strict / seeds, f.mean, f.sd, c.mean,
                   c.sd, quantile(ms, 0.5), quantile(ms, 0.9), evals / seeds);
+      if (why)
+        std::printf("   not strict: cv>0 %d (g1 %d g2 %d g3 %d g4 %d h1 %d), segment in nfz %d, "
+                    "polyline clearance %d",
+                    why_cv, why_g[0], why_g[1], why_g[2], why_g[3], why_g[4], why_seg, why_clear);
+      std::printf("\n");
       std::fflush(stdout);
     }
   }

@@ -28,9 +28,13 @@ Hhpso::Hhpso(const Problem& search, const Problem& report, const PlannerOptions&
       options_(options),
       pieces_(options.pieces()),
       init_(search, init_options(options)),
+      zones_(report.scenario().no_fly_zones),
       ws_(search),
       report_ws_(report) {
   options_.validate();
+  const ConstraintMargins& m = options_.margins;
+  tight_ = m.altitude != 0.0 || m.slope != 0.0 || m.turn != 0.0 ||
+           (options_.segment_checks && !zones_.empty());
   if (search.dimension() != report.dimension() ||
       search.spline().waypoints() != report.spline().waypoints())
     throw InvalidInput("the search and report problems must have the same sizes");
@@ -64,9 +68,18 @@ Hhpso::Hhpso(const Problem& search, const Problem& report, const PlannerOptions&
 
 void Hhpso::evaluate(const double* xi, double& f, double& cv) {
   search_->evaluate(xi, ws_, eval_);
-  f = eval_.objective;
-  cv = eval_.constraint_value;
   ++evaluations_;
+  f = eval_.objective;
+  if (!tight_) {
+    cv = eval_.constraint_value;
+    return;
+  }
+  const ConstraintMargins& m = options_.margins;
+  const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
+  cv = sq(eval_.g1_climb + m.slope) + sq(eval_.g2_glide + m.slope) + sq(eval_.g3_turn + m.turn) +
+       sq(eval_.g4_altitude + m.altitude) + eval_.h1_nfz;
+  if (options_.segment_checks)
+    cv += zones_.segments_hit(ws_.waypoints.data(), static_cast<int>(ws_.waypoints.rows()));
 }
 
 bool Hhpso::better(double fa, double cva, double fb, double cvb, double r) const {
@@ -236,6 +249,7 @@ void Hhpso::check_strict_candidate() {
   global_changed_ = false;
   if (swarm_.global_cv > 0.0) return;
   const Evaluation e = report_->evaluate(swarm_.global_x);
+  ++evaluations_;
   if (!e.strict_success) return;
   const double fit = e.fitness(kFinalPenalty);
   if (have_strict_ && !(fit < strict_fitness_)) return;
@@ -245,7 +259,7 @@ void Hhpso::check_strict_candidate() {
 }
 
 void Hhpso::record_history() {
-  if (search_ == report_) {
+  if (search_ == report_ && !tight_) {
     report_f_ = swarm_.global_f + kFinalPenalty * swarm_.global_cv;
     report_cv_ = swarm_.global_cv;
   } else if (history_dirty_) {
@@ -283,7 +297,15 @@ void Hhpso::repair(Eigen::VectorXd& xi, Result& result) {
   Evaluation best = result.evaluation;
   double best_v = strict_violation(best, h_safe);
   Eigen::VectorXd cand(dim);
+  Evaluation quick;
   auto attempt = [&](const Eigen::VectorXd& x) {
+    // The violation is at least CV, which the hot path gives cheaply: prune before the
+    // full (FCL) evaluation.
+    p.evaluate(x.data(), report_ws_, quick);
+    ++evaluations_;
+    if (quick.constraint_value > best_v ||
+        (best_v == 0.0 && !(quick.fitness(kFinalPenalty) < best.fitness(kFinalPenalty))))
+      return false;
     Evaluation e = p.evaluate(x);
     const double v = strict_violation(e, h_safe);
     if (v < best_v || (v == 0.0 && best_v == 0.0 &&
@@ -360,11 +382,11 @@ Result Hhpso::run(std::uint64_t seed, Clock::time_point start, Clock::time_point
       const int count = static_cast<int>(std::lround(injection_count(progress)));
       if (count > 0) inject(count, r);
     }
-    if (options_.segment_checks) check_strict_candidate();
+    if (options_.strict_archive) check_strict_candidate();
     record_history();
   }
   select_global(penalty(1.0));
-  if (options_.segment_checks) check_strict_candidate();
+  if (options_.strict_archive) check_strict_candidate();
 
   Eigen::VectorXd xi = swarm_.global_x;
   Result result = make_result(*report_, xi.data(), options_.algorithm, seed);
@@ -389,9 +411,12 @@ Result plan(const Scenario& scenario, const PlannerOptions& options) {
   po.waypoints = options.waypoints;
   po.control_points = options.control_points;
   const Problem report(scenario, po);
-  std::unique_ptr<Problem> tightened;
-  if (options.margins.any())
-    tightened = std::make_unique<Problem>(tightened_scenario(scenario, options.margins), po);
+  std::unique_ptr<Problem> tightened;  // only the zones: the other margins offset g1..g4
+  if (options.margins.nfz > 0.0) {
+    ConstraintMargins zones_only;
+    zones_only.nfz = options.margins.nfz;
+    tightened = std::make_unique<Problem>(tightened_scenario(scenario, zones_only), po);
+  }
   const Problem& search = tightened ? *tightened : report;
 
   const bool timed = options.time_budget_ms > 0;

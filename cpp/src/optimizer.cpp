@@ -136,12 +136,82 @@ Scenario tightened_scenario(const Scenario& scenario, const ConstraintMargins& m
   return s;
 }
 
+SegmentZoneTest::SegmentZoneTest(const std::vector<NoFlyZone>& zones) : zones_(zones) {}
+
+bool SegmentZoneTest::hits(int zone, const Vector3& a, const Vector3& b) const {
+  return hits(zones_.at(static_cast<std::size_t>(zone)), a.data(), b.data());
+}
+
+bool SegmentZoneTest::hits(const NoFlyZone& z, const double* a, const double* b) const {
+  // Footprint bounding boxes first.
+  const Eigen::Vector2d lo = z.lower(), hi = z.upper();
+  if (std::max(a[0], b[0]) < lo.x() || std::min(a[0], b[0]) > hi.x() ||
+      std::max(a[1], b[1]) < lo.y() || std::min(a[1], b[1]) > hi.y())
+    return false;
+  const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+  double t0 = 0.0, t1 = 1.0;
+  // Clip to z_min <= z <= z_max.
+  if (dz != 0.0) {
+    double ta = (z.z_min() - a[2]) / dz, tb = (z.z_max() - a[2]) / dz;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  } else if (a[2] < z.z_min() || a[2] > z.z_max()) {
+    return false;
+  }
+  if (z.shape() == NoFlyZone::Shape::Cylinder) {
+    // Closest point of the clipped 2-D segment to the centre.
+    const double cx = z.center().x() - a[0], cy = z.center().y() - a[1];
+    const double dd = dx * dx + dy * dy;
+    double t = dd > 0.0 ? (cx * dx + cy * dy) / dd : t0;
+    t = std::min(std::max(t, t0), t1);
+    const double ex = a[0] + t * dx - z.center().x(), ey = a[1] + t * dy - z.center().y();
+    return ex * ex + ey * ey <= z.radius() * z.radius();
+  }
+  // Convex footprint, counter-clockwise: inside is left of every edge (Cyrus–Beck).
+  const Eigen::MatrixX2d& v = z.vertices();
+  const Eigen::Index k = v.rows();
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const double vx = v(i, 0), vy = v(i, 1);
+    const double ex = v((i + 1) % k, 0) - vx, ey = v((i + 1) % k, 1) - vy;
+    // f(t) = e × (p(t) − v) >= 0 is inside this edge's half-plane.
+    const double f0 = ex * (a[1] - vy) - ey * (a[0] - vx);
+    const double df = ex * dy - ey * dx;
+    if (df == 0.0) {
+      if (f0 < 0.0) return false;
+      continue;
+    }
+    const double t = -f0 / df;
+    if (df > 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+int SegmentZoneTest::segments_hit(const double* w, int n) const {
+  int count = 0;
+  for (int i = 0; i + 1 < n; ++i) {
+    const double* a = w + 3 * i;
+    for (const NoFlyZone& z : zones_)
+      if (hits(z, a, a + 3)) {
+        ++count;
+        break;
+      }
+  }
+  return count;
+}
+
 PlannerOptions PlannerOptions::paper(const std::string& algorithm) {
   PlannerOptions o;
   o.algorithm = algorithm;
   o.margins = ConstraintMargins{};
   o.feasibility_first = false;
   o.segment_checks = false;
+  o.strict_archive = false;
   o.repair = false;
   o.init_clearance_floor = false;
   return o;

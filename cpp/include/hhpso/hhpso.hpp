@@ -31,9 +31,10 @@ struct Swarm {
 /// HHPSO (Algorithm 1) with its pieces switchable: heuristic-PSO and hybrid-PSO are this
 /// optimizer with pieces off. One run per object at a time; each thread uses its own.
 ///
-/// `search` is the problem the swarm optimizes (possibly with tightened constraints, see
-/// ConstraintMargins); `report` is the scenario as given, on which the history and the
-/// result are evaluated. They may be the same object. Both must outlive the optimizer.
+/// `report` is the problem on the scenario as given, on which the history and the result
+/// are evaluated; `search` is the one the swarm optimizes: the same object, or the scenario
+/// with its zones inflated by margins.nfz (tightened_scenario). The other margins are
+/// applied to g1..g4 directly. Both problems must outlive the optimizer.
 class Hhpso {
  public:
   using Clock = std::chrono::steady_clock;
@@ -75,7 +76,9 @@ class Hhpso {
   long evaluations() const { return evaluations_; }
   const PlannerOptions& options() const { return options_; }
   const PlannerOptions::Pieces& pieces() const { return pieces_; }
-  /// Evaluate ξ on the search problem (counts as one evaluation).
+  /// Evaluate ξ for the search (counts as one evaluation): F, and the search's constraint
+  /// value, which is CV with the margins applied (g1..g4 offset by them) and, with
+  /// segment_checks, the number of segments cutting a zone added.
   void evaluate(const double* xi, double& f, double& cv);
 
  private:
@@ -90,6 +93,8 @@ class Hhpso {
   PlannerOptions options_;
   PlannerOptions::Pieces pieces_;
   HeuristicInitializer init_;
+  SegmentZoneTest zones_;
+  bool tight_ = false;  // the search's CV differs from the report's
   Problem::Workspace ws_, report_ws_;
   Evaluation eval_;
   std::mt19937_64 rng_;

@@ -47,6 +47,24 @@ struct ConstraintMargins {
 /// narrowed). Objectives are unchanged.
 Scenario tightened_scenario(const Scenario& scenario, const ConstraintMargins& margins);
 
+/// Exact, allocation-free segment tests against the no-fly zones (vertical prisms), for use
+/// inside a search: a straight segment is clipped to the zone's z range, then against the
+/// footprint's edges (box, convex polygon) or its circle (cylinder). Touching counts as a
+/// hit, as with FCL. A footprint bounding-box test culls before the exact one.
+class SegmentZoneTest {
+ public:
+  explicit SegmentZoneTest(const std::vector<NoFlyZone>& zones);
+  /// Does segment a→b touch zone `zone`?
+  bool hits(int zone, const Vector3& a, const Vector3& b) const;
+  /// The number of segments of the polyline (n points, row-major n × 3) that touch any zone.
+  int segments_hit(const double* waypoints, int n) const;
+  bool empty() const { return zones_.empty(); }
+
+ private:
+  bool hits(const NoFlyZone& z, const double* a, const double* b) const;
+  std::vector<NoFlyZone> zones_;
+};
+
 /// Options of hhpso::plan. Defaults are the paper's settings (Table 1, section 4.1) plus the
 /// choices the paper leaves open, taken by measurement (benchmarks/RESULTS-planner.md).
 /// The pieces of HHPSO are separate switches; when a switch is unset the algorithm name
@@ -58,7 +76,7 @@ struct PlannerOptions {
   int particles = 30;      ///< N
   int iterations = 25;     ///< I_max (without a time budget)
   int waypoints = 35;      ///< n
-  int control_points = 6;  ///< decision control points (m − 1); S and T are added
+  int control_points = 4;  ///< decision control points (m − 1); S and T are added
   std::uint64_t seed = 0;
   /// Wall-clock budget for the whole plan in milliseconds; 0 = off (run `iterations`).
   /// With a budget the planner iterates until time is up, the penalty schedule and the
@@ -72,13 +90,13 @@ struct PlannerOptions {
   double c1 = 1.5;
   double c2 = 1.5;
   /// |v_d| <= velocity_clamp × (upper_d − lower_d); 0 = no clamp.
-  double velocity_clamp = 0.1;
+  double velocity_clamp = 0.03;
   BoundsHandling bounds = BoundsHandling::Clamp;
 
   // Hybrid operators (eq. 31–33, Table 1).
   double cauchy_scale = 2.0;       ///< γ of eq. 32 (metres)
   double injection_decay = 0.9;    ///< ζ of eq. 33
-  double first_injection = 6.0;    ///< λ_1 (particles; λ is rounded each iteration)
+  double first_injection = 15.0;   ///< λ_1 (particles; λ is rounded each iteration)
 
   // Heuristic initialization (section 3.2).
   double mission_margin = 5.0;     ///< Δd of eq. 24–25 (metres)
@@ -93,17 +111,24 @@ struct PlannerOptions {
   std::optional<bool> injection;         ///< injection of λ_α new particles
 
   // Beyond the paper (DESIGN.md): what each buys is measured in RESULTS-planner.md.
-  ConstraintMargins margins;
+  /// Search margins; default: aim 0.5 m above H_safe (the flown segments between waypoints
+  /// then clear the rugged terrain too).
+  ConstraintMargins margins = {0.5, 0.0, 0.0, 0.0};
   /// Compare personal/global bests feasibility first (a feasible point beats an infeasible
   /// one; feasible by objective; infeasible by penalized fitness). Off = pure penalty.
   bool feasibility_first = true;
-  /// Keep the best strictly successful plan met during the search (its polyline is checked
-  /// with FCL whenever the global best changes) and prefer it at the end.
+  /// Count the path's segments that cut a no-fly zone (SegmentZoneTest) as constraint
+  /// violations during the search, so that zones cannot be cut between waypoints.
   bool segment_checks = true;
+  /// Keep the best strictly successful plan met during the search (the global best's
+  /// polyline is checked with FCL, at most once an iteration, when it changed and is
+  /// feasible) and prefer it at the end.
+  bool strict_archive = false;
   /// If the final plan is not strictly successful, try a short local repair of it.
   bool repair = true;
 
-  /// The paper-exact configuration: no margins, pure penalty, no segment checks, no repair.
+  /// The paper-exact configuration: no margins, pure penalty, no segment checks, no archive,
+  /// no repair, no clearance floor at initialization.
   static PlannerOptions paper(const std::string& algorithm = "hhpso");
 
   struct Pieces {
