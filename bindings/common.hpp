@@ -2,6 +2,7 @@
 // Shared helpers of the pyhhpso._core bindings: the bind_<group> declarations and the
 // checked conversions from Python arrays (errors are ValueError naming the argument).
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -38,11 +39,11 @@ inline std::string shape_str(const py::array& a) {
   return s.str();
 }
 
+/// Shortest text that reads back as the same double (like Python's repr).
 inline std::string number_str(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 /// A float64 C-contiguous array from any array-like, or ValueError naming `name`.

@@ -39,7 +39,7 @@ from ._core import (
     radar_probability,
     write_file_atomically,
 )
-from . import io
+from . import io, report
 from .evaluate import EVALUATION_KEYS, evaluate, waypoints_from_control_points
 from .scenarios import BUILTIN_NAMES, builtin_path, load_scenario, paper_scenario
 

@@ -1,0 +1,180 @@
+"""``hhpso scenario``: list, show, generate, export and plot scenarios."""
+
+from __future__ import annotations
+
+import click
+from click.core import ParameterSource
+
+import pyhhpso
+from pyhhpso.io import dumps_json, write_text_atomic
+
+SCENARIO_HELP = "a built-in name (1..4, scenario1..scenario4) or a scenario JSON file"
+
+
+def _write_or_print(text: str, out: str) -> None:
+    if out == "-":
+        click.echo(text, nl=not text.endswith("\n"))
+    else:
+        write_text_atomic(out, text if text.endswith("\n") else text + "\n")
+        click.echo(f"wrote {out}", err=True)
+
+
+@click.group("scenario")
+def command() -> None:
+    """List, show, generate, export and plot scenarios.
+
+    A scenario is a built-in name (1..4, scenario1..scenario4) or a scenario JSON file
+    (format in the README).
+
+    \b
+    Examples:
+      hhpso scenario list
+      hhpso scenario show scenario4
+      hhpso scenario generate --radars 6 --terrain rugged --seed 3 -o world.json
+      hhpso scenario plot 4 -o scenario4.png
+    """
+
+
+@command.command("list")
+@click.option("--json", "as_json", is_flag=True, help="Print the list as JSON.")
+def list_(as_json: bool) -> None:
+    """List the built-in scenarios (the paper's four) with their contents.
+
+    \b
+    Example:
+      hhpso scenario list
+    """
+    rows = []
+    for name in pyhhpso.BUILTIN_NAMES:
+        s = pyhhpso.load_scenario(name)
+        rows.append({
+            "name": name,
+            "terrain": "flat" if s.terrain.is_flat else "rugged",
+            "radars": len(s.radars),
+            "missiles": len(s.missiles),
+            "no_fly_zones": len(s.no_fly_zones),
+            "file": str(pyhhpso.builtin_path(name)),
+        })
+    if as_json:
+        click.echo(dumps_json(rows), nl=False)
+        return
+    for r in rows:
+        click.echo(f"{r['name']:<10} {r['terrain']:<7} {r['radars']:>2} radars  "
+                   f"{r['missiles']:>2} missiles  {r['no_fly_zones']:>2} no-fly zones")
+
+
+@command.command("show")
+@click.argument("scenario", metavar="SCENARIO")
+@click.option("--json", "as_json", is_flag=True, help="Print the scenario JSON instead.")
+@click.option("--frozen", is_flag=True, help="With --json: the terrain as its height grid.")
+def show(scenario: str, as_json: bool, frozen: bool) -> None:
+    """Show a readable summary of SCENARIO (or its JSON with --json).
+
+    SCENARIO is a built-in name (1..4, scenario1..scenario4) or a scenario JSON file.
+
+    \b
+    Example:
+      hhpso scenario show 4
+      hhpso scenario show my_world.json --json
+    """
+    s = pyhhpso.load_scenario(scenario)
+    if as_json:
+        click.echo(s.to_json(frozen))
+    else:
+        click.echo(pyhhpso.report.scenario_summary(s))
+
+
+_GENERATOR_OPTIONS = ("radars", "missiles", "nfz", "terrain", "seed", "threat_range", "name")
+
+
+@command.command("generate")
+@click.option("--radars", type=click.IntRange(min=0), default=4, show_default=True,
+              help="Number of radar sites.")
+@click.option("--missiles", type=click.IntRange(min=0), default=4, show_default=True,
+              help="Number of missile sites.")
+@click.option("--nfz", type=click.IntRange(min=0), default=4, show_default=True,
+              help="Number of no-fly zones (boxes).")
+@click.option("--terrain", type=click.Choice(["flat", "rugged"]), default="flat",
+              show_default=True, help="Flat ground or Perlin hills.")
+@click.option("--seed", type=click.IntRange(min=0, max=2**64 - 1), default=0,
+              show_default=True, help="Random seed; the same options give the same file.")
+@click.option("--threat-range", type=click.FloatRange(min=0, min_open=True), default=10.0,
+              show_default=True, help="Radar and missile range (m).")
+@click.option("--name", default="generated", show_default=True, help="Scenario name.")
+@click.option("--paper", type=click.IntRange(1, 4), default=None,
+              help="The paper's scenario K (1..4) from its fixed seed, as shipped "
+                   "(not combinable with the options above).")
+@click.option("--frozen", is_flag=True, help="Write the terrain as its explicit height grid.")
+@click.option("-o", "--output", "out", required=True, metavar="FILE",
+              help="Output scenario JSON ('-' for stdout).")
+@click.pass_context
+def generate(ctx: click.Context, radars: int, missiles: int, nfz: int, terrain: str,
+             seed: int, threat_range: float, name: str, paper: int | None, frozen: bool,
+             out: str) -> None:
+    """Generate a random scenario of the paper's kind and write it as JSON.
+
+    Map 100 m x 100 m, start (5, 5) and goal (95, 95) 10 m above the ground; sites and
+    box no-fly zones drawn in the band around the start-goal line (DESIGN.md).
+
+    \b
+    Examples:
+      hhpso scenario generate --radars 6 --missiles 6 --nfz 8 --terrain rugged --seed 3 -o world.json
+      hhpso scenario generate --paper 4 -o scenario4.json
+    """
+    if paper is not None:
+        given = [p for p in _GENERATOR_OPTIONS
+                 if ctx.get_parameter_source(p) == ParameterSource.COMMANDLINE]
+        if given:
+            raise click.UsageError(f"--paper cannot be combined with --{given[0].replace('_', '-')}")
+        s = pyhhpso.paper_scenario(paper)
+    else:
+        options = pyhhpso.GeneratorOptions(radars=radars, missiles=missiles, no_fly_zones=nfz,
+                                           rugged=terrain == "rugged", seed=seed,
+                                           threat_range=threat_range, name=name)
+        s = pyhhpso.generate_scenario(options)
+    _write_or_print(s.to_json(frozen), out)
+
+
+@command.command("export")
+@click.argument("scenario", metavar="SCENARIO")
+@click.option("--frozen", is_flag=True,
+              help="Write the terrain as its explicit height grid, so loading the file gives "
+                   "exactly the same heights whatever produced them.")
+@click.option("-o", "--output", "out", required=True, metavar="FILE",
+              help="Output scenario JSON ('-' for stdout).")
+def export(scenario: str, frozen: bool, out: str) -> None:
+    """Write SCENARIO as a scenario JSON file (e.g. to edit a built-in one).
+
+    \b
+    Example:
+      hhpso scenario export 4 --frozen -o scenario4_frozen.json
+    """
+    s = pyhhpso.load_scenario(scenario)
+    _write_or_print(s.to_json(frozen), out)
+
+
+@command.command("plot")
+@click.argument("scenario", metavar="SCENARIO")
+@click.option("--path", "path_file", type=click.Path(dir_okay=False), default=None,
+              help="Draw this path too: waypoints JSON {\"waypoints\": [...]} or CSV x,y,z.")
+@click.option("--title", default=None, help="Figure title.")
+@click.option("-o", "--output", "out", required=True, metavar="FILE.png",
+              help="Output image (png, pdf or svg by extension).")
+def plot(scenario: str, path_file: str | None, title: str | None, out: str) -> None:
+    """Draw a top view of SCENARIO: terrain, radar and missile ranges, no-fly zones, start
+    and goal, and a path if given.
+
+    \b
+    Example:
+      hhpso scenario plot 4 --path path.json -o scenario4.png
+    """
+    from pyhhpso.io import read_waypoints
+    from pyhhpso.plots import save_scenario_plot
+
+    s = pyhhpso.load_scenario(scenario)
+    path = read_waypoints(path_file) if path_file else None
+    save_scenario_plot(s, out, path, title=title)
+    click.echo(f"wrote {out}", err=True)
+
+
+__all__ = ["command"]
