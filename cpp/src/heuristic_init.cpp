@@ -66,10 +66,17 @@ void HeuristicInitializer::sample(std::mt19937_64& rng, double* xi) const {
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
 
-  // x^R_j ~ N(jΔl, Δl/3), limited between the expected positions of its neighbours, sorted.
+  // x^R_j ~ N(jΔl, Δl/3) truncated to the open interval between the expected positions of
+  // its neighbours (a 3σ interval: redrawn about once in 370), then sorted.
   for (int j = 1; j <= k; ++j) {
-    double x = j * dl + spread / 3.0 * normal(rng);
-    x = std::min(std::max(x, (j - 1) * dl), (j + 1) * dl);
+    double x = j * dl;
+    for (int attempt = 0; attempt < 32; ++attempt) {
+      const double t = j * dl + spread / 3.0 * normal(rng);
+      if (t > (j - 1) * dl && t < (j + 1) * dl) {
+        x = t;
+        break;
+      }
+    }
     xi[3 * (j - 1)] = x;
   }
   for (int j = 1; j < k; ++j) {  // insertion sort on the stride-3 entries

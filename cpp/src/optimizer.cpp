@@ -88,11 +88,11 @@ void enforce_bounds(double* x, double* v, const double* lower, const double* upp
     if (xd >= lo && xd <= hi) continue;
     switch (handling) {
       case BoundsHandling::Clamp:
-        xd = xd < lo ? lo : hi;
+        xd = xd > hi ? hi : lo;  // NaN goes to the lower bound
         if (v) v[d] = 0.0;
         break;
       case BoundsHandling::Reflect:
-        xd = xd < lo ? lo + (lo - xd) : hi - (xd - hi);
+        xd = xd > hi ? hi - (xd - hi) : lo + (lo - xd);
         xd = std::min(std::max(xd, lo), hi);
         if (v) v[d] = -v[d];
         break;

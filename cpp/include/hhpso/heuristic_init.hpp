@@ -21,8 +21,8 @@ struct HeuristicInitOptions {
 ///
 /// In the rotated frame of eq. 23 (origin S, X_R from S to T, horizontal), with K decision
 /// points and Δl = |ST| / (K + 1):
-/// - x^R_j ~ N(jΔl, Δl/3), limited to [(j−1)Δl, (j+1)Δl] and sorted, so x^R is increasing
-///   and inside [0, |ST|];
+/// - x^R_j ~ N(jΔl, Δl/3), truncated to ((j−1)Δl, (j+1)Δl) and sorted, so x^R is strictly
+///   increasing and inside (0, |ST|);
 /// - y^R_j ~ U(y'_j − ΔD, y'_j + ΔD) with y'_j the linear extrapolation of the two previous
 ///   points (eq. 26; y'_1 = 0, p_0 = S), limited to the mission space [y_min, y_max] of
 ///   eq. 24–25 (threat extents across the S–T line, margin Δd) and to the map;
