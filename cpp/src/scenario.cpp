@@ -391,7 +391,14 @@ std::string Scenario::to_json(bool frozen, int indent) const {
               {"y_max", bounds.y_max}, {"z_max", bounds.z_max}};
   j["start"] = point_json(start);
   j["goal"] = point_json(goal);
-  const bool covers_map = terrain.x0() == bounds.x_min && terrain.y0() == bounds.y_min;
+  // A flat or Perlin spec is written only when reading it back (over the map, as from_json
+  // builds it) gives the same grid: same origin and node counts. Otherwise the grid is written.
+  auto nodes = [&](double extent) {
+    return static_cast<Eigen::Index>(std::ceil(extent / terrain.spacing() - 1e-9)) + 1;
+  };
+  const bool covers_map = terrain.x0() == bounds.x_min && terrain.y0() == bounds.y_min &&
+                          terrain.cols() == nodes(bounds.x_max - bounds.x_min) &&
+                          terrain.rows() == nodes(bounds.y_max - bounds.y_min);
   if (!frozen && covers_map && terrain.source() == Terrain::Source::Flat) {
     j["terrain"] = {{"type", "flat"}, {"spacing", terrain.spacing()}};
   } else if (!frozen && covers_map && terrain.source() == Terrain::Source::Perlin) {

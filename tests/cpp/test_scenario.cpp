@@ -208,6 +208,26 @@ TEST(Scenario, GridTerrainRoundTrip) {
   expect_same(s, back);
 }
 
+TEST(Scenario, TerrainNotCoveringTheMapRoundTrips) {
+  // Terrains built in C++ over other extents than the map must read back with the same
+  // heights (a Perlin terrain is shifted by its own lowest node, so its extent matters).
+  for (const Terrain& t : {Terrain::perlin(0, 0, 50, 60, 1.0, {{0.05, 10.0}}, 4),
+                           Terrain::perlin(0, 0, 100, 100, 2.0, {{0.05, 10.0}}, 4),
+                           Terrain::flat(0, 0, 40, 40, 1.0)}) {
+    Scenario s = flat_world();
+    s.terrain = t;
+    s.start.z() = t.height(5, 5) + 10;
+    s.goal.z() = t.height(95, 95) + 10;
+    const Scenario back = Scenario::from_json(s.to_json());
+    std::mt19937_64 rng(2);
+    std::uniform_real_distribution<double> u(0, 100);
+    for (int i = 0; i < 2000; ++i) {
+      const double x = u(rng), y = u(rng);
+      ASSERT_EQ(back.terrain.height(x, y), s.terrain.height(x, y)) << x << ", " << y;
+    }
+  }
+}
+
 TEST(Scenario, FrozenExportGivesIdenticalHeights) {
   const Scenario s = generate_scenario(paper_scenario_options(4));
   ASSERT_EQ(s.terrain.source(), Terrain::Source::Perlin);
