@@ -14,6 +14,7 @@ import click
 COMMANDS = [
     "scenario",
     "evaluate",
+    "plan",
 ]
 
 

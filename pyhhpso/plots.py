@@ -129,5 +129,56 @@ def save_scenario_plot(scenario: Scenario, out: PathLike, path=None, **kwargs: A
     save_figure(plot_scenario(scenario, path, **kwargs), out)
 
 
-__all__ = ["draw_scenario", "new_figure", "plot_scenario", "save_figure",
-           "save_scenario_plot"]
+def draw_profile(ax, scenario: Scenario, path, *, samples_per_segment: int = 12,
+                 path_label: str = "path") -> dict[str, list[Any]]:
+    """Draw the side profile of ``path`` on ``ax``: altitude against the horizontal
+    distance flown, over the terrain under the path and the H_safe floor above it.
+
+    The terrain is sampled along every segment of the polyline (not only at the
+    waypoints), so a ridge between two waypoints shows. Returns the artists by kind.
+    """
+    w = as_points(path, "path")
+    n = max(int(samples_per_segment), 1)
+    t = np.linspace(0.0, 1.0, n, endpoint=False)
+    pieces = [w[i] + np.outer(t, w[i + 1] - w[i]) for i in range(len(w) - 1)]
+    dense = np.vstack(pieces + [w[-1:]])
+    step = np.linalg.norm(np.diff(dense[:, :2], axis=0), axis=1)
+    s_dense = np.concatenate([[0.0], np.cumsum(step)])
+    ground = np.asarray(scenario.terrain.heights(dense))
+    s_way = s_dense[::n]
+    h_safe = scenario.limits.h_safe
+    artists: dict[str, list[Any]] = {"terrain": [], "floor": [], "path": []}
+    base = min(float(ground.min()), float(w[:, 2].min())) - 2.0
+    artists["terrain"].append(ax.fill_between(s_dense, base, ground, color="#b5a482",
+                                              alpha=0.8, lw=0, label="terrain", zorder=1))
+    artists["floor"].append(ax.plot(s_dense, ground + h_safe, "--", color="tab:red", lw=1,
+                                    label=f"terrain + H_safe ({h_safe:g} m)", zorder=2)[0])
+    artists["path"].append(ax.plot(s_dense, dense[:, 2], "-", color=PATH_COLOR, lw=2,
+                                   label=path_label, zorder=3)[0])
+    artists["path"].append(ax.plot(s_way, w[:, 2], ".", color=PATH_COLOR, ms=5, zorder=4)[0])
+    ax.set_xlim(0.0, float(s_dense[-1]) if s_dense[-1] > 0 else 1.0)
+    ax.set_ylim(bottom=base)
+    ax.set_xlabel("horizontal distance along the path (m)")
+    ax.set_ylabel("altitude z (m)")
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
+    return artists
+
+
+def plot_plan(scenario: Scenario, waypoints, *, title: str | None = None) -> Figure:
+    """A new Figure with the top view of the planned path over ``scenario`` and, below it,
+    its altitude profile against the terrain."""
+    fig = new_figure((7.0, 9.0))
+    top, side = fig.subplots(2, 1, height_ratios=[2.3, 1.0])
+    draw_scenario(top, scenario, waypoints, path_label="plan")
+    top.set_title(title or f"{scenario.name}: planned path")
+    draw_profile(side, scenario, waypoints, path_label="plan")
+    return fig
+
+
+def save_plan_plot(scenario: Scenario, waypoints, out: PathLike, **kwargs: Any) -> None:
+    """Plot a plan (top view and profile) and save it atomically to ``out``."""
+    save_figure(plot_plan(scenario, waypoints, **kwargs), out)
+
+
+__all__ = ["draw_profile", "draw_scenario", "new_figure", "plot_plan", "plot_scenario",
+           "save_figure", "save_plan_plot", "save_scenario_plot"]

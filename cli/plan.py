@@ -1,0 +1,84 @@
+"""``hhpso plan``: plan a path with HHPSO (or an ablation) and report, save or plot it."""
+
+from __future__ import annotations
+
+import click
+
+import pyhhpso
+from pyhhpso.io import write_text_atomic
+from pyhhpso.report import evaluation_report
+
+
+@click.command("plan")
+@click.option("--scenario", "scenario", default="4", show_default=True, metavar="1|2|3|4|FILE",
+              help="A built-in scenario (1..4, scenario1..scenario4) or a scenario JSON file.")
+@click.option("--algorithm", type=click.Choice(list(pyhhpso.ALGORITHMS)), default="hhpso",
+              show_default=True, help="HHPSO or one of its ablations.")
+@click.option("--seed", type=int, default=0, show_default=True, metavar="N",
+              help="Random seed (>= 0); the same seed gives the same plan.")
+@click.option("--particles", type=int, default=30, show_default=True, metavar="N")
+@click.option("--iterations", type=int, default=25, show_default=True, metavar="N")
+@click.option("--waypoints", type=int, default=35, show_default=True, metavar="N")
+@click.option("--control-points", "control_points", type=int, default=None, metavar="N",
+              help="Decision control points between start and goal [default: 4].")
+@click.option("--time-budget-ms", "time_budget_ms", type=float, default=None, metavar="T",
+              help="Iterate until T ms of wall time are spent, the penalty schedule "
+                   "stretched over the budget (instead of a fixed iteration count).")
+@click.option("--restarts", type=int, default=1, show_default=True, metavar="K",
+              help="Independent runs; the best plan wins.")
+@click.option("--threads", type=int, default=1, show_default=True, metavar="T",
+              help="Threads for the restarts (never changes the result).")
+@click.option("--paper", is_flag=True,
+              help="The paper-exact configuration: no margins, pure penalty, no segment "
+                   "checks, no repair.")
+@click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
+              metavar="plan.json", help="Write the result JSON to this file.")
+@click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
+              metavar="plan.png", help="Draw the path over the top view and its altitude "
+                                       "profile against the terrain (png, pdf, svg).")
+@click.option("--json", "as_json", is_flag=True, help="Print the result JSON.")
+def command(scenario: str, algorithm: str, seed: int, particles: int, iterations: int,
+            waypoints: int, control_points: int | None, time_budget_ms: float | None,
+            restarts: int, threads: int, paper: bool, output: str | None, plot: str | None,
+            as_json: bool) -> None:
+    """Plan a path from start to goal in a scenario.
+
+    Prints whether the plan succeeds (the paper's criterion and hhpso's strict one) and,
+    if not, which constraint fails and by how much, then F and each objective, the time
+    and the number of fitness evaluations. With --json it prints the result JSON (keys
+    algorithm seed scenario success strict_success fitness constraint_value objectives
+    constraints waypoints control_points evaluations time_s history).
+
+    \b
+    Examples:
+      hhpso plan --scenario 4 --plot plan.png
+      hhpso plan --scenario 3 --algorithm heuristic-pso --seed 7 --json
+      hhpso plan --scenario world.json --time-budget-ms 50 -o plan.json
+    """
+    s = pyhhpso.load_scenario(scenario)
+    extra = {} if control_points is None else {"control_points": control_points}
+    result = pyhhpso.plan(s, algorithm, seed, paper=paper, time_budget_ms=time_budget_ms,
+                          particles=particles, iterations=iterations, waypoints=waypoints,
+                          restarts=restarts, threads=threads, **extra)
+    text = result.to_json()
+    if output is not None:
+        write_text_atomic(output, text + "\n")
+    if plot is not None:
+        title = (f"{s.name}: {algorithm} seed {seed}, fitness {result.fitness:.3f}, "
+                 f"{'strict success' if result.strict_success else 'success' if result.success else 'failed'}")
+        from pyhhpso.plots import save_plan_plot  # matplotlib only when plotting
+
+        save_plan_plot(s, result.waypoints, plot, title=title)
+    if as_json:
+        click.echo(text)
+        return
+    click.echo(f"scenario      {s.name}")
+    click.echo(f"algorithm     {algorithm}, seed {seed}" +
+               (f", best of {restarts} restarts (restart {result.restart})"
+                if restarts > 1 else ""))
+    click.echo(f"search        {result.iterations} iterations, {result.evaluations} fitness "
+               f"evaluations, {result.time_s * 1e3:.1f} ms")
+    click.echo(evaluation_report(result.evaluation, s, result.waypoints))
+    for path, what in ((output, "result"), (plot, "plot")):
+        if path is not None:
+            click.echo(f"wrote {what} {path}", err=True)

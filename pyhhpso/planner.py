@@ -1,0 +1,149 @@
+"""Planning from Python: :func:`plan` runs HHPSO (or an ablation) in the C++ core.
+
+>>> import pyhhpso
+>>> r = pyhhpso.plan("scenario4", seed=1)
+>>> r.strict_success, r.waypoints.shape
+(True, (35, 3))
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Any, Mapping
+
+from ._core import ConstraintMargins, PlannerOptions, Result, algorithm_names
+from ._core import plan as _core_plan
+from .scenarios import ScenarioLike, load_scenario
+
+#: The algorithm names plan() accepts.
+ALGORITHMS = tuple(algorithm_names())
+
+_INT_OPTIONS = ("particles", "iterations", "waypoints", "control_points", "restarts",
+                "threads")
+_FLOAT_OPTIONS = ("w", "c1", "c2", "velocity_clamp", "cauchy_scale", "injection_decay",
+                  "first_injection", "mission_margin")
+_BOOL_OPTIONS = ("init_clearance_floor", "feasibility_first", "segment_checks",
+                 "strict_archive", "repair")
+#: The pieces of HHPSO: None lets the algorithm decide, a bool overrides it.
+_PIECES = ("heuristic_init", "penalty_schedule", "mutation", "injection")
+_MARGIN_KEYS = ("altitude", "slope", "turn", "nfz")
+_BOUNDS = ("clamp", "reflect", "random")
+
+OPTION_NAMES = tuple(sorted(_INT_OPTIONS + _FLOAT_OPTIONS + _BOOL_OPTIONS + _PIECES +
+                            ("bounds", "margins")))
+
+
+def _integer(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name} must be an integer, got {value!r}")
+    return int(value)
+
+
+def _number(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def _flag(name: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ValueError(f"{name} must be True or False, got {value!r}")
+    return value
+
+
+def _margins(value: Any) -> ConstraintMargins:
+    if isinstance(value, ConstraintMargins):
+        return value
+    if not isinstance(value, Mapping):
+        raise ValueError("margins must be a ConstraintMargins or a dict with keys "
+                         f"{', '.join(_MARGIN_KEYS)}, got {value!r}")
+    unknown = sorted(set(value) - set(_MARGIN_KEYS))
+    if unknown:
+        raise ValueError(f"margins: unknown key {unknown[0]!r}; valid keys: "
+                         f"{', '.join(_MARGIN_KEYS)}")
+    m = ConstraintMargins()
+    for key, v in value.items():
+        setattr(m, key, _number(f"margins.{key}", v))
+    return m
+
+
+def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = False,
+                    time_budget_ms: float | None = None, **options: Any) -> PlannerOptions:
+    """Checked :class:`PlannerOptions` from keyword arguments (see :func:`plan`).
+
+    Raises ValueError naming the first bad option and its value.
+    """
+    if not isinstance(algorithm, str) or algorithm not in ALGORITHMS:
+        raise ValueError(f"algorithm must be one of {', '.join(ALGORITHMS)}, got {algorithm!r}")
+    o = PlannerOptions.paper(algorithm) if _flag("paper", paper) else PlannerOptions()
+    o.algorithm = algorithm
+    seed = _integer("seed", seed)
+    if not 0 <= seed < 2**64:
+        raise ValueError(f"seed must be an integer in [0, 2**64), got {seed}")
+    o.seed = seed
+    if time_budget_ms is not None:
+        budget = _number("time_budget_ms", time_budget_ms)
+        if budget <= 0:
+            raise ValueError(f"time_budget_ms must be > 0 when given, got {time_budget_ms!r}")
+        o.time_budget_ms = budget
+    for name, value in options.items():
+        if name in _INT_OPTIONS:
+            setattr(o, name, _integer(name, value))
+        elif name in _FLOAT_OPTIONS:
+            setattr(o, name, _number(name, value))
+        elif name in _BOOL_OPTIONS:
+            setattr(o, name, _flag(name, value))
+        elif name in _PIECES:
+            setattr(o, name, None if value is None else _flag(name, value))
+        elif name == "bounds":
+            if value not in _BOUNDS:
+                raise ValueError(f"bounds must be one of {', '.join(_BOUNDS)}, got {value!r}")
+            o.bounds = value
+        elif name == "margins":
+            o.margins = _margins(value)
+        else:
+            raise ValueError(f"unknown option {name!r}; valid options: algorithm, seed, paper, "
+                             f"time_budget_ms, {', '.join(OPTION_NAMES)}")
+    o.validate()  # the C++ rules: ranges, counts, names
+    return o
+
+
+def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
+         paper: bool = False, time_budget_ms: float | None = None,
+         options: PlannerOptions | None = None, **kwargs: Any) -> Result:
+    """Plan a path on ``scenario`` and return the :class:`Result`.
+
+    ``scenario`` is a :class:`Scenario`, a built-in name ("1".."4", "scenario1".."scenario4")
+    or a scenario JSON file. ``algorithm`` is "hhpso", "heuristic-pso" or "hybrid-pso";
+    ``seed`` fixes the run (the same seed gives the same result, whatever ``threads``).
+    ``time_budget_ms`` (> 0) lets the planner iterate until the wall-clock budget is spent.
+    ``paper=True`` starts from the paper-exact configuration (no margins, pure penalty,
+    no segment checks, no repair). Other keywords set :class:`PlannerOptions` fields:
+    particles, iterations, waypoints, control_points, restarts, threads, w, c1, c2,
+    velocity_clamp, bounds, cauchy_scale, injection_decay, first_injection,
+    mission_margin, init_clearance_floor, heuristic_init, penalty_schedule, mutation,
+    injection, margins (dict or ConstraintMargins), feasibility_first, segment_checks,
+    strict_archive, repair. A ready ``options`` object may be passed instead of keywords.
+
+    Raises ValueError for a bad scenario or option (the message names it). The GIL is
+    released while planning, so Python threads can plan in parallel.
+    """
+    s = load_scenario(scenario)
+    if options is not None:
+        if not isinstance(options, PlannerOptions):
+            raise ValueError(f"options must be a PlannerOptions, got {type(options).__name__}")
+        if kwargs or algorithm != "hhpso" or seed != 0 or paper or time_budget_ms is not None:
+            raise ValueError("pass either options=PlannerOptions(...) or keyword options, "
+                             "not both")
+        options.validate()
+        return _core_plan(s, options)
+    return _core_plan(s, planner_options(algorithm, seed, paper=paper,
+                                         time_budget_ms=time_budget_ms, **kwargs))
+
+
+__all__ = ["ALGORITHMS", "OPTION_NAMES", "ConstraintMargins", "PlannerOptions", "Result",
+           "plan", "planner_options"]
