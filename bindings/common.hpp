@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -27,7 +28,6 @@ void bind_bspline(py::module_& m);
 void bind_collision(py::module_& m);
 void bind_cost(py::module_& m);
 void bind_problem(py::module_& m);
-void bind_optimizer(py::module_& m);
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
@@ -55,15 +55,17 @@ inline Array as_array(const py::handle& obj, const char* name) {
 }
 
 /// Throws ValueError naming the first non-finite entry of a (rows × cols) block.
+/// A 1-D array passes rows = 1 and `matrix` = false (the message then says name[j]).
 inline void require_finite(const double* data, py::ssize_t rows, py::ssize_t cols,
-                           const char* name) {
+                           const char* name, bool matrix = true) {
   for (py::ssize_t i = 0; i < rows; ++i)
     for (py::ssize_t j = 0; j < cols; ++j) {
       const double v = data[i * cols + j];
       if (!std::isfinite(v)) {
         std::ostringstream s;
-        s << name << "[" << i << "]";
-        if (cols > 1 || rows > 1) s << "[" << j << "]";
+        s << name;
+        if (matrix) s << "[" << i << "]";
+        s << "[" << j << "]";
         s << " must be finite, got " << number_str(v);
         throw py::value_error(s.str());
       }
@@ -101,7 +103,7 @@ inline Eigen::VectorXd to_vector(const py::handle& obj, const char* name, py::ss
     s << name << " must be a 1-D array of " << size << " values, got shape " << shape_str(a);
     throw py::value_error(s.str());
   }
-  require_finite(a.data(), 1, size, name);
+  require_finite(a.data(), 1, size, name, false);
   Eigen::VectorXd v(size);
   std::copy(a.data(), a.data() + size, v.data());
   return v;

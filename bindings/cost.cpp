@@ -113,8 +113,12 @@ weighted objective F, the paper's success and hhpso's strict success.
 The five objectives and four constraints of the paper over a list of waypoints, built once
 per scenario (broad phase, FCL world). Thread-safe; evaluation releases the GIL.
 )doc")
-      .def(py::init<const hhpso::Scenario&>(), py::arg("scenario"),
-           py::call_guard<py::gil_scoped_release>())
+      .def(py::init([](const hhpso::Scenario& scenario) {
+             scenario.validate();  // attributes may have been changed from Python
+             return std::make_unique<CostModel>(scenario);
+           }),
+           py::arg("scenario"), py::call_guard<py::gil_scoped_release>(),
+           "Validates the scenario (ValueError naming the bad field), then builds the model.")
       .def_property_readonly("scenario", [](const CostModel& c) { return c.scenario(); },
                              "a copy of the scenario")
       .def_property_readonly("collision_world", &CostModel::collision_world,

@@ -31,8 +31,13 @@ The optimization problem of the paper: the decision vector xi = (p_1 .. p_{m-1})
 point-major (x1, y1, z1, x2, ...), the spline turning [S, xi, T] into waypoints, the search
 bounds and the cost model.
 )doc")
-      .def(py::init<const hhpso::Scenario&, const ProblemOptions&>(), py::arg("scenario"),
-           py::arg("options") = ProblemOptions{}, py::call_guard<py::gil_scoped_release>())
+      .def(py::init([](const hhpso::Scenario& scenario, const ProblemOptions& options) {
+             scenario.validate();  // attributes may have been changed from Python
+             return std::make_unique<Problem>(scenario, options);
+           }),
+           py::arg("scenario"), py::arg("options") = ProblemOptions{},
+           py::call_guard<py::gil_scoped_release>(),
+           "Validates the scenario and the options (ValueError naming the bad field).")
       .def_property_readonly("scenario", [](const Problem& p) { return p.scenario(); },
                              "a copy of the scenario")
       .def_property_readonly("cost", &Problem::cost, py::return_value_policy::reference_internal)

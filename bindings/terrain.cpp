@@ -42,7 +42,7 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
                   py::call_guard<py::gil_scoped_release>(),
                   "Sum of Perlin layers from a seed, shifted so the lowest node is at 0.")
       .def_static(
-          "grid",
+          "from_grid",
           [](double x0, double y0, double spacing, const py::handle& heights) {
             Array a = as_array(heights, "heights");
             if (a.ndim() != 2)
@@ -55,7 +55,8 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
             return Terrain::grid(x0, y0, spacing, std::move(h));
           },
           py::arg("x0"), py::arg("y0"), py::arg("spacing"), py::arg("heights"),
-          "An explicit grid: heights[k][l] at y = y0 + k*spacing, x = x0 + l*spacing.")
+          "An explicit grid: heights[k][l] at y = y0 + k*spacing, x = x0 + l*spacing "
+          "(C++ Terrain::grid; the name grid is the height-grid property here).")
       .def("height", &Terrain::height, py::arg("x"), py::arg("y"),
            "Height at (x, y) by triangle interpolation.")
       .def(
