@@ -22,7 +22,7 @@ ALGORITHMS = tuple(algorithm_names())
 _INT_OPTIONS = ("particles", "iterations", "waypoints", "control_points", "restarts",
                 "threads")
 _FLOAT_OPTIONS = ("w", "c1", "c2", "velocity_clamp", "cauchy_scale", "injection_decay",
-                  "first_injection", "mission_margin")
+                  "mission_margin")
 _BOOL_OPTIONS = ("init_clearance_floor", "feasibility_first", "segment_checks",
                  "strict_archive", "repair")
 #: The pieces of HHPSO: None lets the algorithm decide, a bool overrides it.
@@ -31,7 +31,7 @@ _MARGIN_KEYS = ("altitude", "slope", "turn", "nfz")
 _BOUNDS = ("clamp", "reflect", "random")
 
 OPTION_NAMES = tuple(sorted(_INT_OPTIONS + _FLOAT_OPTIONS + _BOOL_OPTIONS + _PIECES +
-                            ("bounds", "margins")))
+                            ("bounds", "first_injection", "margins")))
 
 
 def _integer(name: str, value: Any) -> int:
@@ -97,6 +97,8 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
             setattr(o, name, _number(name, value))
         elif name in _BOOL_OPTIONS:
             setattr(o, name, _flag(name, value))
+        elif name == "first_injection":  # None: half the swarm
+            o.first_injection = None if value is None else _number(name, value)
         elif name in _PIECES:
             setattr(o, name, None if value is None else _flag(name, value))
         elif name == "bounds":
@@ -124,7 +126,7 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     ``paper=True`` starts from the paper-exact configuration (no margins, pure penalty,
     no segment checks, no repair). Other keywords set :class:`PlannerOptions` fields:
     particles, iterations, waypoints, control_points, restarts, threads, w, c1, c2,
-    velocity_clamp, bounds, cauchy_scale, injection_decay, first_injection,
+    velocity_clamp, bounds, cauchy_scale, injection_decay, first_injection (None: N/2),
     mission_margin, init_clearance_floor, heuristic_init, penalty_schedule, mutation,
     injection, margins (dict or ConstraintMargins), feasibility_first, segment_checks,
     strict_archive, repair. A ready ``options`` object may be passed instead of keywords.

@@ -99,7 +99,7 @@ double Hhpso::penalty(double progress) const {
 double Hhpso::injection_count(double progress) const {
   if (!pieces_.injection) return 0.0;
   const double alpha = progress * options_.iterations;  // iteration index (1-based)
-  return options_.first_injection * std::pow(options_.injection_decay, std::max(alpha - 1.0, 0.0));
+  return options_.first_injection_count() * std::pow(options_.injection_decay, std::max(alpha - 1.0, 0.0));
 }
 
 void Hhpso::draw(double* xi) {

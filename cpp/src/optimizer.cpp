@@ -257,10 +257,12 @@ void PlannerOptions::validate() const {
   require_at_least("cauchy_scale", cauchy_scale, 0.0, true);
   require_at_least("injection_decay", injection_decay, 0.0);
   if (injection_decay > 1.0) bad("injection_decay", "<= 1", num(injection_decay));
-  require_at_least("first_injection", first_injection, 0.0);
-  if (first_injection > particles)
-    bad("first_injection", "<= particles (" + std::to_string(particles) + ")",
-        num(first_injection));
+  if (first_injection) {
+    require_at_least("first_injection", *first_injection, 0.0);
+    if (*first_injection > particles)
+      bad("first_injection", "<= particles (" + std::to_string(particles) + ")",
+          num(*first_injection));
+  }
   require_at_least("mission_margin", mission_margin, 0.0);
   require_at_least("margins.altitude", margins.altitude, 0.0);
   require_at_least("margins.slope", margins.slope, 0.0);

@@ -375,9 +375,9 @@ TEST(Hhpso, BadOptionsAreInvalidInput) {
 TEST(Hhpso, SmallSwarmsWork) {
   for (int n : {1, 2, 3}) {
     PlannerOptions o;
-    o.particles = n;
-    o.first_injection = n;
+    o.particles = n;  // the default first injection is half the swarm
     o.iterations = 3;
+    EXPECT_DOUBLE_EQ(o.first_injection_count(), n / 2.0);
     const Result r = plan(paper(2), o);
     EXPECT_EQ(r.waypoints.rows(), 35);
   }

@@ -96,7 +96,8 @@ struct PlannerOptions {
   // Hybrid operators (eq. 31–33, Table 1).
   double cauchy_scale = 2.0;       ///< γ of eq. 32 (metres)
   double injection_decay = 0.9;    ///< ζ of eq. 33
-  double first_injection = 15.0;   ///< λ_1 (particles; λ is rounded each iteration)
+  /// λ_1 in particles (λ is rounded each iteration); unset = half the swarm.
+  std::optional<double> first_injection;
 
   // Heuristic initialization (section 3.2).
   double mission_margin = 5.0;     ///< Δd of eq. 24–25 (metres)
@@ -136,6 +137,10 @@ struct PlannerOptions {
   };
   /// The pieces after applying the algorithm's defaults to the unset switches.
   Pieces pieces() const;
+  /// λ_1: first_injection, or particles / 2 when unset.
+  double first_injection_count() const {
+    return first_injection ? *first_injection : 0.5 * particles;
+  }
 
   /// Throws InvalidInput naming the first bad option and its value.
   void validate() const;

@@ -1,0 +1,221 @@
+"""pyhhpso.plan, the Result type and ``hhpso plan``."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import threading
+
+import numpy as np
+import pytest
+
+import pyhhpso
+
+TOP_LEVEL_KEYS = {"algorithm", "seed", "scenario", "success", "strict_success", "fitness",
+                  "constraint_value", "objectives", "constraints", "waypoints",
+                  "control_points", "evaluations", "time_s", "history"}
+
+
+def hhpso_cli(*args, cwd):
+    """Run the installed CLI; returns (exit code, stdout, stderr)."""
+    p = subprocess.run([sys.executable, "-m", "pyhhpso.cli", *map(str, args)], cwd=cwd,
+                       capture_output=True, text=True, timeout=120)
+    return p.returncode, p.stdout, p.stderr
+
+
+@pytest.mark.parametrize("algorithm", pyhhpso.ALGORITHMS)
+@pytest.mark.parametrize("k", [1, 2, 3, 4])
+def test_every_algorithm_plans_every_builtin_scenario(scenarios, algorithm, k):
+    s = scenarios[k]
+    r = pyhhpso.plan(s, algorithm, seed=0)
+    assert r.algorithm == algorithm and r.scenario == s.name and r.seed == 0
+    assert r.waypoints.shape == (35, 3) and r.waypoints.dtype == np.float64
+    assert r.control_points.shape == (4 + 2, 3)
+    np.testing.assert_array_equal(r.waypoints[0], s.start)
+    np.testing.assert_allclose(r.waypoints[-1], s.goal, atol=1e-9)
+    np.testing.assert_array_equal(r.control_points[0], s.start)
+    np.testing.assert_array_equal(r.control_points[-1], s.goal)
+    assert r.iterations == 25 and len(r.history_fitness) == 25
+    assert len(r.history_constraint_value) == 25
+    assert np.isfinite(r.fitness)
+    # The reported evaluation is the scenario's own breakdown of the waypoints.
+    ev = pyhhpso.evaluate(s, r.waypoints)
+    assert ev.constraint_value == r.constraint_value
+    assert ev.strict_success == r.strict_success
+    assert r.fitness == pytest.approx(ev.objective + 10 * ev.constraint_value, rel=1e-12)
+    if algorithm == "hhpso":
+        assert r.success and r.strict_success
+
+
+def test_plan_accepts_names_and_files(scenarios):
+    a = pyhhpso.plan("scenario3", seed=2)
+    b = pyhhpso.plan(3, seed=2)
+    c = pyhhpso.plan(str(pyhhpso.builtin_path(3)), seed=2)
+    d = pyhhpso.plan(scenarios[3], seed=2)
+    for other in (b, c, d):
+        np.testing.assert_array_equal(a.waypoints, other.waypoints)
+
+
+def test_waypoints_are_read_only_views(scenarios):
+    r = pyhhpso.plan(scenarios[1], seed=1)
+    with pytest.raises(ValueError):
+        r.waypoints[0, 0] = 1.0
+
+
+def test_same_seed_same_result_and_thread_counts_agree(scenarios):
+    s = scenarios[4]
+    a = pyhhpso.plan(s, seed=21)
+    b = pyhhpso.plan(s, seed=21)
+    np.testing.assert_array_equal(a.waypoints, b.waypoints)
+    np.testing.assert_array_equal(a.history_fitness, b.history_fitness)
+    assert not np.array_equal(a.waypoints, pyhhpso.plan(s, seed=22).waypoints)
+    one = pyhhpso.plan(s, seed=5, restarts=4, threads=1)
+    two = pyhhpso.plan(s, seed=5, restarts=4, threads=2)
+    np.testing.assert_array_equal(one.waypoints, two.waypoints)
+    assert one.fitness == two.fitness and one.restart == two.restart
+    assert one.evaluations == two.evaluations
+
+
+def test_plans_in_python_threads_match_sequential_ones(scenarios):
+    # plan() releases the GIL; concurrent calls give the same plans as sequential ones.
+    s = scenarios[2]
+    expected = [pyhhpso.plan(s, seed=k).waypoints.copy() for k in range(4)]
+    got = [None] * 4
+
+    def work(k):
+        got[k] = pyhhpso.plan(s, seed=k).waypoints.copy()
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for e, g in zip(expected, got):
+        np.testing.assert_array_equal(e, g)
+
+
+def test_result_json_round_trip(scenarios):
+    r = pyhhpso.plan(scenarios[4], seed=8, iterations=10)
+    d = r.to_dict()
+    assert set(d) == TOP_LEVEL_KEYS
+    assert set(d["objectives"]) >= {"f1_length", "f2_altitude", "f3_radar", "f4_missile",
+                                    "f5_smoothness"}
+    assert set(d["constraints"]) >= {"g1_climb", "g2_glide", "g3_turn", "g4_altitude",
+                                     "h1_nfz"}
+    assert d["history"]["fitness"] == list(r.history_fitness)
+    back = pyhhpso.Result.from_json(r.to_json())
+    np.testing.assert_array_equal(back.waypoints, r.waypoints)
+    np.testing.assert_array_equal(back.control_points, r.control_points)
+    assert back.fitness == r.fitness and back.evaluations == r.evaluations
+    assert back.evaluation.to_dict() == r.evaluation.to_dict()
+    with pytest.raises(ValueError, match="waypoints"):
+        del d["waypoints"]
+        pyhhpso.Result.from_json(json.dumps(d))
+
+
+def test_options_reach_the_planner(scenarios):
+    s = scenarios[1]
+    r = pyhhpso.plan(s, particles=10, iterations=7, waypoints=20, control_points=6)
+    assert r.waypoints.shape == (20, 3) and r.control_points.shape == (8, 3)
+    assert r.iterations == 7
+    # heuristic-pso: no mutation, no injection: N evaluations an iteration.
+    h = pyhhpso.plan(s, "heuristic-pso", particles=10, iterations=7, paper=True)
+    assert h.evaluations == 10 + 7 * 10
+    # The same run through a PlannerOptions object.
+    o = pyhhpso.PlannerOptions.paper("heuristic-pso")
+    o.particles, o.iterations = 10, 7
+    np.testing.assert_array_equal(pyhhpso.plan(s, options=o).waypoints, h.waypoints)
+    # Pieces switch independently of the algorithm name.
+    o = pyhhpso.planner_options("hhpso", mutation=False, injection=False,
+                                penalty_schedule=False, paper=True, particles=10,
+                                iterations=7)
+    assert o.pieces() == {"heuristic_init": True, "penalty_schedule": False,
+                          "mutation": False, "injection": False}
+    np.testing.assert_array_equal(pyhhpso.plan(s, options=o).waypoints, h.waypoints)
+    m = pyhhpso.planner_options(margins={"altitude": 1.0, "nfz": 0.5}, bounds="reflect")
+    assert (m.margins.altitude, m.margins.nfz, m.bounds) == (1.0, 0.5, "reflect")
+
+
+def test_time_budget(scenarios):
+    r = pyhhpso.plan(scenarios[4], seed=3, time_budget_ms=20)
+    assert r.iterations >= 1 and len(r.history_fitness) == r.iterations
+    assert np.isfinite(r.fitness)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"particles": 0}, "particles must be >= 1, got 0"),
+    ({"iterations": -1}, "iterations must be >= 1, got -1"),
+    ({"algorithm": "ga"}, "algorithm must be one of hhpso, heuristic-pso, hybrid-pso"),
+    ({"waypoints": 3}, "waypoints must be >= 4, got 3"),
+    ({"time_budget_ms": 0}, "time_budget_ms must be > 0"),
+    ({"time_budget_ms": -5}, "time_budget_ms must be > 0"),
+    ({"time_budget_ms": float("nan")}, "time_budget_ms must be finite"),
+    ({"threads": 0}, "threads must be >= 1, got 0"),
+    ({"restarts": 0}, "restarts must be >= 1, got 0"),
+    ({"control_points": 1}, "control_points must be >= 2, got 1"),
+    ({"seed": -1}, "seed must be an integer in"),
+    ({"particles": 2.5}, "particles must be an integer"),
+    ({"velocity_clamp": -0.1}, "velocity_clamp must be >= 0"),
+    ({"bounds": "wrap"}, "bounds must be one of clamp, reflect, random"),
+    ({"margins": {"height": 1}}, "margins: unknown key 'height'"),
+    ({"mutation": "yes"}, "mutation must be True or False"),
+    ({"particels": 30}, "unknown option 'particels'"),
+])
+def test_bad_options_are_value_errors(scenarios, kwargs, message):
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        pyhhpso.plan(scenarios[1], **kwargs)
+
+
+def test_bad_scenario_is_a_value_error():
+    with pytest.raises(ValueError, match="unknown scenario"):
+        pyhhpso.plan("scenario9")
+
+
+def test_cli_json_matches_pyhhpso_plan(tmp_path):
+    code, out, err = hhpso_cli("plan", "--scenario", "3", "--seed", "7", "--json",
+                               cwd=tmp_path)
+    assert code == 0, err
+    d = json.loads(out)
+    assert set(d) == TOP_LEVEL_KEYS
+    r = pyhhpso.plan("scenario3", seed=7)
+    assert d["algorithm"] == "hhpso" and d["seed"] == 7 and d["scenario"] == "scenario3"
+    np.testing.assert_array_equal(np.array(d["waypoints"]), r.waypoints)
+    np.testing.assert_array_equal(np.array(d["control_points"]), r.control_points)
+    assert d["fitness"] == r.fitness
+    assert d["success"] == r.success and d["strict_success"] == r.strict_success
+    assert d["evaluations"] == r.evaluations
+    assert d["history"]["fitness"] == list(r.history_fitness)
+
+
+def test_cli_options_output_file_and_plot(tmp_path):
+    code, out, err = hhpso_cli("plan", "--scenario", "2", "--algorithm", "hybrid-pso",
+                               "--seed", "4", "--particles", "12", "--iterations", "9",
+                               "--waypoints", "25", "--control-points", "5",
+                               "--restarts", "2", "--threads", "2", "-o", "plan.json",
+                               "--plot", "plan.png", cwd=tmp_path)
+    assert code == 0, err
+    assert "success" in out and "f1_length" in out and "evaluations" in out
+    d = json.loads((tmp_path / "plan.json").read_text())
+    assert d["algorithm"] == "hybrid-pso" and len(d["waypoints"]) == 25
+    assert len(d["control_points"]) == 7 and len(d["history"]["fitness"]) == 9
+    r = pyhhpso.plan("2", "hybrid-pso", 4, particles=12, iterations=9, waypoints=25,
+                     control_points=5, restarts=2, threads=2)
+    np.testing.assert_array_equal(np.array(d["waypoints"]), r.waypoints)
+    assert (tmp_path / "plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--particles", "0"], "particles must be >= 1, got 0"),
+    (["--iterations", "-1"], "iterations must be >= 1, got -1"),
+    (["--waypoints", "3"], "waypoints must be >= 4, got 3"),
+    (["--time-budget-ms", "0"], "time_budget_ms must be > 0"),
+    (["--threads", "0"], "threads must be >= 1, got 0"),
+    (["--algorithm", "ga"], "'ga' is not one of"),
+    (["--scenario", "nowhere.json"], "unknown scenario 'nowhere.json'"),
+])
+def test_cli_bad_options_exit_2_with_one_line(tmp_path, args, message):
+    code, out, err = hhpso_cli("plan", *args, cwd=tmp_path)
+    assert code == 2
+    assert out == ""
+    assert len(err.strip().splitlines()) == 1 and message in err, err
