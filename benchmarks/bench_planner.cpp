@@ -1,17 +1,16 @@
 // Planner benchmark: SR (paper success), strict SR, fitness and CV mean ± std, median and
-// 90th-percentile plan time over seeds, per scenario and algorithm, single thread.
+// 90th-percentile plan time over seeds, per scenario and algorithm, single thread; then
+// the strict SR of HHPSO on scenario 4 under a wall-clock budget (default 50 ms).
 //
-// Build (from the repository root, after building the library into build-opt):
-//   g++ -O2 -std=c++17 -Icpp/include -I/usr/include/eigen3 benchmarks/bench_planner.cpp \
-//       build-opt/libhhpso.a -lfcl -lccd -o build-opt/bench_planner
-// Run:
-//   build-opt/bench_planner                        # the table (seeds 0–99, 1–4)
-//   build-opt/bench_planner --paper                # the paper-exact configuration
-//   build-opt/bench_planner --scenarios 4 --algorithms hhpso --set time_budget_ms=50
-//   build-opt/bench_planner --set control_points=8 --set velocity_clamp=0.2 ...
+// Build and run (from the repository root):
+//   cmake -S . -B build -G Ninja -DHHPSO_BUILD_BENCHMARKS=ON && cmake --build build --target bench_planner
+//   build/benchmarks/bench_planner                 # the tables (seeds 0–99, 1–4)
+//   build/benchmarks/bench_planner --paper         # the paper-exact configuration
+//   build/benchmarks/bench_planner --scenarios 4 --algorithms hhpso --set control_points=6
 // Options: --scenarios LIST, --algorithms LIST, --seeds N (0..N-1), --first-seed S,
 //          --paper, --set KEY=VALUE (repeatable; keys listed in apply()), --quiet,
-//          --why (count why plans are not strictly successful).
+//          --budget-ms B (the budget row; 0 = skip it), --why (count why plans are not
+//          strictly successful).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -100,6 +99,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> algorithms = {"hhpso", "heuristic-pso", "hybrid-pso"};
   int seeds = 100, first_seed = 0;
   bool paper = false, quiet = false, why = false;
+  double budget_ms = 50.0;
   std::vector<std::pair<std::string, std::string>> sets;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -121,6 +121,8 @@ int main(int argc, char** argv) {
       first_seed = std::atoi(next().c_str());
     } else if (a == "--paper") {
       paper = true;
+    } else if (a == "--budget-ms") {
+      budget_ms = std::atof(next().c_str());
     } else if (a == "--why") {
       why = true;
     } else if (a == "--quiet") {
@@ -145,12 +147,13 @@ int main(int argc, char** argv) {
     std::printf("%-4s %-14s %6s %7s %16s %16s %9s %9s %7s\n", "scn", "algorithm", "SR%", "strict%",
                 "fitness", "CV", "med ms", "p90 ms", "evals");
   }
-  for (int sc : scenarios) {
+  auto run = [&](int sc, const std::string& alg, double budget) {
     const Scenario scenario = generate_scenario(paper_scenario_options(sc));
-    for (const std::string& alg : algorithms) {
+    {
       PlannerOptions o = paper ? PlannerOptions::paper(alg) : PlannerOptions{};
       o.algorithm = alg;
       for (auto& [k, v] : sets) apply(o, k, v);
+      if (budget > 0) o.time_budget_ms = budget;
       std::vector<double> fit, cv, ms;
       int ok = 0, strict = 0, why_cv = 0, why_seg = 0, why_clear = 0;
       int why_g[5] = {0, 0, 0, 0, 0};
@@ -188,6 +191,12 @@ int main(int argc, char** argv) {
       std::printf("\n");
       std::fflush(stdout);
     }
+  };
+  for (int sc : scenarios)
+    for (const std::string& alg : algorithms) run(sc, alg, 0.0);
+  if (budget_ms > 0 && sets.empty() && !paper) {
+    if (!quiet) std::printf("with a time budget of %g ms:\n", budget_ms);
+    run(4, "hhpso", budget_ms);
   }
   return 0;
 }

@@ -50,7 +50,8 @@ Scenario tightened_scenario(const Scenario& scenario, const ConstraintMargins& m
 /// Exact, allocation-free segment tests against the no-fly zones (vertical prisms), for use
 /// inside a search: a straight segment is clipped to the zone's z range, then against the
 /// footprint's edges (box, convex polygon) or its circle (cylinder). Touching counts as a
-/// hit, as with FCL. A footprint bounding-box test culls before the exact one.
+/// hit, as with FCL. A uniform grid over the zones' footprints and a bounding-box test cull
+/// before the exact test. Immutable and safe to share between threads.
 class SegmentZoneTest {
  public:
   explicit SegmentZoneTest(const std::vector<NoFlyZone>& zones);
@@ -61,8 +62,19 @@ class SegmentZoneTest {
   bool empty() const { return zones_.empty(); }
 
  private:
-  bool hits(const NoFlyZone& z, const double* a, const double* b) const;
-  std::vector<NoFlyZone> zones_;
+  struct Zone {
+    double x0, y0, x1, y1;  // footprint bounding box
+    double z0, z1;
+    double cx, cy, r2;      // cylinder
+    int first, count;       // vertices (counter-clockwise) in vertices_; count 0: cylinder
+  };
+  bool hits(const Zone& z, const double* a, const double* b) const;
+  std::vector<Zone> zones_;
+  std::vector<double> vertices_;  // x, y pairs
+  // Grid over the union of the footprints: cells_[c] .. cells_[c + 1] index items_.
+  double gx0_ = 0, gy0_ = 0, gx1_ = 0, gy1_ = 0, cell_ = 1;
+  int gnx_ = 0, gny_ = 0;
+  std::vector<int> cells_, items_;
 };
 
 /// Options of hhpso::plan. Defaults are the paper's settings (Table 1, section 4.1) plus the
