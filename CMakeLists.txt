@@ -37,9 +37,10 @@ target_include_directories(hhpso PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(hhpso PUBLIC cxx_std_17)
 # FCL and nlohmann-json are implementation details (no public header includes them),
-# but a static libhhpso still needs fcl at link time, hence PUBLIC for fcl.
+# but a static libhhpso still needs fcl at link time, hence PUBLIC for fcl; nlohmann-json
+# is header-only and stays out of the exported interface.
 target_link_libraries(hhpso PUBLIC Eigen3::Eigen fcl Threads::Threads
-                            PRIVATE nlohmann_json::nlohmann_json)
+                            PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(hhpso PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-deprecated-copy>)
 
 install(TARGETS hhpso EXPORT hhpso-targets

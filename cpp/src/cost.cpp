@@ -24,6 +24,8 @@ bool circle_meets_rect(double cx, double cy, double r, double x0, double y0, dou
 }  // namespace
 
 CostModel::CostModel(const Scenario& scenario) : scenario_(scenario), world_(scenario.no_fly_zones) {
+  // A scenario built in code has not been through from_json: check it here, once.
+  scenario_.validate();
   for (const Radar& r : scenario_.radars)
     radar_data_.insert(radar_data_.end(), {r.position.x(), r.position.y(), r.position.z(), r.range * r.range});
   for (const Missile& m : scenario_.missiles)

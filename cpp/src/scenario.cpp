@@ -248,6 +248,74 @@ std::string where(const char* name, const Vector3& p) {
   return std::string(name) + " (" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")";
 }
 
+/// Builds the document like nlohmann's own DOM parser but records where parsing failed
+/// (syntax errors, NaN/Infinity tokens, numbers that overflow to infinity) instead of throwing.
+struct SaxBuilder : nlohmann::detail::json_sax_dom_parser<Json> {
+  explicit SaxBuilder(Json& root) : nlohmann::detail::json_sax_dom_parser<Json>(root, false) {}
+  template <class Exception>
+  bool parse_error(std::size_t pos, const std::string& /*token*/, const Exception& ex) {
+    failed = true;
+    position = pos;
+    // nlohmann's message carries the line and column; drop its "[json.exception...] " prefix.
+    message = ex.what();
+    const auto cut = message.find("] ");
+    if (cut != std::string::npos) message = message.substr(cut + 2);
+    return false;
+  }
+  bool failed = false;
+  std::size_t position = 0;
+  std::string message;
+};
+
+/// The field path ("radars[0].range") of the value being read at byte `end` of `text`, so
+/// that a parse error names its field like every other error does.
+std::string path_at(const std::string& text, std::size_t end) {
+  struct Frame {
+    bool object;
+    bool expecting_key;
+    std::string key;
+    std::size_t index;
+  };
+  std::vector<Frame> stack;
+  end = std::min(end, text.size());
+  for (std::size_t i = 0; i < end; ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      std::string s;
+      for (++i; i < end && text[i] != '"'; ++i) {
+        if (text[i] == '\\' && i + 1 < end) ++i;
+        s += text[i];
+      }
+      if (!stack.empty() && stack.back().object && stack.back().expecting_key) stack.back().key = s;
+    } else if (c == '{') {
+      stack.push_back({true, true, "", 0});
+    } else if (c == '[') {
+      stack.push_back({false, false, "", 0});
+    } else if ((c == '}' || c == ']') && !stack.empty()) {
+      stack.pop_back();
+    } else if (c == ',' && !stack.empty()) {
+      if (stack.back().object) {
+        stack.back().expecting_key = true;
+        stack.back().key.clear();
+      } else {
+        ++stack.back().index;
+      }
+    } else if (c == ':' && !stack.empty()) {
+      stack.back().expecting_key = false;
+    }
+  }
+  std::string path;
+  for (const Frame& f : stack) {
+    if (f.object) {
+      if (f.key.empty()) break;
+      path += (path.empty() ? "" : ".") + f.key;
+    } else {
+      path += "[" + std::to_string(f.index) + "]";
+    }
+  }
+  return path;
+}
+
 }  // namespace
 
 void Scenario::validate() const {
@@ -301,13 +369,10 @@ void Scenario::validate() const {
 
 Scenario Scenario::from_json(const std::string& text) {
   Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const Json::exception& e) {  // parse errors and number overflow (1e999)
-    // nlohmann's message carries the line and column; drop its "[json.exception...]" prefix.
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    throw InvalidInput("malformed JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+  SaxBuilder sax(doc);
+  if (!Json::sax_parse(text, &sax) || sax.failed) {
+    const std::string field = path_at(text, sax.position);
+    throw InvalidInput("malformed JSON" + (field.empty() ? std::string() : " at " + field) + ": " + sax.message);
   }
   Node root(doc, "");
   root.expect_object();

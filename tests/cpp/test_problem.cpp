@@ -159,7 +159,7 @@ TEST(Problem, RejectsBadOptionsAndVectors) {
 
 // A hand-built Scenario is not validated by Problem/CostModel today: start == goal gives
 // f1 = length (no normalization) instead of an error. Enable when Problem validates.
-TEST(Problem, DISABLED_RejectsAnInvalidScenario) {
+TEST(Problem, RejectsAnInvalidScenario) {
   Scenario s = flat_world();
   s.goal = s.start;
   EXPECT_THROW(Problem{s}, InvalidInput);

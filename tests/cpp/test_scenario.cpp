@@ -337,7 +337,7 @@ TEST(ScenarioBadInput, NonFiniteNumbers) {
 
 // The message should name the field too (DESIGN.md "Errors"); nlohmann rejects 1e999 while
 // parsing, before any field is known. Enable when the parser reports the path.
-TEST(ScenarioBadInput, DISABLED_NonFiniteNumbersNameTheField) {
+TEST(ScenarioBadInput, NonFiniteNumbersNameTheField) {
   expect_invalid(with(R"("range": 10)", R"("range": 1e999)"), {"radars[0].range"});
   expect_invalid(with(R"("start": [5, 5, 10])", R"("start": [5, 5, 1e999])"), {"start[2]"});
   expect_invalid(with(R"("h_safe": 4)", R"("h_safe": -1e999)"), {"vehicle.h_safe"});
