@@ -69,6 +69,7 @@ void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   else if (key == "segment_checks") o.segment_checks = as_bool(v);
   else if (key == "repair") o.repair = as_bool(v);
   else if (key == "strict_archive") o.strict_archive = as_bool(v);
+  else if (key == "feasible_archive") o.feasible_archive = as_bool(v);
   else {
     std::fprintf(stderr, "unknown key %s\n", key.c_str());
     std::exit(2);

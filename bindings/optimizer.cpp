@@ -45,7 +45,7 @@ or "random". time_budget_ms = 0 means no budget.
       .def(py::init<>())
       .def_static("paper", &PlannerOptions::paper, py::arg("algorithm") = "hhpso",
                   "The paper-exact configuration: no margins, pure penalty comparisons, no "
-                  "segment checks, no strict archive, no repair, no clearance floor.")
+                  "segment checks, no archives, no repair, no clearance floor.")
       .def_readwrite("algorithm", &PlannerOptions::algorithm)
       .def_readwrite("particles", &PlannerOptions::particles)
       .def_readwrite("iterations", &PlannerOptions::iterations)
@@ -77,6 +77,7 @@ or "random". time_budget_ms = 0 means no budget.
       .def_readwrite("feasibility_first", &PlannerOptions::feasibility_first)
       .def_readwrite("segment_checks", &PlannerOptions::segment_checks)
       .def_readwrite("strict_archive", &PlannerOptions::strict_archive)
+      .def_readwrite("feasible_archive", &PlannerOptions::feasible_archive)
       .def_readwrite("repair", &PlannerOptions::repair)
       .def("pieces",
            [](const PlannerOptions& o) {

@@ -24,7 +24,7 @@ _INT_OPTIONS = ("particles", "iterations", "waypoints", "control_points", "resta
 _FLOAT_OPTIONS = ("w", "c1", "c2", "velocity_clamp", "cauchy_scale", "injection_decay",
                   "mission_margin")
 _BOOL_OPTIONS = ("init_clearance_floor", "feasibility_first", "segment_checks",
-                 "strict_archive", "repair")
+                 "strict_archive", "feasible_archive", "repair")
 #: The pieces of HHPSO: None lets the algorithm decide, a bool overrides it.
 _PIECES = ("heuristic_init", "penalty_schedule", "mutation", "injection")
 _MARGIN_KEYS = ("altitude", "slope", "turn", "nfz")
@@ -124,12 +124,13 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     ``seed`` fixes the run (the same seed gives the same result, whatever ``threads``).
     ``time_budget_ms`` (> 0) lets the planner iterate until the wall-clock budget is spent.
     ``paper=True`` starts from the paper-exact configuration (no margins, pure penalty,
-    no segment checks, no repair). Other keywords set :class:`PlannerOptions` fields:
+    no segment checks, no archives, no repair). Other keywords set :class:`PlannerOptions`
+    fields:
     particles, iterations, waypoints, control_points, restarts, threads, w, c1, c2,
     velocity_clamp, bounds, cauchy_scale, injection_decay, first_injection (None: N/2),
     mission_margin, init_clearance_floor, heuristic_init, penalty_schedule, mutation,
     injection, margins (dict or ConstraintMargins), feasibility_first, segment_checks,
-    strict_archive, repair. A ready ``options`` object may be passed instead of keywords.
+    strict_archive, feasible_archive, repair. A ready ``options`` object may be passed instead of keywords.
 
     Raises ValueError for a bad scenario or option (the message names it). The GIL is
     released while planning, so Python threads can plan in parallel.

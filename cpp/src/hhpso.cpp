@@ -55,6 +55,7 @@ Hhpso::Hhpso(const Problem& search, const Problem& report, const PlannerOptions&
   trial_.setZero(dim);
   leader_.setZero(dim);
   strict_x_.setZero(dim);
+  feasible_x_.setZero(dim);
   vmax_.resize(dim);
   for (int d = 0; d < dim; ++d) {
     const double range = search.upper()[d] - search.lower()[d];
@@ -70,16 +71,27 @@ void Hhpso::evaluate(const double* xi, double& f, double& cv) {
   search_->evaluate(xi, ws_, eval_);
   ++evaluations_;
   f = eval_.objective;
+  int cuts = 0;
   if (!tight_) {
     cv = eval_.constraint_value;
-    return;
+  } else {
+    const ConstraintMargins& m = options_.margins;
+    const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
+    cv = sq(eval_.g1_climb + m.slope) + sq(eval_.g2_glide + m.slope) +
+         sq(eval_.g3_turn + m.turn) + sq(eval_.g4_altitude + m.altitude) + eval_.h1_nfz;
+    if (options_.segment_checks) {
+      cuts = zones_.segments_hit(ws_.waypoints.data(), static_cast<int>(ws_.waypoints.rows()));
+      cv += cuts;
+    }
   }
-  const ConstraintMargins& m = options_.margins;
-  const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
-  cv = sq(eval_.g1_climb + m.slope) + sq(eval_.g2_glide + m.slope) + sq(eval_.g3_turn + m.turn) +
-       sq(eval_.g4_altitude + m.altitude) + eval_.h1_nfz;
-  if (options_.segment_checks)
-    cv += zones_.segments_hit(ws_.waypoints.data(), static_cast<int>(ws_.waypoints.rows()));
+  // The same evaluation tells whether the point is feasible on the scenario as given: the
+  // search problem differs from it only by inflated zones, which hold the original ones.
+  if (options_.feasible_archive && cuts == 0 && eval_.constraint_value <= 0.0 &&
+      (!have_feasible_ || f < feasible_f_)) {
+    feasible_x_ = Eigen::Map<const Eigen::VectorXd>(xi, feasible_x_.size());
+    feasible_f_ = f;
+    have_feasible_ = true;
+  }
 }
 
 bool Hhpso::better(double fa, double cva, double fb, double cvb, double r) const {
@@ -113,6 +125,7 @@ void Hhpso::initialize(std::uint64_t seed) {
   rng_.seed(seed);
   evaluations_ = 0;
   have_strict_ = false;
+  have_feasible_ = false;
   strict_fitness_ = 0;
   history_f_.clear();
   history_cv_.clear();
@@ -393,6 +406,14 @@ Result Hhpso::run(std::uint64_t seed, Clock::time_point start, Clock::time_point
   if (have_strict_ && (!result.strict_success() || strict_fitness_ < result.fitness())) {
     xi = strict_x_;
     result = make_result(*report_, xi.data(), options_.algorithm, seed);
+  }
+  if (have_feasible_ && !result.strict_success()) {
+    Result archived = make_result(*report_, feasible_x_.data(), options_.algorithm, seed);
+    ++evaluations_;
+    if (better_result(archived, result)) {
+      xi = feasible_x_;
+      result = std::move(archived);
+    }
   }
   if (options_.repair && !result.strict_success()) repair(xi, result);
   result.history_fitness = history_f_;

@@ -272,6 +272,7 @@ PlannerOptions PlannerOptions::paper(const std::string& algorithm) {
   o.feasibility_first = false;
   o.segment_checks = false;
   o.strict_archive = false;
+  o.feasible_archive = false;
   o.repair = false;
   o.init_clearance_floor = false;
   return o;

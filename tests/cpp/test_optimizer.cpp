@@ -48,6 +48,7 @@ TEST(PlannerOptions, DefaultsAreThePapersSettings) {
   EXPECT_FALSE(p.feasibility_first);
   EXPECT_FALSE(p.segment_checks);
   EXPECT_FALSE(p.strict_archive);
+  EXPECT_FALSE(p.feasible_archive);
   EXPECT_FALSE(p.repair);
   EXPECT_NO_THROW(p.validate());
 }

@@ -102,10 +102,14 @@ class Hhpso {
   long evaluations_ = 0;
   bool global_changed_ = false;  // since the last strict check
   bool history_dirty_ = false;   // since the last history entry
-  // Best strictly successful plan met (segment checks).
+  // Best strictly successful plan met (strict_archive).
   Eigen::VectorXd strict_x_;
   double strict_fitness_ = 0;
   bool have_strict_ = false;
+  // Best point feasible on the scenario as given, segments included (feasible_archive).
+  Eigen::VectorXd feasible_x_;
+  double feasible_f_ = 0;
+  bool have_feasible_ = false;
   // Indices and scratch for sorting, preallocated.
   std::vector<int> order_, inject_order_;
   Swarm::Matrix new_x_;

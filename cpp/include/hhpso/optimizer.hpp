@@ -124,9 +124,9 @@ struct PlannerOptions {
   std::optional<bool> injection;         ///< injection of λ_α new particles
 
   // Beyond the paper (DESIGN.md): what each buys is measured in RESULTS-planner.md.
-  /// Search margins; default: aim 0.5 m above H_safe (the flown segments between waypoints
-  /// then clear the rugged terrain too).
-  ConstraintMargins margins = {0.5, 0.0, 0.0, 0.0};
+  /// Search margins; default: aim 0.2 m above H_safe (with the final repair, the flown
+  /// segments between waypoints then clear the rugged terrain too).
+  ConstraintMargins margins = {0.2, 0.0, 0.0, 0.0};
   /// Compare personal/global bests feasibility first (a feasible point beats an infeasible
   /// one; feasible by objective; infeasible by penalized fitness). Off = pure penalty.
   bool feasibility_first = true;
@@ -137,11 +137,16 @@ struct PlannerOptions {
   /// polyline is checked with FCL, at most once an iteration, when it changed and is
   /// feasible) and prefer it at the end.
   bool strict_archive = false;
+  /// Keep the best point met whose waypoints satisfy all five conditions on the scenario as
+  /// given, with no segment cutting a zone (known from each evaluation at no extra cost when
+  /// margins or segment checks make the search's CV differ), and prefer it at the end over a
+  /// final best that is not strictly successful.
+  bool feasible_archive = true;
   /// If the final plan is not strictly successful, try a short local repair of it.
   bool repair = true;
 
-  /// The paper-exact configuration: no margins, pure penalty, no segment checks, no archive,
-  /// no repair, no clearance floor at initialization.
+  /// The paper-exact configuration: no margins, pure penalty, no segment checks, no
+  /// archives, no repair, no clearance floor at initialization.
   static PlannerOptions paper(const std::string& algorithm = "hhpso");
 
   struct Pieces {
