@@ -246,6 +246,32 @@ class TestProblem:
             t.join()
         assert all(np.array_equal(o, want) for o in out)
 
+    def test_fitness_batch_releases_the_gil(self, scenarios, rng):
+        import time
+        p = pyhhpso.Problem(scenarios[4])
+        X = rng.uniform(p.lower, p.upper, (20000, p.dimension))
+        t0 = time.perf_counter()
+        p.fitness_batch(X)
+        once = time.perf_counter() - t0
+        X = np.tile(X, (max(1, int(0.4 / max(once, 1e-6))), 1))  # about 0.4 s of C++ work
+
+        def spin(seconds):
+            n, end = 0, time.perf_counter() + seconds
+            while time.perf_counter() < end:
+                n += 1
+            return n
+
+        rate = spin(0.05) / 0.05
+        worker = threading.Thread(target=p.fitness_batch, args=(X,))
+        n, t0 = 0, time.perf_counter()
+        worker.start()
+        while worker.is_alive():
+            n += 1
+            time.perf_counter()
+        elapsed = time.perf_counter() - t0
+        # Holding the GIL would let this thread run one switch interval (5 ms) at most.
+        assert n > 0.1 * rate * elapsed, (n, rate, elapsed)
+
     @pytest.mark.parametrize("shape", [(5, 17), (5,), (2, 3, 6)])
     def test_fitness_batch_rejects_bad_shapes(self, scenarios, shape):
         p = pyhhpso.Problem(scenarios[1])
