@@ -46,6 +46,11 @@ from .scenarios import BUILTIN_NAMES, builtin_path, load_scenario, paper_scenari
 # Further parts of the API register here, one line each (e.g. the planner).
 from .planner import ALGORITHMS, ConstraintMargins, PlannerOptions, Result, plan, planner_options  # noqa: E501
 
-__version__ = "0.1.0"
+try:
+    from importlib.metadata import version as _version
+
+    __version__ = _version("hhpso")
+except Exception:  # pragma: no cover - not installed as a distribution
+    __version__ = "0+unknown"
 
 __all__ = [name for name in dir() if not name.startswith("_")]
