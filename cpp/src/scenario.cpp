@@ -34,7 +34,9 @@ class Node {
   const Json& json() const { return value_; }
   bool has(const std::string& key) const { return value_.contains(key); }
 
-  [[noreturn]] void fail(const std::string& what) const { throw InvalidInput(path_ + " " + what); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InvalidInput((path_.empty() ? std::string("scenario") : path_) + " " + what);
+  }
 
   Node child(const std::string& key) {
     used_.insert(key);
