@@ -75,14 +75,26 @@ void Hhpso::evaluate(const double* xi, double& f, double& cv) {
   if (!tight_) {
     cv = eval_.constraint_value;
   } else {
+    double g4 = eval_.g4_altitude;
+    if (options_.segment_checks) {
+      const Points& w = ws_.waypoints;
+      const int n = static_cast<int>(w.rows());
+      cuts = zones_.segments_hit(w.data(), n);
+      // Clearance at the segments' midpoints too: the terrain can rise between waypoints,
+      // and a flown segment must clear it (strict success). The margin covers the rest.
+      const Terrain& terrain = search_->scenario().terrain;
+      const double h_safe = search_->scenario().limits.h_safe;
+      if (!terrain.is_flat())
+        for (int i = 0; i + 1 < n; ++i) {
+          const double* a = w.data() + 3 * i;
+          const double x = 0.5 * (a[0] + a[3]), y = 0.5 * (a[1] + a[4]), z = 0.5 * (a[2] + a[5]);
+          g4 = std::max(g4, h_safe - (z - terrain.height(x, y)));
+        }
+    }
     const ConstraintMargins& m = options_.margins;
     const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
     cv = sq(eval_.g1_climb + m.slope) + sq(eval_.g2_glide + m.slope) +
-         sq(eval_.g3_turn + m.turn) + sq(eval_.g4_altitude + m.altitude) + eval_.h1_nfz;
-    if (options_.segment_checks) {
-      cuts = zones_.segments_hit(ws_.waypoints.data(), static_cast<int>(ws_.waypoints.rows()));
-      cv += cuts;
-    }
+         sq(eval_.g3_turn + m.turn) + sq(g4 + m.altitude) + eval_.h1_nfz + cuts;
   }
   // The same evaluation tells whether the point is feasible on the scenario as given: the
   // search problem differs from it only by inflated zones, which hold the original ones.
@@ -286,77 +298,74 @@ void Hhpso::record_history() {
   history_cv_.push_back(report_cv_);
 }
 
-namespace {
-
-// How far a full evaluation is from strict success (0 exactly when it is strict).
-double strict_violation(const Evaluation& e, double h_safe) {
-  double v = e.constraint_value;
-  if (e.first_segment_in_nfz >= 0) v += 1.0;
-  if (e.min_polyline_clearance < h_safe) {
-    const double gap = h_safe - e.min_polyline_clearance;
-    v += gap * gap + 1e-6;
+double Hhpso::strict_violation(const double* xi, double& f) {
+  // Strict success without FCL: the five conditions on the waypoints, the analytic segment
+  // test against the zones and the exact terrain clearance along every segment.
+  Evaluation e;
+  report_->evaluate(xi, report_ws_, e);
+  ++evaluations_;
+  f = e.objective;
+  const Points& w = report_ws_.waypoints;
+  double v = e.constraint_value + zones_.segments_hit(w.data(), static_cast<int>(w.rows()));
+  const Scenario& s = report_->scenario();
+  double lowest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i + 1 < w.rows(); ++i)
+    lowest = std::min(lowest, s.terrain.min_clearance_along(w.row(i).transpose(),
+                                                           w.row(i + 1).transpose()));
+  if (lowest < s.limits.h_safe) {
+    const double gap = s.limits.h_safe - lowest;
+    v += gap * gap + 1e-9;
   }
   return v;
 }
 
-}  // namespace
-
-void Hhpso::repair(Eigen::VectorXd& xi, Result& result) {
+bool Hhpso::repair(Eigen::VectorXd& xi) {
   const Problem& p = *report_;
-  const double h_safe = p.scenario().limits.h_safe;
   const int dim = p.dimension();
   const double* lower = p.lower().data();
   const double* upper = p.upper().data();
-  Evaluation best = result.evaluation;
-  double best_v = strict_violation(best, h_safe);
+  const double h_safe = p.scenario().limits.h_safe;
+  double f_best;
+  double v_best = strict_violation(xi.data(), f_best);
   Eigen::VectorXd cand(dim);
-  Evaluation quick;
-  auto attempt = [&](const Eigen::VectorXd& x) {
-    // The violation is at least CV, which the hot path gives cheaply: prune before the
-    // full (FCL) evaluation.
-    p.evaluate(x.data(), report_ws_, quick);
-    ++evaluations_;
-    if (quick.constraint_value > best_v ||
-        (best_v == 0.0 && !(quick.fitness(kFinalPenalty) < best.fitness(kFinalPenalty))))
-      return false;
-    Evaluation e = p.evaluate(x);
-    const double v = strict_violation(e, h_safe);
-    if (v < best_v || (v == 0.0 && best_v == 0.0 &&
-                       e.fitness(kFinalPenalty) < best.fitness(kFinalPenalty))) {
-      best_v = v;
-      best = e;
-      xi = x;
-      return true;
-    }
-    return false;
-  };
-  // 1. Lift the path if it dips below H_safe somewhere along its polyline.
-  if (best.min_polyline_clearance < h_safe) {
-    for (double t : {1.0, 1.5, 2.5}) {
-      const double lift = t * (h_safe - best.min_polyline_clearance) + 0.05;
-      cand = xi;
-      for (int d = 2; d < dim; d += 3) cand[d] += lift;
-      enforce_bounds(cand.data(), nullptr, lower, upper, dim, BoundsHandling::Clamp, rng_);
-      attempt(cand);
-      if (best_v == 0.0) break;
-    }
-  }
-  // 2. A short random local search on the violation.
-  std::normal_distribution<double> normal(0.0, 1.0);
-  double sigma = 1.0;
-  for (int it = 0; it < 40 && best_v > 0.0; ++it) {
+  // 1. Lift the path where it dips below H_safe along its segments.
+  for (double extra : {0.05, 0.3, 1.0}) {
+    if (v_best == 0.0) break;
+    double lowest = std::numeric_limits<double>::infinity();
+    const Points w = p.waypoints(xi);
+    for (Eigen::Index i = 0; i + 1 < w.rows(); ++i)
+      lowest = std::min(lowest, p.scenario().terrain.min_clearance_along(
+                                    w.row(i).transpose(), w.row(i + 1).transpose()));
+    if (lowest >= h_safe) break;
     cand = xi;
-    for (int d = 0; d < dim; ++d) cand[d] += sigma * normal(rng_);
+    for (int d = 2; d < dim; d += 3) cand[d] += h_safe - lowest + extra;
     enforce_bounds(cand.data(), nullptr, lower, upper, dim, BoundsHandling::Clamp, rng_);
-    if (!attempt(cand)) sigma = std::max(sigma * 0.9, 0.05);
+    double f;
+    const double v = strict_violation(cand.data(), f);
+    if (v < v_best) {
+      v_best = v;
+      f_best = f;
+      xi = cand;
+    }
   }
-  if (best_v < strict_violation(result.evaluation, h_safe) ||
-      (best_v == 0.0 && best.fitness(kFinalPenalty) < result.fitness())) {
-    Result r = make_result(p, xi.data(), result.algorithm, result.seed);
-    result.control_points = r.control_points;
-    result.waypoints = r.waypoints;
-    result.evaluation = r.evaluation;
+  // 2. A (1+1) evolution strategy on the violation, step size by the 1/5 success rule.
+  std::normal_distribution<double> normal(0.0, 1.0);
+  double sigma = 0.3;
+  for (int it = 0; it < 300 && v_best > 0.0; ++it) {
+    for (int d = 0; d < dim; ++d) cand[d] = xi[d] + sigma * normal(rng_);
+    enforce_bounds(cand.data(), nullptr, lower, upper, dim, BoundsHandling::Clamp, rng_);
+    double f;
+    const double v = strict_violation(cand.data(), f);
+    if (v < v_best) {
+      v_best = v;
+      f_best = f;
+      xi = cand;
+      sigma = std::min(sigma * 1.5, 5.0);
+    } else {
+      sigma = std::max(sigma * 0.9, 1e-3);
+    }
   }
+  return v_best == 0.0;
 }
 
 Result Hhpso::run(std::uint64_t seed) {
@@ -401,21 +410,32 @@ Result Hhpso::run(std::uint64_t seed, Clock::time_point start, Clock::time_point
   select_global(penalty(1.0));
   if (options_.strict_archive) check_strict_candidate();
 
-  Eigen::VectorXd xi = swarm_.global_x;
-  Result result = make_result(*report_, xi.data(), options_.algorithm, seed);
-  if (have_strict_ && (!result.strict_success() || strict_fitness_ < result.fitness())) {
-    xi = strict_x_;
-    result = make_result(*report_, xi.data(), options_.algorithm, seed);
-  }
-  if (have_feasible_ && !result.strict_success()) {
-    Result archived = make_result(*report_, feasible_x_.data(), options_.algorithm, seed);
+  // The final choice: the global best, or an archived point that does better by
+  // better_result (strict success first); then, if none is strictly successful, a repair of
+  // each candidate in turn until one is.
+  std::vector<Eigen::VectorXd> candidates = {swarm_.global_x};
+  if (have_strict_) candidates.push_back(strict_x_);
+  if (have_feasible_) candidates.push_back(feasible_x_);
+  Result result = make_result(*report_, candidates[0].data(), options_.algorithm, seed);
+  std::size_t chosen = 0;
+  for (std::size_t k = 1; k < candidates.size() && !result.strict_success(); ++k) {
+    Result r = make_result(*report_, candidates[k].data(), options_.algorithm, seed);
     ++evaluations_;
-    if (better_result(archived, result)) {
-      xi = feasible_x_;
-      result = std::move(archived);
+    if (better_result(r, result)) {
+      result = std::move(r);
+      chosen = k;
     }
   }
-  if (options_.repair && !result.strict_success()) repair(xi, result);
+  if (options_.repair && !result.strict_success()) {
+    std::swap(candidates[0], candidates[chosen]);
+    for (Eigen::VectorXd& xi : candidates) {
+      if (!repair(xi)) continue;
+      Result r = make_result(*report_, xi.data(), options_.algorithm, seed);
+      ++evaluations_;
+      if (better_result(r, result)) result = std::move(r);
+      if (result.strict_success()) break;
+    }
+  }
   result.history_fitness = history_f_;
   result.history_constraint_value = history_cv_;
   result.evaluations = evaluations_;

@@ -77,8 +77,9 @@ class Hhpso {
   const PlannerOptions& options() const { return options_; }
   const PlannerOptions::Pieces& pieces() const { return pieces_; }
   /// Evaluate ξ for the search (counts as one evaluation): F, and the search's constraint
-  /// value, which is CV with the margins applied (g1..g4 offset by them) and, with
-  /// segment_checks, the number of segments cutting a zone added.
+  /// value: CV with the margins applied (g1..g4 offset by them) and, with segment_checks,
+  /// g4 taken over the segments' midpoints too and the number of segments cutting a zone
+  /// added.
   void evaluate(const double* xi, double& f, double& cv);
 
  private:
@@ -86,7 +87,11 @@ class Hhpso {
   void consider_global(const double* xi, double f, double cv, double r);
   void check_strict_candidate();
   void record_history();
-  void repair(Eigen::VectorXd& xi, Result& result);
+  /// Distance of ξ from strict success on the report problem without FCL (0 when strict),
+  /// and its objective.
+  double strict_violation(const double* xi, double& f);
+  /// Move ξ to strict success if a short local search can; true if it did.
+  bool repair(Eigen::VectorXd& xi);
 
   const Problem* search_;
   const Problem* report_;

@@ -130,8 +130,9 @@ struct PlannerOptions {
   /// Compare personal/global bests feasibility first (a feasible point beats an infeasible
   /// one; feasible by objective; infeasible by penalized fitness). Off = pure penalty.
   bool feasibility_first = true;
-  /// Count the path's segments that cut a no-fly zone (SegmentZoneTest) as constraint
-  /// violations during the search, so that zones cannot be cut between waypoints.
+  /// Check the flown segments during the search, not only the waypoints: a segment that
+  /// cuts a no-fly zone (SegmentZoneTest) counts as a violation like a waypoint inside one,
+  /// and the altitude condition also holds at every segment's midpoint.
   bool segment_checks = true;
   /// Keep the best strictly successful plan met during the search (the global best's
   /// polyline is checked with FCL, at most once an iteration, when it changed and is
