@@ -21,11 +21,12 @@ for base in "" "--paper"; do
   for l in 0 3 6 10 15 30; do run $base --set first_injection=$l; done
 done
 # What each improvement buys: the defaults without it, the paper-exact configuration with it.
-for s in feasibility_first=0 segment_checks=0 margin_altitude=0 repair=0 feasible_archive=0 \
-         init_clearance_floor=0 "margin_altitude=0 --set repair=0"; do
+for s in feasibility_first=0 segment_checks=0 margin_altitude=0 margin_altitude=0.2 repair=0 \
+         feasible_archive=0 init_clearance_floor=0 "margin_altitude=0 --set repair=0" \
+         "repair=0 --set feasible_archive=0"; do
   run --set $s
 done
-for s in feasibility_first=1 segment_checks=1 margin_altitude=0.2 repair=1 feasible_archive=1 \
+for s in feasibility_first=1 segment_checks=1 margin_altitude=0.1 repair=1 feasible_archive=1 \
          init_clearance_floor=1 strict_archive=1; do
   run --paper --set $s
 done
@@ -39,6 +40,8 @@ for t in 10 20 50 100; do
   echo "== time_budget_ms=$t"
   "$BENCH" --quiet --algorithms hhpso --scenarios 4 --why --set time_budget_ms=$t
 done
+echo "== iterations=250 (a long run, deterministic), repair and feasible archive off"
+"$BENCH" --quiet --algorithms hhpso --scenarios 4 --why --set iterations=250 --set repair=0 --set feasible_archive=0
 echo "== time_budget_ms=50, seeds 0-499"
 "$BENCH" --quiet --algorithms hhpso --scenarios 4 --why --seeds 500 --set time_budget_ms=50
 echo "== time_budget_ms=50, paper-exact"

@@ -124,9 +124,9 @@ struct PlannerOptions {
   std::optional<bool> injection;         ///< injection of λ_α new particles
 
   // Beyond the paper (DESIGN.md): what each buys is measured in RESULTS-planner.md.
-  /// Search margins; default: aim 0.2 m above H_safe (with the final repair, the flown
-  /// segments between waypoints then clear the rugged terrain too).
-  ConstraintMargins margins = {0.2, 0.0, 0.0, 0.0};
+  /// Search margins; default: aim 0.1 m above H_safe, so that the flown segments clear the
+  /// rugged terrain between the checked points too.
+  ConstraintMargins margins = {0.1, 0.0, 0.0, 0.0};
   /// Compare personal/global bests feasibility first (a feasible point beats an infeasible
   /// one; feasible by objective; infeasible by penalized fitness). Off = pure penalty.
   bool feasibility_first = true;
