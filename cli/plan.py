@@ -30,7 +30,7 @@ from pyhhpso.report import evaluation_report
               help="Threads for the restarts (never changes the result).")
 @click.option("--paper", is_flag=True,
               help="The paper-exact configuration: no margins, pure penalty, no segment "
-                   "checks, no repair.")
+                   "checks, no archives, no repair.")
 @click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
               metavar="plan.json", help="Write the result JSON to this file.")
 @click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
