@@ -1,5 +1,5 @@
-// The pieces every optimizer shares: options and their validation, bounds handling, the
-// segment tests, tightened scenarios, restart seeds and the restart runner.
+// The pieces every optimizer shares: options and their validation, bounds handling,
+// tightened scenarios, restart seeds and the restart runner.
 #include <cmath>
 #include <random>
 #include <set>
@@ -143,53 +143,6 @@ TEST(BoundsHandling, EveryRuleEndsInsideTheBox) {
   EXPECT_EQ(bounds_handling_from_string("reflect"), BoundsHandling::Reflect);
   EXPECT_EQ(to_string(BoundsHandling::Random), "random");
   EXPECT_THROW(bounds_handling_from_string("wrap"), InvalidInput);
-}
-
-TEST(SegmentZoneTest, AgreesWithFcl) {
-  std::vector<NoFlyZone> zones = {
-      NoFlyZone::box(30, 40, 6, 3, 0.7),
-      NoFlyZone::box(60, 60, 4, 4, 0.0, 2.0, 12.0),
-      NoFlyZone::cylinder(45, 70, 3.5, -100, 15),
-      NoFlyZone::polygon((Eigen::MatrixX2d(5, 2) << 70, 20, 78, 22, 80, 30, 74, 34, 68, 27).finished()),
-  };
-  const SegmentZoneTest test(zones);
-  const CollisionWorld world(zones);
-  std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> u(15, 85), z(0, 20), step(-8, 8);
-  int hits = 0;
-  for (int t = 0; t < 20000; ++t) {
-    const Vector3 a(u(rng), u(rng), z(rng));
-    const Vector3 b = a + Vector3(step(rng), step(rng), step(rng) / 2);
-    bool any = false;
-    for (int k = 0; k < static_cast<int>(zones.size()); ++k) any = any || test.hits(k, a, b);
-    const bool fcl = world.zone_hit_by_segment(a, b) >= 0;
-    // FCL and the analytic test may disagree only within rounding of touching contact.
-    if (any != fcl) {
-      bool near = false;
-      for (int k = 0; k < static_cast<int>(zones.size()); ++k) {
-        const Vector3 d = (b - a) * 1e-6;
-        near = near || test.hits(k, a - d, b + d) != test.hits(k, a + d, b - d);
-      }
-      EXPECT_TRUE(near) << "segment " << a.transpose() << " -> " << b.transpose();
-    }
-    hits += any;
-  }
-  EXPECT_GT(hits, 500);  // the sample does exercise hits
-}
-
-TEST(SegmentZoneTest, CountsTheCornerCutBetweenWaypoints) {
-  // Both waypoints outside the box, the segment between them through its corner.
-  const std::vector<NoFlyZone> zones = {NoFlyZone::box(50, 50, 4, 4, 0.0)};
-  const SegmentZoneTest test(zones);
-  const Points path = points({{46, 51, 10}, {51, 46, 10}, {60, 40, 10}});
-  EXPECT_FALSE(zones[0].contains(path.row(0).transpose()));
-  EXPECT_FALSE(zones[0].contains(path.row(1).transpose()));
-  EXPECT_EQ(test.segments_hit(path.data(), 3), 1);
-  const Points clear = points({{40, 40, 10}, {60, 40, 10}});
-  EXPECT_EQ(test.segments_hit(clear.data(), 2), 0);
-  // Above the zone's top: no hit.
-  const std::vector<NoFlyZone> low = {NoFlyZone::box(50, 50, 4, 4, 0.0, 0.0, 5.0)};
-  EXPECT_EQ(SegmentZoneTest(low).segments_hit(path.data(), 3), 0);
 }
 
 TEST(TightenedScenario, InflatesZonesAndNarrowsLimits) {

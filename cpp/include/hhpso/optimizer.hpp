@@ -7,8 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "hhpso/problem.hpp"
 #include "hhpso/result.hpp"
 #include "hhpso/scenario.hpp"
+#include "hhpso/segment_zone_test.hpp"
 
 namespace hhpso {
 
@@ -47,36 +49,6 @@ struct ConstraintMargins {
 /// narrowed). Objectives are unchanged.
 Scenario tightened_scenario(const Scenario& scenario, const ConstraintMargins& margins);
 
-/// Exact, allocation-free segment tests against the no-fly zones (vertical prisms), for use
-/// inside a search: a straight segment is clipped to the zone's z range, then against the
-/// footprint's edges (box, convex polygon) or its circle (cylinder). Touching counts as a
-/// hit, as with FCL. A uniform grid over the zones' footprints and a bounding-box test cull
-/// before the exact test. Immutable and safe to share between threads.
-class SegmentZoneTest {
- public:
-  explicit SegmentZoneTest(const std::vector<NoFlyZone>& zones);
-  /// Does segment a→b touch zone `zone`?
-  bool hits(int zone, const Vector3& a, const Vector3& b) const;
-  /// The number of segments of the polyline (n points, row-major n × 3) that touch any zone.
-  int segments_hit(const double* waypoints, int n) const;
-  bool empty() const { return zones_.empty(); }
-
- private:
-  struct Zone {
-    double x0, y0, x1, y1;  // footprint bounding box
-    double z0, z1;
-    double cx, cy, r2;      // cylinder
-    int first, count;       // vertices (counter-clockwise) in vertices_; count 0: cylinder
-  };
-  bool hits(const Zone& z, const double* a, const double* b) const;
-  std::vector<Zone> zones_;
-  std::vector<double> vertices_;  // x, y pairs
-  // Grid over the union of the footprints: cells_[c] .. cells_[c + 1] index items_.
-  double gx0_ = 0, gy0_ = 0, gx1_ = 0, gy1_ = 0, cell_ = 1;
-  int gnx_ = 0, gny_ = 0;
-  std::vector<int> cells_, items_;
-};
-
 /// Options of hhpso::plan. Defaults are the paper's settings (Table 1, section 4.1) plus the
 /// choices the paper leaves open, taken by measurement (benchmarks/RESULTS-planner.md).
 /// The pieces of HHPSO are separate switches; when a switch is unset the algorithm name
@@ -88,7 +60,7 @@ struct PlannerOptions {
   int particles = 30;      ///< N
   int iterations = 25;     ///< I_max (without a time budget)
   int waypoints = 35;      ///< n
-  int control_points = 4;  ///< decision control points (m − 1); S and T are added
+  int control_points = ProblemOptions{}.control_points;  ///< decision control points (m − 1)
   std::uint64_t seed = 0;
   /// Wall-clock budget for the whole plan in milliseconds; 0 = off (run `iterations`).
   /// With a budget the planner iterates until time is up, the penalty schedule and the

@@ -10,7 +10,9 @@ namespace hhpso {
 /// Sizes of the decision problem.
 struct ProblemOptions {
   int waypoints = 35;       ///< n, sampled along the spline (>= 4)
-  int control_points = 6;   ///< decision control points m − 1 (>= 2: a cubic needs 4 with S and T)
+  /// Decision control points m − 1 (>= 2: a cubic needs 4 with S and T). 4 is the planner's
+  /// measured default (benchmarks/RESULTS-planner.md).
+  int control_points = 4;
 };
 
 /// The optimization problem of the paper: decision vector ξ = (p_1 … p_{m−1}) flattened

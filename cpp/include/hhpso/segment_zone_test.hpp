@@ -1,0 +1,40 @@
+#pragma once
+
+#include <vector>
+
+#include "hhpso/no_fly_zone.hpp"
+#include "hhpso/types.hpp"
+
+namespace hhpso {
+
+/// Exact, allocation-free segment tests against the no-fly zones (vertical prisms), for use
+/// inside a search: a straight segment is clipped to the zone's z range, then against the
+/// footprint's edges (box, convex polygon) or its circle (cylinder). Touching counts as a
+/// hit, as with FCL. A uniform grid over the zones' footprints and a bounding-box test cull
+/// before the exact test. Immutable and safe to share between threads.
+class SegmentZoneTest {
+ public:
+  explicit SegmentZoneTest(const std::vector<NoFlyZone>& zones);
+  /// Does segment a→b touch zone `zone`?
+  bool hits(int zone, const Vector3& a, const Vector3& b) const;
+  /// The number of segments of the polyline (n points, row-major n × 3) that touch any zone.
+  int segments_hit(const double* waypoints, int n) const;
+  bool empty() const { return zones_.empty(); }
+
+ private:
+  struct Zone {
+    double x0, y0, x1, y1;  // footprint bounding box
+    double z0, z1;
+    double cx, cy, r2;      // cylinder
+    int first, count;       // vertices (counter-clockwise) in vertices_; count 0: cylinder
+  };
+  bool hits(const Zone& z, const double* a, const double* b) const;
+  std::vector<Zone> zones_;
+  std::vector<double> vertices_;  // x, y pairs
+  // Grid over the union of the footprints: cells_[c] .. cells_[c + 1] index items_.
+  double gx0_ = 0, gy0_ = 0, gx1_ = 0, gy1_ = 0, cell_ = 1;
+  int gnx_ = 0, gny_ = 0;
+  std::vector<int> cells_, items_;
+};
+
+}  // namespace hhpso

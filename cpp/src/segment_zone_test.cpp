@@ -1,0 +1,137 @@
+#include "hhpso/segment_zone_test.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hhpso {
+
+SegmentZoneTest::SegmentZoneTest(const std::vector<NoFlyZone>& zones) {
+  if (zones.empty()) return;
+  gx0_ = gy0_ = std::numeric_limits<double>::infinity();
+  gx1_ = gy1_ = -std::numeric_limits<double>::infinity();
+  for (const NoFlyZone& nz : zones) {
+    Zone z{};
+    z.x0 = nz.lower().x();
+    z.y0 = nz.lower().y();
+    z.x1 = nz.upper().x();
+    z.y1 = nz.upper().y();
+    z.z0 = nz.z_min();
+    z.z1 = nz.z_max();
+    z.cx = nz.center().x();
+    z.cy = nz.center().y();
+    z.r2 = nz.radius() * nz.radius();
+    z.first = static_cast<int>(vertices_.size() / 2);
+    z.count = nz.shape() == NoFlyZone::Shape::Cylinder ? 0 : static_cast<int>(nz.vertices().rows());
+    for (int i = 0; i < z.count; ++i) {
+      vertices_.push_back(nz.vertices()(i, 0));
+      vertices_.push_back(nz.vertices()(i, 1));
+    }
+    zones_.push_back(z);
+    gx0_ = std::min(gx0_, z.x0);
+    gy0_ = std::min(gy0_, z.y0);
+    gx1_ = std::max(gx1_, z.x1);
+    gy1_ = std::max(gy1_, z.y1);
+  }
+  // Cells of about the size of a zone: a waypoint segment then meets a handful of zones.
+  const double extent = std::max({gx1_ - gx0_, gy1_ - gy0_, 1e-6});
+  cell_ = std::max(extent / 32.0, 1e-3);
+  gnx_ = std::max(1, static_cast<int>(std::ceil((gx1_ - gx0_) / cell_)));
+  gny_ = std::max(1, static_cast<int>(std::ceil((gy1_ - gy0_) / cell_)));
+  std::vector<std::vector<int>> lists(static_cast<std::size_t>(gnx_) * gny_);
+  auto cx = [&](double x) { return std::min(gnx_ - 1, std::max(0, static_cast<int>((x - gx0_) / cell_))); };
+  auto cy = [&](double y) { return std::min(gny_ - 1, std::max(0, static_cast<int>((y - gy0_) / cell_))); };
+  for (std::size_t k = 0; k < zones_.size(); ++k) {
+    const Zone& z = zones_[k];
+    for (int j = cy(z.y0); j <= cy(z.y1); ++j)
+      for (int i = cx(z.x0); i <= cx(z.x1); ++i) lists[j * gnx_ + i].push_back(static_cast<int>(k));
+  }
+  cells_.assign(1, 0);
+  for (const auto& l : lists) {
+    items_.insert(items_.end(), l.begin(), l.end());
+    cells_.push_back(static_cast<int>(items_.size()));
+  }
+}
+
+bool SegmentZoneTest::hits(int zone, const Vector3& a, const Vector3& b) const {
+  return hits(zones_.at(static_cast<std::size_t>(zone)), a.data(), b.data());
+}
+
+bool SegmentZoneTest::hits(const Zone& z, const double* a, const double* b) const {
+  // Footprint bounding boxes first.
+  if (std::max(a[0], b[0]) < z.x0 || std::min(a[0], b[0]) > z.x1 ||
+      std::max(a[1], b[1]) < z.y0 || std::min(a[1], b[1]) > z.y1)
+    return false;
+  const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+  double t0 = 0.0, t1 = 1.0;
+  // Clip to z_min <= z <= z_max.
+  if (dz != 0.0) {
+    double ta = (z.z0 - a[2]) / dz, tb = (z.z1 - a[2]) / dz;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  } else if (a[2] < z.z0 || a[2] > z.z1) {
+    return false;
+  }
+  if (z.count == 0) {
+    // Cylinder: closest point of the clipped 2-D segment to the centre.
+    const double ux = z.cx - a[0], uy = z.cy - a[1];
+    const double dd = dx * dx + dy * dy;
+    double t = dd > 0.0 ? (ux * dx + uy * dy) / dd : t0;
+    t = std::min(std::max(t, t0), t1);
+    const double ex = a[0] + t * dx - z.cx, ey = a[1] + t * dy - z.cy;
+    return ex * ex + ey * ey <= z.r2;
+  }
+  // Convex footprint, counter-clockwise: inside is left of every edge (Cyrus–Beck).
+  const double* v = vertices_.data() + 2 * z.first;
+  for (int i = 0; i < z.count; ++i) {
+    const int j = i + 1 == z.count ? 0 : i + 1;
+    const double vx = v[2 * i], vy = v[2 * i + 1];
+    const double ex = v[2 * j] - vx, ey = v[2 * j + 1] - vy;
+    // f(t) = e × (p(t) − v) >= 0 is inside this edge's half-plane.
+    const double f0 = ex * (a[1] - vy) - ey * (a[0] - vx);
+    const double df = ex * dy - ey * dx;
+    if (df == 0.0) {
+      if (f0 < 0.0) return false;
+      continue;
+    }
+    const double t = -f0 / df;
+    if (df > 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+int SegmentZoneTest::segments_hit(const double* w, int n) const {
+  if (zones_.empty()) return 0;
+  int count = 0;
+  for (int s = 0; s + 1 < n; ++s) {
+    const double* a = w + 3 * s;
+    const double* b = a + 3;
+    const double lx = std::min(a[0], b[0]), hx = std::max(a[0], b[0]);
+    const double ly = std::min(a[1], b[1]), hy = std::max(a[1], b[1]);
+    if (hx < gx0_ || lx > gx1_ || hy < gy0_ || ly > gy1_) continue;
+    const int i0 = std::max(0, static_cast<int>((lx - gx0_) / cell_));
+    const int i1 = std::min(gnx_ - 1, static_cast<int>((hx - gx0_) / cell_));
+    const int j0 = std::max(0, static_cast<int>((ly - gy0_) / cell_));
+    const int j1 = std::min(gny_ - 1, static_cast<int>((hy - gy0_) / cell_));
+    bool hit = false;
+    for (int j = j0; j <= j1 && !hit; ++j)
+      for (int i = i0; i <= i1 && !hit; ++i) {
+        const int c = j * gnx_ + i;
+        for (int k = cells_[c]; k < cells_[c + 1]; ++k)
+          if (hits(zones_[items_[k]], a, b)) {
+            hit = true;
+            break;
+          }
+      }
+    count += hit;
+  }
+  return count;
+}
+
+}  // namespace hhpso
