@@ -274,12 +274,12 @@ class TestProblem:
 
     @pytest.mark.parametrize("shape", [(5, 17), (5,), (2, 3, 6)])
     def test_fitness_batch_rejects_bad_shapes(self, scenarios, shape):
-        p = pyhhpso.Problem(scenarios[1])
+        p = pyhhpso.Problem(scenarios[1], pyhhpso.ProblemOptions(control_points=6))
         with pytest.raises(ValueError, match=r"X must be a \(k, 18\) array, got shape"):
             p.fitness_batch(np.zeros(shape))
 
     def test_bad_decision_vectors(self, scenarios):
-        p = pyhhpso.Problem(scenarios[1])
+        p = pyhhpso.Problem(scenarios[1], pyhhpso.ProblemOptions(control_points=6))
         with pytest.raises(ValueError, match=r"xi must be a 1-D array of 18 values"):
             p.fitness(np.zeros(17))
         bad = np.zeros((3, 18))
