@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hhpso/random.hpp"
+
 namespace hhpso {
 
 HeuristicInitializer::HeuristicInitializer(const Problem& problem,
@@ -63,15 +65,13 @@ void HeuristicInitializer::sample(std::mt19937_64& rng, double* xi) const {
   const Terrain& terrain = s.terrain;
   const double dl = delta_l_;
   const double spread = std::max(dl, 1e-6);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
 
   // x^R_j ~ N(jΔl, Δl/3) truncated to the open interval between the expected positions of
   // its neighbours (a 3σ interval: redrawn about once in 370), then sorted.
   for (int j = 1; j <= k; ++j) {
     double x = j * dl;
     for (int attempt = 0; attempt < 32; ++attempt) {
-      const double t = j * dl + spread / 3.0 * normal(rng);
+      const double t = j * dl + spread / 3.0 * standard_normal(rng);
       if (t > (j - 1) * dl && t < (j + 1) * dl) {
         x = t;
         break;
@@ -110,14 +110,14 @@ void HeuristicInitializer::sample(std::mt19937_64& rng, double* xi) const {
     }
     double lo, hi;
     lateral_range(xr, lo, hi);
-    double yr = yp + dD * unit(rng);
+    double yr = yp + dD * uniform(rng, -1.0, 1.0);
     yr = std::min(std::max(yr, lo), hi);
     Eigen::Vector2d p = from_rotated({xr, yr});
     p.x() = std::min(std::max(p.x(), lower[3 * (j - 1)]), upper[3 * (j - 1)]);
     p.y() = std::min(std::max(p.y(), lower[3 * (j - 1) + 1]), upper[3 * (j - 1) + 1]);
     // Eq. 27: follow the terrain's ups and downs from the previous point.
     const double h = terrain.height(p.x(), p.y());
-    double z = z_prev + (h - h_prev) + dh * normal(rng);
+    double z = z_prev + (h - h_prev) + dh * standard_normal(rng);
     double zlo = lower[3 * (j - 1) + 2];
     const double zhi = upper[3 * (j - 1) + 2];
     if (options_.clearance_floor) zlo = std::max(zlo, h + s.limits.h_safe);
@@ -139,9 +139,7 @@ void HeuristicInitializer::sample(std::mt19937_64& rng, double* xi) const {
 void sample_uniform(const Problem& problem, std::mt19937_64& rng, double* xi) {
   const Eigen::VectorXd& lower = problem.lower();
   const Eigen::VectorXd& upper = problem.upper();
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int d = 0; d < problem.dimension(); ++d)
-    xi[d] = lower[d] + (upper[d] - lower[d]) * unit(rng);
+  for (int d = 0; d < problem.dimension(); ++d) xi[d] = uniform(rng, lower[d], upper[d]);
 }
 
 }  // namespace hhpso

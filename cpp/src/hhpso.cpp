@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "hhpso/error.hpp"
+#include "hhpso/random.hpp"
 
 namespace hhpso {
 
@@ -179,14 +180,14 @@ void Hhpso::move(double r) {
   const double w = options_.w, c1 = options_.c1, c2 = options_.c2;
   const double* lower = search_->lower().data();
   const double* upper = search_->upper().data();
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   leader_ = swarm_.global_x;  // Algorithm 1: gb is fixed during the moves
   for (int k = 0; k < n; ++k) {
     double* x = swarm_.x.row(k).data();
     double* v = swarm_.v.row(k).data();
     const double* pb = swarm_.best_x.row(k).data();
     for (int d = 0; d < dim; ++d) {
-      const double r1 = unit(rng_), r2 = unit(rng_);
+      const double r1 = uniform01(rng_);
+      const double r2 = uniform01(rng_);
       double vd = w * v[d] + c1 * r1 * (pb[d] - x[d]) + c2 * r2 * (leader_[d] - x[d]);
       vd = std::min(std::max(vd, -vmax_[d]), vmax_[d]);
       v[d] = vd;
@@ -209,13 +210,13 @@ int Hhpso::mutate(double r) {
   std::sort(order_.begin(), order_.end(), [&](int a, int b) {
     return better(swarm_.f[a], swarm_.cv[a], swarm_.f[b], swarm_.cv[b], r);
   });
-  std::cauchy_distribution<double> cauchy(0.0, options_.cauchy_scale);
+  const double scale = options_.cauchy_scale;
   const double* lower = search_->lower().data();
   const double* upper = search_->upper().data();
   int accepted = 0;
   for (int i = n - n / 2; i < n; ++i) {  // the worse half
     const int k = order_[i];
-    for (int d = 0; d < dim; ++d) trial_[d] = swarm_.x(k, d) + cauchy(rng_);
+    for (int d = 0; d < dim; ++d) trial_[d] = swarm_.x(k, d) + cauchy(rng_, scale);
     enforce_bounds(trial_.data(), nullptr, lower, upper, dim, options_.bounds, rng_);
     double f, cv;
     evaluate(trial_.data(), f, cv);
@@ -349,10 +350,9 @@ bool Hhpso::repair(Eigen::VectorXd& xi) {
     }
   }
   // 2. A (1+1) evolution strategy on the violation, step size by the 1/5 success rule.
-  std::normal_distribution<double> normal(0.0, 1.0);
   double sigma = 0.3;
   for (int it = 0; it < 300 && v_best > 0.0; ++it) {
-    for (int d = 0; d < dim; ++d) cand[d] = xi[d] + sigma * normal(rng_);
+    for (int d = 0; d < dim; ++d) cand[d] = xi[d] + sigma * standard_normal(rng_);
     enforce_bounds(cand.data(), nullptr, lower, upper, dim, BoundsHandling::Clamp, rng_);
     double f;
     const double v = strict_violation(cand.data(), f);

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "hhpso/error.hpp"
+#include "hhpso/random.hpp"
 
 namespace hhpso {
 
@@ -97,12 +98,10 @@ void enforce_bounds(double* x, double* v, const double* lower, const double* upp
         xd = std::min(std::max(xd, lo), hi);
         if (v) v[d] = -v[d];
         break;
-      case BoundsHandling::Random: {
-        std::uniform_real_distribution<double> u(lo, hi);
-        xd = hi > lo ? u(rng) : lo;
+      case BoundsHandling::Random:
+        xd = hi > lo ? uniform(rng, lo, hi) : lo;
         if (v) v[d] = 0.0;
         break;
-      }
     }
     // NaN positions (an unbounded velocity) end on the lower bound rather than propagate.
     if (!(xd >= lo && xd <= hi)) xd = lo;

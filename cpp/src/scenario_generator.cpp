@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hhpso/error.hpp"
+#include "hhpso/random.hpp"  // uniform(): the same draws on every standard library
 
 namespace hhpso {
 namespace {
@@ -13,12 +14,6 @@ constexpr double kMapSize = 100.0;
 constexpr double kBandStart = 0.15, kBandEnd = 0.85, kBandHalfWidth = 15.0;
 constexpr double kKeepOut = 10.0;  // nothing within this of start or goal
 constexpr double kMinZoneArea = 10.0, kMaxZoneArea = 30.0, kMaxAspect = 2.0;
-
-/// Uniform double in [lo, hi) from 53 random bits, independent of the standard library's
-/// distribution algorithms, so a seed gives the same scenario everywhere.
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0));
-}
 
 /// Hills of a few tens of metres whose slopes stay mostly within the climb limit.
 std::vector<PerlinLayer> rugged_layers() { return {{0.01, 25.0}, {0.03, 6.0}, {0.07, 1.5}}; }
