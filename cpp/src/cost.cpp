@@ -196,15 +196,12 @@ void CostModel::evaluate(const double* w, int n, Evaluation& e) const {
   e.success = e.constraint_value <= kSuccessMaxConstraintValue && e.conditions_met() >= kSuccessMinConditions;
   e.strict_success = false;
   e.first_segment_in_nfz = -1;
-  e.min_polyline_clearance = min_clearance;
+  e.min_polyline_clearance = std::numeric_limits<double>::quiet_NaN();  // not checked here
 }
 
 bool CostModel::polyline_clear(const Points& waypoints, Evaluation& out) const {
   out.first_segment_in_nfz = world_.first_segment_hit(waypoints);
-  double lowest = kInf;
-  for (Eigen::Index i = 0; i + 1 < waypoints.rows(); ++i)
-    lowest = std::min(lowest, scenario_.terrain.min_clearance_along(waypoints.row(i).transpose(),
-                                                                     waypoints.row(i + 1).transpose()));
+  const double lowest = scenario_.terrain.min_clearance_along(waypoints.data(), static_cast<int>(waypoints.rows()));
   out.min_polyline_clearance = lowest;
   return out.first_segment_in_nfz < 0 && lowest >= scenario_.limits.h_safe;
 }

@@ -299,20 +299,17 @@ void Hhpso::record_history() {
   history_cv_.push_back(report_cv_);
 }
 
-double Hhpso::strict_violation(const double* xi, double& f) {
+double Hhpso::strict_violation(const double* xi) {
   // Strict success without FCL: the five conditions on the waypoints, the analytic segment
   // test against the zones and the exact terrain clearance along every segment.
   Evaluation e;
   report_->evaluate(xi, report_ws_, e);
   ++evaluations_;
-  f = e.objective;
   const Points& w = report_ws_.waypoints;
-  double v = e.constraint_value + zones_.segments_hit(w.data(), static_cast<int>(w.rows()));
+  const int n = static_cast<int>(w.rows());
+  double v = e.constraint_value + zones_.segments_hit(w.data(), n);
   const Scenario& s = report_->scenario();
-  double lowest = std::numeric_limits<double>::infinity();
-  for (Eigen::Index i = 0; i + 1 < w.rows(); ++i)
-    lowest = std::min(lowest, s.terrain.min_clearance_along(w.row(i).transpose(),
-                                                           w.row(i + 1).transpose()));
+  const double lowest = s.terrain.min_clearance_along(w.data(), n);
   if (lowest < s.limits.h_safe) {
     const double gap = s.limits.h_safe - lowest;
     v += gap * gap + 1e-9;
@@ -326,44 +323,32 @@ bool Hhpso::repair(Eigen::VectorXd& xi) {
   const double* lower = p.lower().data();
   const double* upper = p.upper().data();
   const double h_safe = p.scenario().limits.h_safe;
-  double f_best;
-  double v_best = strict_violation(xi.data(), f_best);
+  double v_best = strict_violation(xi.data());
   Eigen::VectorXd cand(dim);
+  // Keep the candidate if it is closer to strict success.
+  auto accept = [&]() {
+    enforce_bounds(cand.data(), nullptr, lower, upper, dim, BoundsHandling::Clamp, rng_);
+    const double v = strict_violation(cand.data());
+    if (v >= v_best) return false;
+    v_best = v;
+    xi = cand;
+    return true;
+  };
   // 1. Lift the path where it dips below H_safe along its segments.
   for (double extra : {0.05, 0.3, 1.0}) {
     if (v_best == 0.0) break;
-    double lowest = std::numeric_limits<double>::infinity();
     const Points w = p.waypoints(xi);
-    for (Eigen::Index i = 0; i + 1 < w.rows(); ++i)
-      lowest = std::min(lowest, p.scenario().terrain.min_clearance_along(
-                                    w.row(i).transpose(), w.row(i + 1).transpose()));
+    const double lowest = p.scenario().terrain.min_clearance_along(w.data(), static_cast<int>(w.rows()));
     if (lowest >= h_safe) break;
     cand = xi;
     for (int d = 2; d < dim; d += 3) cand[d] += h_safe - lowest + extra;
-    enforce_bounds(cand.data(), nullptr, lower, upper, dim, BoundsHandling::Clamp, rng_);
-    double f;
-    const double v = strict_violation(cand.data(), f);
-    if (v < v_best) {
-      v_best = v;
-      f_best = f;
-      xi = cand;
-    }
+    accept();
   }
   // 2. A (1+1) evolution strategy on the violation, step size by the 1/5 success rule.
   double sigma = 0.3;
   for (int it = 0; it < 300 && v_best > 0.0; ++it) {
     for (int d = 0; d < dim; ++d) cand[d] = xi[d] + sigma * standard_normal(rng_);
-    enforce_bounds(cand.data(), nullptr, lower, upper, dim, BoundsHandling::Clamp, rng_);
-    double f;
-    const double v = strict_violation(cand.data(), f);
-    if (v < v_best) {
-      v_best = v;
-      f_best = f;
-      xi = cand;
-      sigma = std::min(sigma * 1.5, 5.0);
-    } else {
-      sigma = std::max(sigma * 0.9, 1e-3);
-    }
+    sigma = accept() ? std::min(sigma * 1.5, 5.0) : std::max(sigma * 0.9, 1e-3);
   }
   return v_best == 0.0;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <string>
@@ -187,6 +188,14 @@ double Terrain::min_clearance_along(const Vector3& a, const Vector3& b) const {
   crossings(va, vb);
   crossings(ua - va, ub - vb);  // outside the grid the clamp adds no kinks but these
   return best;
+}
+
+double Terrain::min_clearance_along(const double* points, int n) const {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < n; ++i)
+    lowest = std::min(lowest, min_clearance_along(Eigen::Map<const Vector3>(points + 3 * i),
+                                                  Eigen::Map<const Vector3>(points + 3 * i + 3)));
+  return lowest;
 }
 
 }  // namespace hhpso

@@ -19,7 +19,8 @@ struct Evaluation {
   /// and at least H_safe above the terrain along every segment. Only set by full evaluations.
   bool strict_success = false;
   /// Strict details: first polyline segment touching a zone (−1: none), and the lowest
-  /// clearance above terrain along the whole polyline.
+  /// clearance above terrain along the whole polyline (NaN when the strict checks did not
+  /// run, as in the hot path).
   int first_segment_in_nfz = -1;
   double min_polyline_clearance = 0;
 

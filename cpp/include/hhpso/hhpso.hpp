@@ -87,9 +87,8 @@ class Hhpso {
   void consider_global(const double* xi, double f, double cv, double r);
   void check_strict_candidate();
   void record_history();
-  /// Distance of ξ from strict success on the report problem without FCL (0 when strict),
-  /// and its objective.
-  double strict_violation(const double* xi, double& f);
+  /// Distance of ξ from strict success on the report problem without FCL (0 when strict).
+  double strict_violation(const double* xi);
   /// Move ξ to strict success if a short local search can; true if it did.
   bool repair(Eigen::VectorXd& xi);
 

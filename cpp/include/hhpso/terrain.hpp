@@ -63,6 +63,8 @@ class Terrain {
   /// linear terrain: the clearance is linear between the points where the segment crosses
   /// grid lines or cell diagonals, so its minimum is at one of those points.
   double min_clearance_along(const Vector3& a, const Vector3& b) const;
+  /// The same over every segment of a polyline of n points (row-major n × 3).
+  double min_clearance_along(const double* points, int n) const;
 
  private:
   double interpolate(double x, double y) const;
