@@ -81,7 +81,9 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
             return h;
           },
           py::arg("points"), "Heights under many points ((k, 3) or (k, 2); z is ignored).")
-      .def("min_clearance_along", &Terrain::min_clearance_along, py::arg("a"), py::arg("b"),
+      .def("min_clearance_along",
+           py::overload_cast<const hhpso::Vector3&, const hhpso::Vector3&>(&Terrain::min_clearance_along, py::const_),
+           py::arg("a"), py::arg("b"),
            "Lowest clearance z - height along the straight segment a -> b (exact).")
       .def_property_readonly("source", &Terrain::source)
       .def_property_readonly("is_flat", &Terrain::is_flat)
