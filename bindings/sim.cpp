@@ -9,38 +9,134 @@
 
 namespace hhpso_py {
 
+#ifdef HHPSO_PY_WITH_SIM
+namespace {
+
+hhpso::SimOptions sim_options(double step, double history_rate, const py::object& wind, double settle_time,
+                              double goal_tolerance) {
+  hhpso::SimOptions o;
+  o.step = step;
+  o.history_rate = history_rate;
+  if (!wind.is_none()) o.wind = to_point(wind, "wind");
+  o.settle_time = settle_time;
+  o.goal_tolerance = goal_tolerance;
+  return o;
+}
+
+py::tuple report_and_history(const hhpso::FlightReport& r) {
+  py::dict report = py::module_::import("json").attr("loads")(r.to_json());
+  py::dict h;
+  h["t"] = r.history.t;
+  h["position"] = r.history.position;
+  h["velocity"] = r.history.velocity;
+  h["quaternion"] = r.history.quaternion;
+  h["body_rates"] = r.history.body_rates;
+  h["motor_speeds"] = r.history.motor_speeds;
+  h["reference"] = r.history.reference;
+  h["tracking_error"] = r.history.tracking_error;
+  return py::make_tuple(report, h);
+}
+
+py::dict state_dict(const hhpso::Simulator& sim) {
+  const hhpso::BodyState s = sim.state();
+  const Eigen::Quaterniond q(s.rotation);
+  const auto& w = sim.motor_speeds();
+  py::dict d;
+  d["position"] = Eigen::Vector3d(s.position);
+  d["velocity"] = Eigen::Vector3d(s.velocity);
+  d["quaternion"] = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+  d["body_rates"] = Eigen::Vector3d(s.body_rates);
+  d["motor_speeds"] = Eigen::Vector4d(w[0], w[1], w[2], w[3]);
+  return d;
+}
+
+/// Fly with the GIL released; the callback (if any) runs with it, at callback_rate Hz of
+/// simulated time. A Python exception in the callback ends the flight and is raised.
+py::tuple fly_with_callback(hhpso::Simulator& sim, const hhpso::Trajectory& trajectory, const py::object& callback,
+                            double callback_rate, bool on) {
+  if (!callback.is_none() && !(callback_rate > 0 && std::isfinite(callback_rate)))
+    throw hhpso::InvalidInput("callback_rate must be > 0 and finite (Hz), got " + std::to_string(callback_rate));
+  hhpso::Simulator::StepHook hook;
+  double next_call = 0.0;
+  std::unique_ptr<py::error_already_set> failure;
+  if (!callback.is_none()) {
+    hook = [&](hhpso::Simulator& s, double t) {
+      if (t + 1e-12 < next_call) return;
+      next_call += 1.0 / callback_rate;
+      py::gil_scoped_acquire gil;
+      try {
+        if (py::bool_(callback(t, state_dict(s)))) s.stop();
+      } catch (py::error_already_set& e) {
+        failure = std::make_unique<py::error_already_set>(std::move(e));
+        s.stop();
+      }
+    };
+  }
+  hhpso::FlightReport r;
+  {
+    py::gil_scoped_release release;
+    r = on ? sim.fly_on(trajectory, hook) : sim.fly(trajectory, hook);
+  }
+  if (failure) throw std::move(*failure);
+  return report_and_history(r);
+}
+
+}  // namespace
+#endif
+
 void bind_sim(py::module_& m) {
 #ifdef HHPSO_PY_WITH_SIM
   using hhpso::FlightReport;
   using hhpso::SimOptions;
   m.attr("HAVE_SIM") = true;
+  using hhpso::Simulator;
+  py::class_<Simulator>(m, "Simulator", R"doc(
+A quadrotor in an ODE world over the scenario scaled by `scale` (the trajectory's metres),
+kept between flights: fly() places the vehicle at the trajectory's start, fly_on() flies a
+new trajectory on from wherever the vehicle is, the way a vehicle in the air takes a
+replanned leg or a trajectory received over LCM. Both return (report, history) like
+simulate_flight. `callback(t, state)` is called at `callback_rate` Hz of simulated time
+with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
+returning True ends the flight there (report["stopped"]).)doc")
+      .def(py::init([](const hhpso::Scenario& scenario, const hhpso::VehicleProfile& vehicle, double scale, double step,
+                       double history_rate, const py::object& wind, double settle_time, double goal_tolerance) {
+             return std::make_unique<Simulator>(scenario, vehicle, scale,
+                                                sim_options(step, history_rate, wind, settle_time, goal_tolerance));
+           }),
+           py::arg("scenario"), py::arg("vehicle"), py::arg("scale"), py::arg("step") = 0.001,
+           py::arg("history_rate") = 100.0, py::arg("wind") = py::none(), py::arg("settle_time") = 1.0,
+           py::arg("goal_tolerance") = 0.0)
+      .def(
+          "fly",
+          [](Simulator& sim, const hhpso::Trajectory& trajectory, const py::object& callback, double callback_rate) {
+            return fly_with_callback(sim, trajectory, callback, callback_rate, false);
+          },
+          py::arg("trajectory"), py::arg("callback") = py::none(), py::arg("callback_rate") = 50.0,
+          "Fly the trajectory from its start, at rest. Returns (report, history).")
+      .def(
+          "fly_on",
+          [](Simulator& sim, const hhpso::Trajectory& trajectory, const py::object& callback, double callback_rate) {
+            return fly_with_callback(sim, trajectory, callback, callback_rate, true);
+          },
+          py::arg("trajectory"), py::arg("callback") = py::none(), py::arg("callback_rate") = 50.0,
+          "Fly the trajectory on from the current state (no reset). Returns (report, history).")
+      .def("state", [](const Simulator& sim) { return state_dict(sim); },
+           "The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.")
+      .def_property_readonly("scale", &Simulator::scale)
+      .def_property_readonly("hover_rotor_speed", &Simulator::hover_rotor_speed);
+
   m.def(
       "simulate_flight",
       [](const hhpso::Scenario& scenario, const hhpso::Trajectory& trajectory, double step, double history_rate,
          const py::object& wind, double settle_time, double goal_tolerance) {
-        SimOptions o;
-        o.step = step;
-        o.history_rate = history_rate;
-        if (!wind.is_none()) o.wind = to_point(wind, "wind");
-        o.settle_time = settle_time;
-        o.goal_tolerance = goal_tolerance;
+        const SimOptions o = sim_options(step, history_rate, wind, settle_time, goal_tolerance);
         FlightReport r;
         {
           py::gil_scoped_release release;
-          hhpso::Simulator sim(scenario, trajectory.vehicle(), trajectory.scale(), o);
+          Simulator sim(scenario, trajectory.vehicle(), trajectory.scale(), o);
           r = sim.fly(trajectory);
         }
-        py::dict report = py::module_::import("json").attr("loads")(r.to_json());
-        py::dict h;
-        h["t"] = r.history.t;
-        h["position"] = r.history.position;
-        h["velocity"] = r.history.velocity;
-        h["quaternion"] = r.history.quaternion;
-        h["body_rates"] = r.history.body_rates;
-        h["motor_speeds"] = r.history.motor_speeds;
-        h["reference"] = r.history.reference;
-        h["tracking_error"] = r.history.tracking_error;
-        return py::make_tuple(report, h);
+        return report_and_history(r);
       },
       py::arg("scenario"), py::arg("trajectory"), py::arg("step") = 0.001, py::arg("history_rate") = 100.0,
       py::arg("wind") = py::none(), py::arg("settle_time") = 1.0, py::arg("goal_tolerance") = 0.0,

@@ -133,6 +133,7 @@ std::string FlightReport::to_json(int indent) const {
     j["event"] = nullptr;
   }
   j["steps"] = steps;
+  j["stopped"] = stopped;
   return j.dump(indent);
 }
 
@@ -265,6 +266,10 @@ BodyState Simulator::state() const {
 }
 
 void Simulator::set_state(const BodyState& s) {
+  init_ode();
+  // A vehicle placed from rest holds its altitude: rotors at hover speed.
+  if (!placed_) motor_speeds_.fill(std::min(hover_rotor_speed(), vehicle_.body.max_rotor_speed));
+  placed_ = true;
   dBodyID body = world_->body;
   dBodySetPosition(body, s.position.x(), s.position.y(), s.position.z());
   dBodySetLinearVel(body, s.velocity.x(), s.velocity.y(), s.velocity.z());
@@ -314,17 +319,25 @@ std::string Simulator::contact() const {
   return probe.hit;
 }
 
-FlightReport Simulator::fly(const Trajectory& trajectory, const StepHook& hook) {
-  const TrajectorySample start = trajectory.sample(0.0), end = trajectory.sample(trajectory.duration());
-  // After the end the reference holds the end at rest (the last sample still carries the
-  // braking acceleration of its final instant).
+/// The reference a trajectory gives: itself over its duration, then its end at rest (the
+/// last sample still carries the braking acceleration of its final instant).
+static Simulator::Reference reference_of(const Trajectory& trajectory) {
+  const TrajectorySample end = trajectory.sample(trajectory.duration());
   TrajectorySample rest;
   rest.position = end.position;
   rest.yaw = end.yaw;
   const double duration = trajectory.duration();
-  FlightReport report = fly([&](double t) { return t < duration ? trajectory.sample(t) : rest; }, duration,
-                            start.position, start.yaw, end.position, hook);
-  return report;
+  return [&trajectory, rest, duration](double t) { return t < duration ? trajectory.sample(t) : rest; };
+}
+
+FlightReport Simulator::fly(const Trajectory& trajectory, const StepHook& hook) {
+  const TrajectorySample start = trajectory.sample(0.0);
+  return fly(reference_of(trajectory), trajectory.duration(), start.position, start.yaw,
+             trajectory.sample(trajectory.duration()).position, hook);
+}
+
+FlightReport Simulator::fly_on(const Trajectory& trajectory, const StepHook& hook) {
+  return fly_on(reference_of(trajectory), trajectory.duration(), trajectory.sample(trajectory.duration()).position, hook);
 }
 
 FlightReport Simulator::fly(const Reference& reference, double duration, const Vector3& start, double start_yaw,
@@ -332,6 +345,19 @@ FlightReport Simulator::fly(const Reference& reference, double duration, const V
   if (!(duration >= 0) || !std::isfinite(duration)) throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
   init_ode();
   reset(start, start_yaw);
+  placed_ = true;
+  return run(reference, duration, goal, hook);
+}
+
+FlightReport Simulator::fly_on(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook) {
+  if (!(duration >= 0) || !std::isfinite(duration)) throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
+  if (!placed_) throw InvalidInput("fly_on needs a vehicle in the air: fly() or set_state() first");
+  init_ode();
+  return run(reference, duration, goal, hook);
+}
+
+FlightReport Simulator::run(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook) {
+  stop_requested_ = false;
   FlightReport report;
   report.vehicle = vehicle_.name;
   report.scale = scale_;
@@ -417,6 +443,12 @@ FlightReport Simulator::fly(const Reference& reference, double duration, const V
     ++report.steps;
     if (hook) hook(*this, (k + 1) * dt);
     const std::string hit = contact();
+    if (hit.empty() && stop_requested_) {
+      t = (k + 1) * dt;
+      s = state();
+      report.stopped = true;
+      break;
+    }
     if (!hit.empty()) {
       t = (k + 1) * dt;
       s = state();

@@ -40,6 +40,40 @@ def test_straight_line_history_and_targets():
                                    atol=0.05 * scale)
 
 
+def test_simulator_keeps_the_vehicle_between_flights():
+    world = pyhhpso.Scenario()
+    vehicle = pyhhpso.load_vehicle("generic")
+    out = pyhhpso.make_trajectory(np.linspace([10.0, 50.0, 20.0], [90.0, 50.0, 20.0], 6),
+                                  vehicle)
+    simulator = pyhhpso._core.Simulator(world, vehicle, 1.0)
+    with pytest.raises(ValueError, match="fly_on"):
+        simulator.fly_on(out)
+    seen = []
+
+    def stop_after_two_seconds(t, state):
+        seen.append((t, state["position"].copy()))
+        return t >= 2.0
+
+    report, history = simulator.fly(out, stop_after_two_seconds, callback_rate=10.0)
+    assert report["stopped"] and report["outcome"] == "completed"
+    assert report["flight_time_s"] == pytest.approx(2.0, abs=2e-3)
+    times = np.array([t for t, _ in seen])
+    np.testing.assert_allclose(np.diff(times), 0.1, atol=1.5e-3)  # the callback's rate
+    here = simulator.state()
+    assert here["velocity"][0] > 0.5 and here["quaternion"].shape == (4,)
+    back = pyhhpso.make_trajectory(np.linspace(here["position"], [here["position"][0], 80, 20], 6),
+                                   vehicle)
+    report, history = simulator.fly_on(back)
+    assert report["outcome"] == "completed" and report["reached_goal"] and not report["stopped"]
+    np.testing.assert_allclose(history["position"][0], here["position"], atol=1e-12)
+
+    def fail(t, state):
+        raise RuntimeError("from the callback")
+
+    with pytest.raises(RuntimeError, match="from the callback"):
+        simulator.fly_on(back, fail)
+
+
 def test_flying_through_a_zone_is_a_crash():
     world = pyhhpso.Scenario.from_json(json.dumps({
         "start": [10, 50, 20], "goal": [90, 50, 20],

@@ -17,8 +17,11 @@ class RotorMixer {
   explicit RotorMixer(const VehicleBody& body);
 
   /// Rotor speeds (rad/s) for a collective thrust (N) and a moment (N m): the thrust split
-  /// exactly when it can be, each rotor's thrust clamped to [0, k_f ω_max²] otherwise.
-  /// `saturated` tells whether a clamp was needed.
+  /// exactly when it can be. When it cannot, the yaw moment is given up first, then roll and
+  /// pitch (each scaled down only as far as the rotors' range [0, k_f ω_max²] needs), and the
+  /// rest clamped: the vehicle keeps its thrust and attitude over a large yaw error, which a
+  /// plain per-rotor clamp would trade for a tumble. `saturated` tells whether any of that
+  /// was needed.
   std::array<double, 4> rotor_speeds(double thrust, const Vector3& moment, bool* saturated) const;
 
   Vector3 rotor_position(int i) const { return positions_[i]; }

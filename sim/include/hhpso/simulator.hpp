@@ -67,6 +67,7 @@ struct FlightReport {
   Vector3 event_position = Vector3::Zero();
   std::string event;                     ///< "terrain", "no-fly zone 2", "non-finite state", …
   int steps = 0;
+  bool stopped = false;                  ///< ended early by Simulator::stop() (a hook)
   FlightHistory history;
 
   static std::string outcome_name(Outcome o);
@@ -84,7 +85,8 @@ struct FlightReport {
 class Simulator {
  public:
   using Reference = std::function<TrajectorySample(double t)>;
-  /// Called after every step with the time; may change the state through set_state.
+  /// Called after every step with the flight's time; may change the state through set_state
+  /// or end the flight through stop().
   using StepHook = std::function<void(Simulator&, double t)>;
 
   /// `vehicle` needs a body; the world is the scenario scaled by `scale` (> 0).
@@ -100,6 +102,15 @@ class Simulator {
   /// Fly any reference from `start` for `duration` seconds; `goal` for the final distance.
   FlightReport fly(const Reference& reference, double duration, const Vector3& start, double start_yaw,
                    const Vector3& goal, const StepHook& hook = {});
+  /// Fly on from the current state (position, velocity, attitude, rotor speeds as the last
+  /// flight or set_state left them), without resetting: how a vehicle in the air takes a new
+  /// trajectory (a replanned leg, a trajectory received over LCM). The flight's time starts
+  /// at 0 with the trajectory's; the first fly() (or set_state) places the vehicle.
+  FlightReport fly_on(const Trajectory& trajectory, const StepHook& hook = {});
+  FlightReport fly_on(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook = {});
+  /// From a hook: end the current flight after this step. The report's outcome stays
+  /// Completed and `stopped` is set; the state is kept for fly_on.
+  void stop() { stop_requested_ = true; }
 
   BodyState state() const;
   void set_state(const BodyState& state);
@@ -111,6 +122,7 @@ class Simulator {
  private:
   struct World;
   void reset(const Vector3& position, double yaw);
+  FlightReport run(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook);
   void apply_forces(const std::array<double, 4>& commanded);
   std::string contact() const;  // what the body touches, empty if nothing
 
@@ -122,6 +134,8 @@ class Simulator {
   RotorMixer mixer_;
   std::array<double, 4> motor_speeds_{};
   std::unique_ptr<World> world_;
+  bool placed_ = false;          // a flight or set_state has placed the vehicle
+  bool stop_requested_ = false;  // stop() called during the current flight
 };
 
 }  // namespace hhpso

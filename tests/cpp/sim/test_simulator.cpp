@@ -95,6 +95,29 @@ TEST(Simulator, StraightLineTrackedWithinTheTargets) {
   }
 }
 
+TEST(Simulator, StopFromAHookThenFlyOnContinuesFromTheState) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  const Trajectory out(line(Vector3(10, 50, 20), Vector3(90, 50, 20)), v);
+  Simulator sim(open_field(), v);
+  EXPECT_THROW(sim.fly_on(out), InvalidInput);  // nothing placed yet
+  const FlightReport first = sim.fly(out, [](Simulator& s, double t) {
+    if (t >= 2.0) s.stop();
+  });
+  ASSERT_EQ(first.outcome, FlightReport::Outcome::Completed) << first.event;
+  EXPECT_TRUE(first.stopped);
+  EXPECT_NEAR(first.flight_time, 2.0, 2e-3);
+  const BodyState at_stop = sim.state();
+  EXPECT_GT(at_stop.velocity.x(), 0.5);  // still moving: the stop keeps the state
+  // A new leg from where the vehicle is, flown on without a reset: no jump in position.
+  const Trajectory back(line(at_stop.position, Vector3(at_stop.position.x(), 80, 20)), v);
+  const FlightReport second = sim.fly_on(back);
+  ASSERT_EQ(second.outcome, FlightReport::Outcome::Completed) << second.event << " at " << second.event_time;
+  EXPECT_FALSE(second.stopped);
+  EXPECT_LT((second.history.position.row(0).transpose() - at_stop.position).norm(), 1e-12);
+  EXPECT_GT(second.max_tracking_error, first.rms_tracking_error);  // the carried speed shows
+  EXPECT_TRUE(second.reached_goal) << second.final_distance;
+}
+
 TEST(Simulator, FlyingIntoAZoneWallIsACrash) {
   for (NoFlyZone zone : {NoFlyZone::box(50, 50, 10, 10, 0.3), NoFlyZone::cylinder(50, 50, 5),
                          NoFlyZone::polygon((Eigen::MatrixX2d(4, 2) << 45, 45, 55, 46, 54, 55, 44, 54).finished())}) {
