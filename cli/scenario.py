@@ -179,11 +179,18 @@ def _generate_family(ctx: click.Context, family: str, difficulty: float, seed: i
     if witness is None:
         _write_or_print(world.scenario.to_json(frozen), out)
         return
+    if witness == "-":
+        raise click.BadParameter("the witness goes to a file; '-' (standard output) is for the "
+                                 "world", param_hint="--witness")
+    text = world.scenario.to_json(frozen)
     with Outputs() as outputs:  # the world and its witness land together
-        text = world.scenario.to_json(frozen)
-        outputs.write_text(out, text if text.endswith("\n") else text + "\n")
+        if out != "-":
+            outputs.write_text(out, text if text.endswith("\n") else text + "\n")
         outputs.write_text(witness, dumps_json(world.witness.tolist(), indent=None) + "\n")
-    click.echo(f"wrote {out}", err=True)
+    if out == "-":
+        click.echo(text, nl=not text.endswith("\n"))
+    else:
+        click.echo(f"wrote {out}", err=True)
     click.echo(f"wrote {witness} (witness path, found by {world.witness_by})", err=True)
 
 

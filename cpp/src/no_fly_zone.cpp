@@ -4,18 +4,14 @@
 #include <sstream>
 #include <string>
 
+#include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/limits.hpp"
 
 namespace hhpso {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+using detail::num;
 
 void check_z(double z_min, double z_max) {
   if (!std::isfinite(z_min) || !std::isfinite(z_max) || !(z_max > z_min))

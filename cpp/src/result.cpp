@@ -3,7 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include "hhpso/error.hpp"
+#include "hhpso/limits.hpp"
 #include "hhpso/problem.hpp"
+#include "json_document.hpp"
 
 namespace hhpso {
 
@@ -101,9 +103,10 @@ std::string Result::to_json(int indent) const {
 Result Result::from_json(const std::string& text) {
   json j;
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InvalidInput(std::string("result: malformed JSON: ") + e.what());
+    // One history entry per iteration: lists as long as the planner may run.
+    j = detail::parse_json_document(text, "document", std::size_t{Limits::kMaxIterations} + 1);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(detail::printable(std::string("result: ") + e.what()));
   }
   if (!j.is_object()) throw InvalidInput("result: the document must be a JSON object");
   const std::string w = "result";

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/limits.hpp"
 
@@ -63,12 +64,7 @@ class PerlinNoise {
   std::array<int, 512> perm_{};
 };
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+using detail::num;
 
 /// Grid nodes along one side, checked against the limit before anything is allocated.
 int nodes_for(double extent, double spacing, const char* what) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hhpso/error.hpp"
+#include "json_document.hpp"
 
 namespace hhpso {
 
@@ -76,9 +77,9 @@ void VehicleProfile::validate() const {
 VehicleProfile VehicleProfile::from_json(const std::string& text) {
   Json doc;
   try {
-    doc = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw InvalidInput(std::string("vehicle profile: malformed JSON: ") + e.what());
+    doc = detail::parse_json_document(text, "document");
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(detail::printable(std::string("vehicle profile: ") + e.what()));
   }
   if (!doc.is_object()) throw InvalidInput("vehicle profile must be a JSON object");
   reject_unknown(doc, {"name", "description", "scale", "limits", "body", "controller", "sources"},

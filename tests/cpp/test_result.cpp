@@ -134,3 +134,28 @@ TEST(Result, MalformedJsonIsInvalidInput) {
   j["objectives"].erase("f3_radar");
   EXPECT_THROW(Result::from_json(j.dump()), InvalidInput);
 }
+
+TEST(Result, DocumentLimitsHoldWithoutExhaustingTheStack) {
+  auto message = [](const std::string& text) {
+    try {
+      Result::from_json(text);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  // 100,000 nested lists would overflow a recursive parser's stack; the limit stops it.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string m = message(deep);
+  EXPECT_NE(m.find("result: document nests objects and lists more than 64 deep"), std::string::npos) << m;
+  // A control character in the input is never quoted raw: the message stays one line.
+  const std::string control = message("{\"algorithm\": \"a\x01\" \"b\"");
+  EXPECT_EQ(control.find('\x01'), std::string::npos) << control;
+  EXPECT_NE(control.find("malformed JSON"), std::string::npos) << control;
+  // A history as long as the planner may run still reads back.
+  Result r = sample_result();
+  r.history_fitness.assign(20000, 1.0);
+  r.history_constraint_value.assign(20000, 0.0);
+  r.iterations = 20000;
+  EXPECT_EQ(Result::from_json(r.to_json(-1)).history_fitness.size(), 20000u);
+}

@@ -66,7 +66,7 @@ def test_bad_arguments():
         generate_world("ridge", 0.5, seed=-1)
 
 
-def test_cli_family(tmp_path):
+def test_cli_family(tmp_path, monkeypatch):
     listing = run("scenario", "generate", "--family", "list")
     assert listing.code == 0 and all(f in listing.out for f in FAMILIES)
     out, wit = tmp_path / "w.json", tmp_path / "witness.json"
@@ -76,6 +76,16 @@ def test_cli_family(tmp_path):
     s = pyhhpso.load_scenario(out)
     assert s.to_json() == generate_world("gap", 0.7, 4).scenario.to_json()
     assert pyhhpso.evaluate(s, json.loads(wit.read_text())).strict_success
+    # The world to standard output, the witness to its file; no file named "-".
+    wit.unlink()
+    monkeypatch.chdir(tmp_path)
+    piped = run("scenario", "generate", "--family", "gap", "--difficulty", "0.7", "--seed", "4",
+                "-o", "-", "--witness", wit)
+    assert piped.code == 0, piped.err
+    assert json.loads(piped.out) == json.loads(out.read_text()) and wit.exists()
+    assert not (tmp_path / "-").exists()
+    both = run("scenario", "generate", "--family", "gap", "-o", "-", "--witness", "-")
+    assert both.code == 2 and "--witness" in both.err
     bad = run("scenario", "generate", "--family", "nope", "-o", out)
     assert bad.code == 2
     mixed = run("scenario", "generate", "--family", "gap", "--radars", "3", "-o", out)

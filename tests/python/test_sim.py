@@ -70,8 +70,10 @@ def test_simulator_keeps_the_vehicle_between_flights():
     def fail(t, state):
         raise RuntimeError("from the callback")
 
+    here = simulator.state()["position"]
+    home = pyhhpso.make_trajectory(np.linspace(here, [10, 50, 20], 6), vehicle)
     with pytest.raises(RuntimeError, match="from the callback"):
-        simulator.fly_on(back, fail)
+        simulator.fly_on(home, fail)
 
 
 def test_flying_through_a_zone_is_a_crash():
