@@ -8,7 +8,7 @@ import pyhhpso
 from pyhhpso.io import write_text_atomic
 
 from . import plan as _plan
-from .simulate import fly_and_report, sim_options
+from .simulate import LIVE_OPTIONS, fly_and_report, sim_options
 
 #: The planning options taken over from ``hhpso plan`` (its outputs are this command's own).
 PLAN_OPTIONS = ("scenario", "algorithm", "seed", "particles", "iterations", "waypoints",
@@ -29,7 +29,9 @@ def command(vehicle: str, wind: str | None, step: float, history_rate: float,
     Examples:
       hhpso fly --scenario 4 --plot flight.png
       hhpso fly --scenario 2 --seed 3 --vehicle crazyflie --json
+      hhpso fly --scenario 4 --lcm-url udpm://239.255.76.67:7667?ttl=0 --realtime
     """
+    live = {name: plan_options.pop(name) for name in LIVE_OPTIONS}
     s = pyhhpso.load_scenario(plan_options.pop("scenario"))
     algorithm = plan_options.pop("algorithm")
     seed = plan_options.pop("seed")
@@ -49,7 +51,7 @@ def command(vehicle: str, wind: str | None, step: float, history_rate: float,
                    f"{'strict success' if result.strict_success else 'success' if result.success else 'failed'}"
                    f", fitness {result.fitness:.4f}")
     return fly_and_report(result, s, vehicle, wind, step, history_rate, output, plot, as_json,
-                          extra)
+                          extra, live)
 
 
 # The planning options, the very ones of `hhpso plan`.

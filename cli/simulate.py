@@ -23,7 +23,26 @@ SIM_OPTIONS = [
                  metavar="flight.png", help="Draw planned against flown path (top view, "
                                             "altitude) and the tracking error over time."),
     click.option("--json", "as_json", is_flag=True, help="Print the flight report as JSON."),
+] + [
+    # Live: the state on LCM during the flight, real-time pacing, a progress bar.
+    click.option("--lcm-url", "lcm_url", default=None, metavar="URL",
+                 help="Publish the vehicle state (lcmt_vehicle_state) during the flight on "
+                      "this LCM URL, e.g. udpm://239.255.76.67:7667?ttl=0 or "
+                      "file:///tmp/flight.lcmlog?mode=w."),
+    click.option("--state-rate", "state_rate", type=float, default=50.0, show_default=True,
+                 metavar="HZ", help="States published per second of simulated time."),
+    click.option("--state-channel", "state_channel", default="HHPSO_STATE",
+                 show_default=True, metavar="NAME", help="LCM channel of the state."),
+    click.option("--realtime", is_flag=True,
+                 help="Pace the flight by the wall clock (with --lcm-url): states are "
+                      "published as the flight would unfold."),
+    click.option("--progress/--no-progress", "progress", default=None,
+                 help="A progress bar on stderr for flights longer than 2 s of wall time "
+                      "[default: when stderr is a terminal]."),
 ]
+
+#: The names of the live options, passed to fly_and_report as one dict.
+LIVE_OPTIONS = ("lcm_url", "state_rate", "state_channel", "realtime", "progress")
 
 
 def sim_options(f):
@@ -32,11 +51,65 @@ def sim_options(f):
     return f
 
 
+def live_callback(plan, vehicle: str, lcm_url: str | None = None, state_rate: float = 50.0,
+                  state_channel: str = "HHPSO_STATE", realtime: bool = False,
+                  progress: bool | None = None, settle_time: float = 1.0):
+    """The flight's (callback, callback_rate, finish) for the live options: states
+    published on LCM, a progress bar; (None, rate, finish) when neither is wanted.
+    ``finish(report)`` ends the bar and returns what to add to the report."""
+    import sys
+
+    from pyhhpso.lcm_state import StatePublisher, check_rate
+    from pyhhpso.progress import FlightProgress
+    from pyhhpso.trajectory import load_vehicle, make_trajectory
+
+    try:
+        rate = check_rate(state_rate)
+    except ValueError as exc:
+        raise click.BadParameter(str(exc), param_hint="--state-rate") from None
+    if realtime and lcm_url is None:
+        raise click.BadParameter("needs --lcm-url (it paces the published states)",
+                                 param_hint="--realtime")
+    profile = load_vehicle(vehicle)
+    publisher = None
+    if lcm_url is not None:
+        try:
+            publisher = StatePublisher(lcm_url, profile.name, profile.scale, state_channel,
+                                       realtime)
+        except ValueError as exc:
+            raise click.BadParameter(str(exc), param_hint="--lcm-url") from None
+    bar = None
+    if progress or (progress is None and sys.stderr.isatty()):
+        total = make_trajectory(plan, profile).duration + settle_time
+        bar = FlightProgress(total, force=bool(progress))
+
+    def finish(report: dict) -> dict:
+        if bar is not None:
+            bar.close(report["flight_time_s"])
+        if publisher is None:
+            return {}
+        publisher.end_leg(report["flight_time_s"])
+        publisher.close()
+        return {"lcm_url": lcm_url, "state_channel": state_channel,
+                "states_published": publisher.sequence}
+
+    if publisher is None and bar is None:
+        return None, rate, finish
+
+    def on_progress(t: float, state: dict) -> bool:
+        if bar is not None:
+            bar.update(t)
+        return False
+
+    callback = publisher.callback(on_progress) if publisher is not None else on_progress
+    return callback, (rate if publisher is not None else 10.0), finish
+
+
 def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
                    history_rate: float, output: str | None, plot: str | None, as_json: bool,
-                   extra: dict | None = None) -> int:
+                   extra: dict | None = None, live: dict | None = None) -> int:
     """Simulate, write what was asked and print the report; exit status 0 if the flight
-    completed, 1 on a crash or a divergence."""
+    completed, 1 on a crash or a divergence. ``live``: the LIVE_OPTIONS."""
     from pyhhpso import sim
 
     if not step > 0:
@@ -47,9 +120,11 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
         wind_xyz = None if wind is None else sim.parse_wind(wind)
     except ValueError as exc:
         raise click.BadParameter(str(exc), param_hint="--wind") from None
+    callback, callback_rate, finish = live_callback(plan, vehicle, **(live or {}))
     flight = sim.simulate(plan, scenario, vehicle, wind=wind_xyz, step=step,
-                          history_rate=history_rate)
-    report = dict(extra or {}, **flight.report)
+                          history_rate=history_rate, callback=callback,
+                          callback_rate=callback_rate)
+    report = dict(extra or {}, **flight.report, **finish(flight.report))
     if output is not None:
         sim.write_flight_csv(output, flight)
         report["output"] = output
@@ -90,7 +165,8 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
                    "is a built-in one].")
 @sim_options
 def command(plan_file: str, scenario: str | None, vehicle: str, wind: str | None, step: float,
-            history_rate: float, output: str | None, plot: str | None, as_json: bool) -> int:
+            history_rate: float, output: str | None, plot: str | None, as_json: bool,
+            **live) -> int:
     """Fly a plan (written by `hhpso plan -o PLAN.json`) on a physically simulated
     quadrotor (ODE): the plan timed for the vehicle as by `hhpso export`, tracked by a
     geometric SE(3) controller, over the scenario's terrain among its no-fly zones scaled
@@ -104,9 +180,10 @@ def command(plan_file: str, scenario: str | None, vehicle: str, wind: str | None
       hhpso plan --scenario 4 -o plan.json
       hhpso simulate plan.json --plot flight.png
       hhpso simulate plan.json --vehicle crazyflie --wind 0.3,0,0 -o flight.csv --json
+      hhpso simulate plan.json --lcm-url udpm://239.255.76.67:7667?ttl=0 --realtime
     """
     from pyhhpso.trajectory import read_plan
 
     result = read_plan(plan_file)
     return fly_and_report(result, scenario, vehicle, wind, step, history_rate, output, plot,
-                          as_json)
+                          as_json, live=live)

@@ -68,7 +68,8 @@ def scenario_of(plan: PlanLike, scenario=None) -> _core.Scenario:
 
 def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
              scale: float | None = None, wind=None, step: float = 0.001,
-             history_rate: float = 100.0, settle_time: float = 1.0) -> Flight:
+             history_rate: float = 100.0, settle_time: float = 1.0, callback=None,
+             callback_rate: float = 50.0) -> Flight:
     """Time the plan for the vehicle (:func:`pyhhpso.make_trajectory`) and fly it.
 
     The report: ``outcome`` (completed, crashed, diverged), ``reached_goal`` and
@@ -77,6 +78,10 @@ def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
     scenario metres), ``zone_intrusions`` (flown segments at the history rate touching a
     no-fly zone), ``saturation_time_s``, and for a crash or divergence ``event`` (what was
     hit, or why), ``event_time_s`` and ``event_position_m``.
+
+    ``callback(t, state)``, when given, is called at ``callback_rate`` Hz of simulated time
+    with the state dict (position, velocity, quaternion, body_rates, motor_speeds); True
+    ends the flight there (e.g. :class:`pyhhpso.lcm_state.StatePublisher` publishes it).
     """
     if not HAVE_SIM:
         raise ValueError("pyhhpso was built without the simulator (hhpso::sim needs ODE)")
@@ -85,9 +90,15 @@ def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
     world = scenario_of(plan, scenario)
     profile = load_vehicle(vehicle)
     trajectory = make_trajectory(plan, profile, scale)
-    report, history = _core.simulate_flight(world, trajectory, step=step,
-                                            history_rate=history_rate, wind=wind,
-                                            settle_time=settle_time)
+    if callback is None:
+        report, history = _core.simulate_flight(world, trajectory, step=step,
+                                                history_rate=history_rate, wind=wind,
+                                                settle_time=settle_time)
+    else:
+        simulator = _core.Simulator(world, trajectory.vehicle, trajectory.scale, step=step,
+                                    history_rate=history_rate, wind=wind,
+                                    settle_time=settle_time)
+        report, history = simulator.fly(trajectory, callback, callback_rate)
     report["wind_m_s"] = list(wind) if wind is not None else [0.0, 0.0, 0.0]
     return Flight(report, history, trajectory, world)
 

@@ -1,0 +1,117 @@
+"""``hhpso sim``: the simulator as a process; ``hhpso sim serve`` flies what LCM sends it."""
+
+from __future__ import annotations
+
+import click
+
+from pyhhpso.io import dumps_json
+
+
+@click.group("sim")
+def command() -> None:
+    """The simulated quadrotor as a process driven over LCM.
+
+    \b
+    Examples:
+      hhpso sim serve --lcm-url udpm://239.255.76.67:7667?ttl=0
+    """
+
+
+def _describe(event: dict) -> str:
+    n = event["trajectory"]
+    plan = ""
+    if "algorithm" in event:
+        plan = f" ({event['scenario']}, {event['algorithm']} seed {event['seed']})"
+    if event["outcome"] == "skipped":
+        return f"trajectory {n}{plan}: skipped: {event['reason']}"
+    leg = ""
+    if event.get("connecting"):
+        c = event["connecting"]
+        leg = f" after a {c['kind']} connecting leg of {c['flight_time_s']:.2f} s"
+    line = (f"trajectory {n}{plan}: {event['outcome']}{leg}, flown {event['flight_time_s']:.2f} s"
+            f" of {event['duration_s']:.2f} s, tracking RMS {event['rms_tracking_error_m']:.4f}"
+            f" max {event['max_tracking_error_m']:.4f} m, final distance "
+            f"{event['final_distance_m']:.3f} m")
+    if "event" in event:
+        p = event["event_position_m"]
+        line += (f"; {event['event']} at t = {event['event_time_s']:.2f} s at "
+                 f"({p[0]:.2f}, {p[1]:.2f}, {p[2]:.2f})")
+    return line
+
+
+@command.command("serve")
+@click.option("--lcm-url", "lcm_url", required=True, metavar="URL",
+              help="The LCM to listen and publish on, e.g. udpm://239.255.76.67:7667?ttl=0.")
+@click.option("--scenario", "scenario", default=None, metavar="1|2|3|4|FILE",
+              help="The world flown in [default: the one the first plan's summary names].")
+@click.option("--vehicle", default="generic", show_default=True, metavar="NAME|FILE",
+              help="Vehicle profile with a body and controller: generic, crazyflie or a "
+                   "profile JSON file. Received paths are timed for it.")
+@click.option("--channel", "channel", default="HHPSO_TRAJECTORY", show_default=True,
+              metavar="NAME", help="Base trajectory channel (as hhpso plan --lcm-channel): "
+                                   "NAME_BSPLINE is flown, NAME_SUMMARY names the plan.")
+@click.option("--state-channel", "state_channel", default="HHPSO_STATE", show_default=True,
+              metavar="NAME", help="LCM channel of the published state (lcmt_vehicle_state).")
+@click.option("--state-rate", "state_rate", type=float, default=50.0, show_default=True,
+              metavar="HZ", help="States published per second of simulated time.")
+@click.option("--realtime", is_flag=True,
+              help="Fly at the wall clock's pace (else as fast as the simulation runs).")
+@click.option("--step", type=float, default=0.001, show_default=True, metavar="S",
+              help="Fixed simulation step (s).")
+@click.option("--wind", default=None, metavar="X,Y,Z",
+              help="Constant wind (m/s, world frame: x east, y north, z up).")
+@click.option("--seed", type=int, default=0, show_default=True, metavar="N",
+              help="Seed of the connecting legs planned when a straight one is blocked.")
+@click.option("--json", "as_json", is_flag=True,
+              help="Print one JSON object a line per trajectory instead of text.")
+def serve(lcm_url: str, scenario: str | None, vehicle: str, channel: str, state_channel: str,
+          state_rate: float, realtime: bool, step: float, wind: str | None, seed: int,
+          as_json: bool) -> int:
+    """Run a simulated quadrotor that flies every trajectory published on the LCM (by
+    `hhpso plan --lcm-url URL`) and publishes its state while it flies, until SIGINT or
+    SIGTERM (exit 130 / 143).
+
+    The first trajectory is flown from its start; each later one from where the vehicle
+    is, after a connecting leg to its start (straight when clear, else planned). A
+    trajectory arriving mid-flight replaces the current one. One line per trajectory on
+    stdout: its outcome and tracking errors.
+
+    \b
+    Examples:
+      hhpso sim serve --lcm-url udpm://239.255.76.67:7667?ttl=0 --realtime
+      # in another terminal:
+      hhpso plan --scenario 4 --seed 1 --lcm-url udpm://239.255.76.67:7667?ttl=0
+    """
+    from pyhhpso import sim
+    from pyhhpso.lcm_state import check_rate
+    from pyhhpso.sim_serve import SimServer
+
+    try:
+        check_rate(state_rate)
+    except ValueError as exc:
+        raise click.BadParameter(str(exc), param_hint="--state-rate") from None
+    if not step > 0:
+        raise click.BadParameter(f"must be > 0, got {step}", param_hint="--step")
+    try:
+        wind_xyz = None if wind is None else sim.parse_wind(wind)
+    except ValueError as exc:
+        raise click.BadParameter(str(exc), param_hint="--wind") from None
+
+    def on_event(event: dict) -> None:
+        click.echo(dumps_json(event, indent=None).strip() if as_json else _describe(event))
+
+    try:
+        server = SimServer(lcm_url, scenario, vehicle, channel=channel,
+                           state_channel=state_channel, state_rate=state_rate,
+                           realtime=realtime, step=step, wind=wind_xyz, seed=seed,
+                           on_event=on_event)
+    except ValueError as exc:
+        if "LCM URL" in str(exc):
+            raise click.BadParameter(str(exc), param_hint="--lcm-url") from None
+        raise
+    click.echo(f"hhpso sim serve: {server.profile.name} listening on {lcm_url} channel "
+               f"{server.channels['bspline']}; state on {state_channel} at {state_rate:g} Hz",
+               err=True)
+    server.serve()
+    return 0
+

@@ -1,0 +1,308 @@
+"""A simulated vehicle driven over LCM (``hhpso sim serve``): it listens on the trajectory
+channels that ``hhpso plan --lcm-url`` publishes, flies each trajectory it receives from
+where it is, and publishes its state (:mod:`pyhhpso.lcm_state`) while it flies.
+
+What is flown: the B-spline of ``BASE_BSPLINE`` (the exact geometry, in the sender's
+vehicle metres), brought back to scenario metres and timed for the server's own vehicle
+(:class:`pyhhpso.Trajectory`), so a ``generic`` sender and a ``generic`` server fly the very
+trajectory published, and a ``crazyflie`` server flies the same path at its own scale and
+limits. The ``BASE_SUMMARY`` sent just before it names the scenario and the planner.
+
+* The first trajectory is flown from its start (the vehicle placed there at rest).
+* A later one is flown on from the current state: when the vehicle is more than half a
+  scenario metre from the trajectory's start it first flies a connecting leg there, a
+  straight line when that line keeps clear of the terrain and the no-fly zones, else a
+  path planned with HHPSO from the current position to the start.
+* A trajectory arriving during a flight replaces the current one: the flight stops at the
+  next state callback and the new trajectory is flown on from there.
+* After a crash or a divergence the next trajectory starts afresh from its own start.
+
+Each trajectory ends with one event (a dict) given to ``on_event``: its number, outcome
+(completed, replaced, crashed, diverged, skipped), the connecting leg, the tracking errors,
+the final distance and the plan's summary.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+
+import numpy as np
+
+from . import _core
+from .lcm_export import DEFAULT_CHANNEL, channels
+from .lcm_state import DEFAULT_STATE_CHANNEL, DEFAULT_STATE_RATE_HZ, StatePublisher, check_rate, \
+    open_lcm
+from .scenarios import load_scenario
+from .trajectory import VehicleLike, load_vehicle, make_trajectory
+
+#: Closer than this to a trajectory's start (scenario metres), no connecting leg is flown.
+START_TOLERANCE = 0.5
+#: Spacing of the points at which a straight connecting leg is checked against the zones.
+ZONE_CHECK_SPACING = 0.1
+
+
+def trajectory_from_bspline(message, vehicle: VehicleLike = "generic",
+                            scale: float | None = None) -> _core.Trajectory:
+    """The trajectory of an ``lcmt_bspline`` message, timed for ``vehicle`` (at its scale,
+    or ``scale``); ValueError naming the field of a malformed message."""
+    if message.degree != _core.Trajectory.degree():
+        raise ValueError(f"lcmt_bspline degree must be {_core.Trajectory.degree()}, "
+                         f"got {message.degree}")
+    if not (message.scale > 0 and np.isfinite(message.scale)):
+        raise ValueError(f"lcmt_bspline scale must be > 0, got {message.scale}")
+    control = np.asarray(message.control_points, dtype=np.float64).reshape(-1, 3)
+    if len(control) != message.num_control_points:
+        raise ValueError(f"lcmt_bspline num_control_points is {message.num_control_points}, "
+                         f"got {len(control)} points")
+    return _core.Trajectory(control / message.scale, load_vehicle(vehicle), scale)
+
+
+def bspline_message(trajectory: _core.Trajectory, utime: int = 0):
+    """The ``lcmt_bspline`` of a trajectory (what ``hhpso plan --lcm-url`` publishes)."""
+    from .lcmtypes import lcmt_bspline
+
+    m = lcmt_bspline()
+    m.utime, m.degree = int(utime), trajectory.degree()
+    knots = np.asarray(trajectory.knots, dtype=np.float64)
+    control = np.asarray(trajectory.control_points, dtype=np.float64)
+    m.num_knots, m.knots = len(knots), knots.tolist()
+    m.num_control_points, m.control_points = len(control), control.tolist()
+    m.duration_s, m.scale = float(trajectory.duration), float(trajectory.scale)
+    return m
+
+
+def straight_leg_is_clear(world: _core.Scenario, a, b) -> bool:
+    """Whether the straight segment a -> b (scenario metres) stays above the terrain (by
+    half the lower of h_safe and the endpoints' own clearance) and out of every zone."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    terrain = world.terrain
+    ends = min(a[2] - terrain.height(a[0], a[1]), b[2] - terrain.height(b[0], b[1]))
+    margin = 0.5 * max(0.0, min(world.limits.h_safe, ends))
+    if terrain.min_clearance_along(a, b) <= margin:
+        return False
+    count = max(2, int(np.ceil(np.linalg.norm(b - a) / ZONE_CHECK_SPACING)) + 1)
+    points = np.linspace(a, b, count)
+    return not any(bool(np.any(zone.contains(points))) for zone in world.no_fly_zones)
+
+
+def connecting_leg(world: _core.Scenario, a, b, vehicle: VehicleLike, scale: float,
+                   seed: int = 0) -> tuple[_core.Trajectory, str]:
+    """A trajectory from a to b (scenario metres) for the vehicle and its kind: "straight"
+    when the segment is clear, else "planned" (HHPSO from a to b with ``seed``).
+    ValueError when no clear leg is found."""
+    from .planner import plan
+
+    profile = load_vehicle(vehicle)
+    if straight_leg_is_clear(world, a, b):
+        return _core.Trajectory(np.linspace(a, b, 4), profile, scale), "straight"
+    leg_world = world.copy()
+    leg_world.start, leg_world.goal = np.asarray(a, float), np.asarray(b, float)
+    result = plan(leg_world, seed=seed)
+    if not result.strict_success:
+        raise ValueError(f"no clear connecting leg from {np.round(a, 2).tolist()} to "
+                         f"{np.round(b, 2).tolist()} (the straight line is blocked and the "
+                         "planned one does not succeed)")
+    return make_trajectory(result, profile, scale), "planned"
+
+
+class SimServer:
+    """The serving loop of ``hhpso sim serve`` (see the module's documentation).
+
+    ``lcm_or_url`` is an LCM URL or an ``lcm.LCM`` (a ``memq://`` one shared with the
+    publisher in the same process). ``scenario`` defaults to the one the first plan's
+    summary names. Run :meth:`serve` (in any thread); :meth:`stop` ends it from another.
+    """
+
+    def __init__(self, lcm_or_url, scenario=None, vehicle: VehicleLike = "generic", *,
+                 channel: str = DEFAULT_CHANNEL, state_channel: str = DEFAULT_STATE_CHANNEL,
+                 state_rate: float = DEFAULT_STATE_RATE_HZ, realtime: bool = False,
+                 step: float = 0.001, wind=None, seed: int = 0,
+                 on_event: Callable[[dict], None] | None = None) -> None:
+        if not isinstance(channel, str) or not channel:
+            raise ValueError(f"trajectory channel must be a non-empty name, got {channel!r}")
+        self.state_rate = check_rate(state_rate)
+        if not (step > 0 and np.isfinite(step)):
+            raise ValueError(f"step must be > 0 (s), got {step}")
+        self.profile = load_vehicle(vehicle)
+        self.world = None if scenario is None else (
+            scenario if isinstance(scenario, _core.Scenario) else load_scenario(scenario))
+        self.lc = open_lcm(lcm_or_url) if isinstance(lcm_or_url, str) else lcm_or_url
+        self.channels = channels(channel)
+        self.publisher = StatePublisher(self.lc, self.profile.name, self.profile.scale,
+                                        state_channel, realtime)
+        self.step, self.wind, self.seed = float(step), wind, int(seed)
+        self.on_event = on_event
+        self.events: list[dict] = []
+        self.simulator: _core.Simulator | None = None
+        self._placed = False        # the vehicle flies (no crash or divergence since placed)
+        self._pending = None        # (bspline message, summary) waiting to be flown
+        self._summary = None        # the last summary received
+        self._count = 0             # trajectories received
+        self._failures = 0          # LCM waits failed in a row
+        self._stop = threading.Event()
+        self.lc.subscribe(self.channels["bspline"], self._on_bspline)
+        self.lc.subscribe(self.channels["summary"], self._on_summary)
+
+    # --- LCM handlers -----------------------------------------------------------------
+    def _on_summary(self, channel: str, data: bytes) -> None:
+        from .lcmtypes import lcmt_plan_summary
+
+        try:
+            self._summary = lcmt_plan_summary.decode(data)
+        except (ValueError, OSError, IndexError):
+            self._summary = None
+
+    def _on_bspline(self, channel: str, data: bytes) -> None:
+        from .lcmtypes import lcmt_bspline
+
+        summary = self._summary
+        self._summary = None
+        try:
+            message = lcmt_bspline.decode(data)
+        except (ValueError, OSError, IndexError) as exc:
+            self._emit({"trajectory": self._count, "outcome": "skipped",
+                        "reason": f"undecodable lcmt_bspline: {exc}"})
+            self._count += 1
+            return
+        if summary is not None and summary.utime != message.utime:
+            summary = None  # not the same plan's
+        if self._pending is not None:  # never flown: replaced before it started
+            self._emit(self._skipped(self._pending, "replaced by a newer trajectory before "
+                                                    "it was flown"))
+        self._pending = (self._count, message, summary)
+        self._count += 1
+
+    # --- the loop ---------------------------------------------------------------------
+    def stop(self) -> None:
+        """End :meth:`serve` (from another thread or a callback): the current flight stops
+        at its next state callback."""
+        self._stop.set()
+
+    @property
+    def stopped(self) -> bool:
+        return self._stop.is_set()
+
+    def serve(self, max_trajectories: int | None = None, poll_ms: int = 100) -> list[dict]:
+        """Receive and fly trajectories until :meth:`stop` (or ``max_trajectories``
+        events); returns the events."""
+        while not self._stop.is_set():
+            if max_trajectories is not None and len(self.events) >= max_trajectories:
+                break
+            if self._pending is None:
+                self._wait(poll_ms)
+                continue
+            job, self._pending = self._pending, None
+            self._emit(self._fly(*job))
+        return self.events
+
+    def _wait(self, poll_ms: int) -> None:
+        """Handle what arrives within poll_ms. A signal interrupts the wait with an OSError
+        (EINTR) and its Python handler runs right after; only lasting failures are raised."""
+        try:
+            self.lc.handle_timeout(poll_ms)
+            self._failures = 0
+        except OSError:
+            self._failures += 1
+            if self._failures >= 10:
+                raise OSError("LCM stopped working: lcm_handle_timeout() failed 10 times "
+                              "in a row") from None
+
+    def _emit(self, event: dict) -> None:
+        self.events.append(event)
+        if self.on_event is not None:
+            self.on_event(event)
+
+    def _skipped(self, job, reason: str) -> dict:
+        number, _, summary = job
+        return dict(self._summary_fields(summary), trajectory=number, outcome="skipped",
+                    reason=reason)
+
+    @staticmethod
+    def _summary_fields(summary) -> dict:
+        if summary is None:
+            return {}
+        return {"scenario": summary.scenario, "algorithm": summary.algorithm,
+                "seed": int(summary.seed), "plan_strict_success": bool(summary.strict_success)}
+
+    def _world_for(self, summary):
+        if self.world is not None:
+            if summary is not None and summary.scenario and summary.scenario != self.world.name:
+                raise ValueError(f"planned for {summary.scenario!r}, this server flies "
+                                 f"{self.world.name!r}")
+            return self.world
+        if summary is None or not summary.scenario:
+            raise ValueError("no scenario: the plan's summary did not arrive with it; give "
+                             "the server one (--scenario)")
+        self.world = load_scenario(summary.scenario)
+        return self.world
+
+    def _callback(self, t: float, state: dict) -> bool:
+        self.publisher.publish(t, state)
+        while self.lc.handle_timeout(0) > 0:  # take what has arrived meanwhile
+            pass
+        return self._pending is not None or self._stop.is_set()
+
+    def _leg(self, fly, trajectory, number: int, connecting: bool) -> dict:
+        self.publisher.begin_leg(number, connecting)
+        report, _ = fly(trajectory, self._callback, self.state_rate)
+        self.publisher.end_leg(report["flight_time_s"])
+        if report["outcome"] != "completed":
+            self._placed = False
+        return report
+
+    def _fly(self, number: int, message, summary) -> dict:
+        event = dict(self._summary_fields(summary), trajectory=number)
+        try:
+            world = self._world_for(summary)
+            trajectory = trajectory_from_bspline(message, self.profile)
+        except ValueError as exc:
+            return dict(event, outcome="skipped", reason=str(exc))
+        scale = self.profile.scale
+        event["duration_s"] = trajectory.duration
+        if self.simulator is None:
+            self.simulator = _core.Simulator(world, self.profile, scale, step=self.step,
+                                             wind=self.wind)
+        sim = self.simulator
+        event["connecting"] = None
+        if self._placed:
+            here = np.asarray(sim.state()["position"]) / scale
+            start = np.asarray(trajectory.control_points[0]) / scale
+            if np.linalg.norm(here - start) > START_TOLERANCE:
+                try:
+                    leg, kind = connecting_leg(world, here, start, self.profile, scale,
+                                               self.seed)
+                except ValueError as exc:
+                    return dict(event, outcome="skipped", reason=str(exc))
+                r = self._leg(sim.fly_on, leg, number, True)
+                event["connecting"] = {"kind": kind, "duration_s": leg.duration,
+                                       "flight_time_s": r["flight_time_s"],
+                                       "max_tracking_error_m": r["max_tracking_error_m"]}
+                if r["outcome"] != "completed" or r.get("stopped"):
+                    return dict(event, **self._outcome(r, connecting=True))
+            report = self._leg(sim.fly_on, trajectory, number, False)
+        else:
+            report = self._leg(sim.fly, trajectory, number, False)
+            self._placed = report["outcome"] == "completed"
+        return dict(event, **self._outcome(report))
+
+    def _outcome(self, report: dict, connecting: bool = False) -> dict:
+        outcome = report["outcome"]
+        if outcome == "completed" and report.get("stopped"):
+            outcome = "stopped" if self._stop.is_set() else "replaced"
+        out = {"outcome": outcome, "flight_time_s": report["flight_time_s"],
+               "reached_goal": bool(report["reached_goal"]),
+               "final_distance_m": report["final_distance_m"],
+               "rms_tracking_error_m": report["rms_tracking_error_m"],
+               "max_tracking_error_m": report["max_tracking_error_m"],
+               "states_published": self.publisher.sequence}
+        if report["outcome"] != "completed":
+            out.update(event=report["event"], event_time_s=report["event_time_s"],
+                       event_position_m=report["event_position_m"])
+        if connecting:
+            out["on_connecting_leg"] = True
+        return out
+
+
+__all__ = ["START_TOLERANCE", "SimServer", "bspline_message", "connecting_leg",
+           "straight_leg_is_clear", "trajectory_from_bspline"]

@@ -1,0 +1,213 @@
+"""`hhpso sim serve` (pyhhpso.sim_serve): the exchange in one process over memq:// (the
+server loop in a thread, plans published, states received, a trajectory replacing the one
+in flight, then stopped); the two processes over UDP multicast in a private network
+namespace; SIGTERM / SIGINT end it with 143 / 130 and one line; bad options exit 2."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import pyhhpso
+from pyhhpso import sim
+from pyhhpso.sim_serve import (SimServer, bspline_message, connecting_leg,
+                               straight_leg_is_clear, trajectory_from_bspline)
+
+from clitools import assert_one_line_error, hhpso_executable, run_script
+
+lcm = pytest.importorskip("lcm")
+pytestmark = [
+    pytest.mark.skipif(not pyhhpso._core.HAVE_LCM, reason="pyhhpso built without LCM"),
+    pytest.mark.skipif(not sim.HAVE_SIM, reason="pyhhpso built without hhpso::sim (ODE)"),
+]
+
+from pyhhpso.lcmtypes import lcmt_plan_summary, lcmt_vehicle_state  # noqa: E402
+
+from test_lcm_export import _namespace_or_skip  # noqa: E402
+
+
+def _publish_plan(lc, result, utime):
+    """What `hhpso plan --lcm-url` publishes that the server reads: summary, B-spline."""
+    summary = lcmt_plan_summary()
+    summary.utime, summary.scenario, summary.algorithm = utime, result.scenario, result.algorithm
+    summary.seed, summary.success = result.seed, result.success
+    summary.strict_success = result.strict_success
+    lc.publish("HHPSO_TRAJECTORY_SUMMARY", summary.encode())
+    tr = pyhhpso.make_trajectory(result, "generic")
+    lc.publish("HHPSO_TRAJECTORY_BSPLINE", bspline_message(tr, utime).encode())
+    return tr
+
+
+def test_bspline_message_gives_back_the_trajectory():
+    result = pyhhpso.plan("scenario2", seed=1)
+    sent = pyhhpso.make_trajectory(result, "generic")
+    back = trajectory_from_bspline(bspline_message(sent), "generic")
+    assert back.duration == sent.duration
+    np.testing.assert_array_equal(back.control_points, sent.control_points)
+    # The same geometry timed for another vehicle, at its scale.
+    cf = trajectory_from_bspline(bspline_message(sent), "crazyflie")
+    np.testing.assert_allclose(cf.control_points, sent.control_points * 0.1, rtol=1e-12)
+    bad = bspline_message(sent)
+    bad.scale = 0.0
+    with pytest.raises(ValueError, match="scale"):
+        trajectory_from_bspline(bad)
+
+
+def test_connecting_legs_go_around_what_blocks_the_straight_line():
+    world = pyhhpso.load_scenario("scenario4")
+    start, goal = np.asarray(world.start), np.asarray(world.goal)
+    assert not straight_leg_is_clear(world, goal, start)  # zones lie between
+    leg, kind = connecting_leg(world, goal, start, "generic", 1.0, seed=0)
+    assert kind == "planned"
+    np.testing.assert_allclose(leg.control_points[0], goal)
+    np.testing.assert_allclose(leg.control_points[-1], start)
+    up = start + [0.0, 0.0, 5.0]
+    leg, kind = connecting_leg(world, start, up, "generic", 1.0)
+    assert kind == "straight" and leg.length == pytest.approx(5.0)
+
+
+def test_serve_in_one_process_over_memq():
+    lc = lcm.LCM("memq://")
+    events, states = [], []
+    server = SimServer(lc, None, "generic", state_rate=20.0, on_event=events.append)
+    first, second = pyhhpso.plan("scenario1", seed=0), pyhhpso.plan("scenario1", seed=1)
+    replaced = []
+
+    def on_state(channel, data):
+        m = lcmt_vehicle_state.decode(data)
+        states.append(m)
+        # Mid-flight, after 2 s of the first trajectory, the second one arrives.
+        if m.trajectory == 0 and m.t >= 2.0 and not replaced:
+            replaced.append(_publish_plan(lc, second, 2))
+
+    lc.subscribe("HHPSO_STATE", on_state)
+    thread = threading.Thread(target=server.serve, daemon=True)
+    thread.start()
+    _publish_plan(lc, first, 1)
+    end = time.monotonic() + 120
+    while len(events) < 2 and time.monotonic() < end and thread.is_alive():
+        time.sleep(0.05)
+    server.stop()
+    thread.join(10)
+    assert not thread.is_alive()
+    assert [e["trajectory"] for e in events] == [0, 1], events
+    a, b = events
+    assert a["outcome"] == "replaced" and a["scenario"] == "scenario1" and a["seed"] == 0
+    assert a["flight_time_s"] == pytest.approx(2.0, abs=0.06)
+    assert b["outcome"] == "completed" and b["reached_goal"] and b["seed"] == 1
+    assert b["connecting"]["kind"] in ("straight", "planned")
+    assert b["max_tracking_error_m"] < 1.0
+    assert b["duration_s"] == replaced[0].duration
+    # The states: numbered without a gap, utime rising, the legs in order, and no jump in
+    # position where a flight hands over to the next (fly_on flies on from the state).
+    assert [m.sequence for m in states] == list(range(len(states)))
+    assert np.all(np.diff([m.utime for m in states]) > 0)
+    legs = [(m.trajectory, m.connecting) for m in states]
+    assert legs == sorted(legs, key=lambda leg: (leg[0], not leg[1]))
+    assert {(0, False), (1, True), (1, False)} == set(legs)
+    p = np.array([m.position for m in states])
+    assert np.linalg.norm(np.diff(p, axis=0), axis=1).max() < 2 * 5.0 / 20.0
+    np.testing.assert_allclose(p[-1], second.waypoints[-1], atol=0.5)
+    assert states[-1].sequence + 1 == b["states_published"]
+
+
+def test_serve_skips_a_plan_for_another_scenario():
+    lc = lcm.LCM("memq://")
+    events = []
+    server = SimServer(lc, "scenario2", "generic", on_event=events.append)
+    _publish_plan(lc, pyhhpso.plan("scenario1", seed=0), 5)
+    assert server.serve(max_trajectories=1) == events
+    assert events[0]["outcome"] == "skipped" and "scenario2" in events[0]["reason"]
+
+
+def test_two_processes_over_udp_multicast(tmp_path):
+    """`hhpso sim serve` and `hhpso plan --lcm-url` in two processes and a state listener in
+    a third, inside a private network namespace with loopback multicast; SIGTERM then ends
+    the server with 143 and one line."""
+    _namespace_or_skip()
+    url = "udpm://239.255.76.67:7667?ttl=0"
+    hhpso = hhpso_executable()
+    out, err, got, ready = (tmp_path / n for n in ("serve.out", "serve.err", "states.json",
+                                                   "ready"))
+    listener = textwrap.dedent(f"""\
+        import json, sys, time, lcm
+        from pyhhpso.lcmtypes import lcmt_vehicle_state
+        lc, seen = lcm.LCM("{url}"), []
+        lc.subscribe("HHPSO_STATE", lambda ch, d: seen.append(lcmt_vehicle_state.decode(d).t))
+        open("{ready}", "w").close()
+        end = time.time() + 60
+        while len(seen) < 20 and time.time() < end:
+            lc.handle_timeout(200)
+        json.dump(seen, open("{got}", "w"))
+        """)
+    script = textwrap.dedent(f"""\
+        set -e
+        ip link set lo up multicast on
+        ip route add 224.0.0.0/4 dev lo
+        "{hhpso}" sim serve --lcm-url "{url}" --json --realtime >"{out}" 2>"{err}" &
+        server=$!
+        for i in $(seq 1 300); do grep -q listening "{err}" && break; sleep 0.1; done
+        "{sys.executable}" -c '{listener}' &
+        states=$!
+        for i in $(seq 1 300); do [ -f "{ready}" ] && break; sleep 0.1; done
+        "{hhpso}" plan --scenario 2 --seed 3 --lcm-url "{url}" >/dev/null
+        wait $states
+        kill -TERM $server
+        set +e
+        wait $server
+        echo "server exit $?"
+        """)
+    p = subprocess.run(["unshare", "-n", "sh", "-c", script], capture_output=True, text=True,
+                       timeout=180)
+    assert p.returncode == 0, p.stderr
+    assert "server exit 143" in p.stdout, (p.stdout, err.read_text())
+    seen = json.loads(got.read_text())
+    assert len(seen) >= 20 and np.all(np.diff(seen) > 0)
+    lines = err.read_text().strip().splitlines()
+    assert lines[-1] == "Error: interrupted by SIGTERM" and "Traceback" not in err.read_text()
+    # Stopped in mid-flight (real-time pacing): the line of the flight it was in.
+    events = [json.loads(line) for line in out.read_text().splitlines()]
+    assert len(events) <= 1
+
+
+@pytest.mark.parametrize("sig, code, name", [(signal.SIGTERM, 143, "SIGTERM"),
+                                             (signal.SIGINT, 130, "SIGINT")])
+def test_signals_end_serve_with_one_line(sig, code, name):
+    p = subprocess.Popen([hhpso_executable(), "sim", "serve", "--lcm-url", "memq://",
+                          "--scenario", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    try:
+        ready = p.stderr.readline()
+        assert "listening" in ready, ready
+        p.send_signal(sig)
+        out, err = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == code, err
+    assert err.strip().splitlines() == [f"Error: interrupted by {name}"] and out == ""
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--lcm-url", "bogus"], "bogus"),
+    (["--lcm-url", "tcpq://127.0.0.1:1"], "tcpq"),
+    (["--lcm-url", "memq://", "--state-rate", "0"], "--state-rate"),
+    (["--lcm-url", "memq://", "--state-rate", "-1"], "--state-rate"),
+    (["--lcm-url", "memq://", "--step", "0"], "--step"),
+    (["--lcm-url", "memq://", "--vehicle", "nosuch"], "nosuch"),
+    (["--lcm-url", "memq://", "--scenario", "9"], "9"),
+    ([], "--lcm-url"),
+])
+def test_bad_serve_options_are_one_line(args, fragment):
+    r = run_script("sim", "serve", *args)
+    assert_one_line_error(r, fragment)
+    assert os.environ.get("HHPSO_DEBUG") is None
