@@ -38,6 +38,8 @@ from .trajectory import VehicleLike, load_vehicle, make_trajectory
 
 #: Closer than this to a trajectory's start (scenario metres), no connecting leg is flown.
 START_TOLERANCE = 0.5
+#: The degree of every hhpso B-spline (cubic, clamped).
+DEGREE = 3
 #: Spacing of the points at which a straight connecting leg is checked against the zones.
 ZONE_CHECK_SPACING = 0.1
 
@@ -46,9 +48,8 @@ def trajectory_from_bspline(message, vehicle: VehicleLike = "generic",
                             scale: float | None = None) -> _core.Trajectory:
     """The trajectory of an ``lcmt_bspline`` message, timed for ``vehicle`` (at its scale,
     or ``scale``); ValueError naming the field of a malformed message."""
-    if message.degree != _core.Trajectory.degree():
-        raise ValueError(f"lcmt_bspline degree must be {_core.Trajectory.degree()}, "
-                         f"got {message.degree}")
+    if message.degree != DEGREE:
+        raise ValueError(f"lcmt_bspline degree must be {DEGREE}, got {message.degree}")
     if not (message.scale > 0 and np.isfinite(message.scale)):
         raise ValueError(f"lcmt_bspline scale must be > 0, got {message.scale}")
     control = np.asarray(message.control_points, dtype=np.float64).reshape(-1, 3)
@@ -63,7 +64,7 @@ def bspline_message(trajectory: _core.Trajectory, utime: int = 0):
     from .lcmtypes import lcmt_bspline
 
     m = lcmt_bspline()
-    m.utime, m.degree = int(utime), trajectory.degree()
+    m.utime, m.degree = int(utime), DEGREE
     knots = np.asarray(trajectory.knots, dtype=np.float64)
     control = np.asarray(trajectory.control_points, dtype=np.float64)
     m.num_knots, m.knots = len(knots), knots.tolist()

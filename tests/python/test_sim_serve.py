@@ -166,8 +166,9 @@ def test_two_processes_over_udp_multicast(tmp_path):
         wait $server
         echo "server exit $?"
         """)
+    # Not from the repository root, where the source folder pyhhpso/ would be imported.
     p = subprocess.run(["unshare", "-n", "sh", "-c", script], capture_output=True, text=True,
-                       timeout=180)
+                       timeout=180, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert "server exit 143" in p.stdout, (p.stdout, err.read_text())
     seen = json.loads(got.read_text())
