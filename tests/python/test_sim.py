@@ -70,8 +70,12 @@ def test_simulator_keeps_the_vehicle_between_flights():
     def fail(t, state):
         raise RuntimeError("from the callback")
 
+    # Flown on from where the vehicle is (back's start is 30 m behind it now: a divergence
+    # at the first step, before any callback).
+    end = simulator.state()["position"]
+    onward = pyhhpso.make_trajectory(np.linspace(end, end - [0.0, 10.0, 0.0], 6), vehicle)
     with pytest.raises(RuntimeError, match="from the callback"):
-        simulator.fly_on(back, fail)
+        simulator.fly_on(onward, fail)
 
 
 def test_flying_through_a_zone_is_a_crash():
