@@ -108,3 +108,18 @@ def test_bad_live_options_are_one_line(tmp_path, args, fragment):
     assert run("plan", "--scenario", "1", "-o", plan).code == 0
     r = run_script("simulate", plan, *args)
     assert_one_line_error(r, fragment)
+
+
+def test_fly_publishes_its_flight_too(tmp_path):
+    log = tmp_path / "fly.lcmlog"
+    r = run_script("fly", "--scenario", "2", "--seed", "1", "--vehicle", "crazyflie",
+                   "--lcm-url", f"file://{log}?mode=w", "--state-channel", "CF", "--json")
+    assert r.code == 0, r.err
+    report = json.loads(r.out)
+    states, _ = read_state_log(log, "CF")
+    assert len(states) == report["states_published"] > 0
+    assert {(m.vehicle, m.scale) for m in states} == {("crazyflie", 0.1)}
+    assert report["reached_goal"]
+    goal = np.asarray(pyhhpso.load_scenario("scenario2").goal) * 0.1
+    np.testing.assert_allclose(states[-1].position, goal, atol=0.06)
+    assert states[-1].t == pytest.approx(report["flight_time_s"], abs=1 / 50)
