@@ -175,9 +175,8 @@ def test_two_processes_over_udp_multicast(tmp_path):
     assert len(seen) >= 20 and np.all(np.diff(seen) > 0)
     lines = err.read_text().strip().splitlines()
     assert lines[-1] == "Error: interrupted by SIGTERM" and "Traceback" not in err.read_text()
-    # Stopped in mid-flight (real-time pacing): the line of the flight it was in.
-    events = [json.loads(line) for line in out.read_text().splitlines()]
-    assert len(events) <= 1
+    # Ended in mid-flight (in real time the flight lasts half a minute): no line for it.
+    assert out.read_text() == ""
 
 
 @pytest.mark.parametrize("sig, code, name", [(signal.SIGTERM, 143, "SIGTERM"),
