@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
-"""Plan and fly: over seeds on each built-in scenario, plan with HHPSO, fly the plan on the
-ODE-simulated quadrotor with each vehicle profile, and print crashes, no-fly-zone
-intrusions of the flown path, tracking error (RMS and max, vehicle metres) and the
-simulation speed (simulated time / wall time, and / CPU time of this process, one core,
-1 ms step).
+"""Plan and fly: over seeds on each built-in scenario, plan with HHPSO for each vehicle
+profile (as `hhpso fly` does: the no-fly zones inflated by the vehicle's collision radius,
+unless --zone-margin says otherwise), fly the plan on the ODE-simulated quadrotor with the
+profile's controller, and print crashes, no-fly-zone intrusions of the flown path,
+tracking error (RMS and max, vehicle metres), the radar and missile exposure of the flown
+path against the plan's, and the simulation speed (simulated time / wall time, and / CPU
+time of this process, one core, 1 ms step).
 
     .venv/bin/python benchmarks/fly_plans.py                 # seeds 0-99
     .venv/bin/python benchmarks/fly_plans.py --seeds 10 --json
+    .venv/bin/python benchmarks/fly_plans.py --zone-margin 0 --controller se3
 
 Targets (issue 8): no crash, no intrusion; generic RMS <= 0.3 m and max <= 1 m; crazyflie
 (1:10) RMS <= 3 cm and max <= 10 cm; at least 100x faster than real time.
@@ -32,19 +35,30 @@ def main() -> None:
     ap.add_argument("--scenarios", default="1,2,3,4", help="built-in scenarios [1,2,3,4]")
     ap.add_argument("--vehicles", default="generic,crazyflie")
     ap.add_argument("--step", type=float, default=0.001)
+    ap.add_argument("--zone-margin", default="vehicle",
+                    help="no-fly-zone margin of the plans: 'vehicle' (collision radius / "
+                         "scale) or scenario metres [vehicle]")
+    ap.add_argument("--controller", default=None, choices=sim.CONTROLLERS,
+                    help="controller [the profile's]")
     ap.add_argument("--json", action="store_true", help="print one JSON document")
     args = ap.parse_args()
     if args.seeds < 1:
         ap.error("--seeds must be >= 1")
+    vehicles = args.vehicles.split(",")
+    margins = {v: (sim.nfz_margin(v) if args.zone_margin == "vehicle" else float(args.zone_margin))
+               for v in vehicles}
     rows = []
     for name in args.scenarios.split(","):
         scenario = pyhhpso.load_scenario(name)
         for seed in range(args.seeds):
-            result = pyhhpso.plan(scenario, "hhpso", seed)
-            for vehicle in args.vehicles.split(","):
+            for vehicle in vehicles:
+                plan_options = {}
+                if margins[vehicle] > 0:
+                    plan_options["margins"] = sim.flight_margins(margins[vehicle])
+                result = pyhhpso.plan(scenario, "hhpso", seed, **plan_options)
                 start, start_cpu = time.perf_counter(), time.process_time()
                 flight = sim.simulate(result, scenario, vehicle, step=args.step,
-                                      history_rate=100.0)
+                                      history_rate=100.0, controller=args.controller)
                 wall = time.perf_counter() - start
                 cpu = time.process_time() - start_cpu
                 r = flight.report
@@ -56,16 +70,26 @@ def main() -> None:
                              "rms": r["rms_tracking_error_m"], "max": r["max_tracking_error_m"],
                              "reached": r["reached_goal"], "flight_time": r["flight_time_s"],
                              "min_clearance": r["min_clearance_scenario_m"],
-                             "saturation": r["saturation_time_s"], "wall": wall, "cpu": cpu})
+                             "saturation": r["saturation_time_s"], "wall": wall, "cpu": cpu,
+                             "controller": r["controller"], "zone_margin": margins[vehicle],
+                             "plan_f3": r["plan_f3_radar"], "plan_f4": r["plan_f4_missile"],
+                             "flown_f3": r["flown_f3_radar"], "flown_f4": r["flown_f4_missile"]})
     summary = []
     for scenario_name in sorted({r["scenario"] for r in rows}):
-        for vehicle in args.vehicles.split(","):
+        for vehicle in vehicles:
             sel = [r for r in rows if r["scenario"] == scenario_name and r["vehicle"] == vehicle]
             rms = np.array([r["rms"] for r in sel])
             worst = np.array([r["max"] for r in sel])
             rms_t, max_t = TARGETS.get(vehicle, (np.inf, np.inf))
+            done = [r for r in sel if r["flown_f3"] is not None]
             summary.append({
                 "scenario": scenario_name, "vehicle": vehicle, "flights": len(sel),
+                "controller": sel[0]["controller"], "zone_margin": margins[vehicle],
+                "plans_strict": sum(r["plan_strict_success"] for r in sel),
+                "plan_f3_mean": float(np.mean([r["plan_f3"] for r in sel])),
+                "flown_f3_mean": float(np.mean([r["flown_f3"] for r in done])) if done else None,
+                "plan_f4_mean": float(np.mean([r["plan_f4"] for r in sel])),
+                "flown_f4_mean": float(np.mean([r["flown_f4"] for r in done])) if done else None,
                 "crashes": sum(r["outcome"] == "crashed" for r in sel),
                 "divergences": sum(r["outcome"] == "diverged" for r in sel),
                 "flights_with_intrusions": sum(r["intrusions"] > 0 for r in sel),
@@ -85,16 +109,22 @@ def main() -> None:
     if args.json:
         print(json.dumps({"summary": summary, "flights": rows}, indent=2))
         return
-    print(f"seeds 0..{args.seeds - 1}, step {args.step * 1e3:g} ms")
-    print(f"{'scenario':10} {'vehicle':10} {'n':>4} {'crash':>5} {'div':>4} {'intr':>5} "
-          f"{'reach':>5} {'RMS mean':>9} {'RMS max':>9} {'max mean':>9} {'max max':>9} "
-          f"{'>RMS':>5} {'>max':>5} {'clear':>6} {'speed':>7} {'cpu':>7}")
+    print(f"seeds 0..{args.seeds - 1}, step {args.step * 1e3:g} ms, zone margins "
+          + ", ".join(f"{v} {m:g} m" for v, m in margins.items()))
+    print(f"{'scenario':10} {'vehicle':10} {'ctrl':9} {'n':>4} {'strict':>6} {'crash':>5} "
+          f"{'div':>4} {'intr':>5} {'reach':>5} {'RMS mean':>9} {'RMS max':>9} {'max mean':>9} "
+          f"{'max max':>9} {'>RMS':>5} {'>max':>5} {'clear':>6} {'f3 plan':>8} {'flown':>8} "
+          f"{'f4 plan':>8} {'flown':>8} {'speed':>7} {'cpu':>7}")
+    fmt = lambda v: f"{v:8.4f}" if v is not None else f"{'n/a':>8}"  # noqa: E731
     for s in summary:
-        print(f"{s['scenario']:10} {s['vehicle']:10} {s['flights']:4d} {s['crashes']:5d} "
+        print(f"{s['scenario']:10} {s['vehicle']:10} {s['controller']:9} {s['flights']:4d} "
+              f"{s['plans_strict']:6d} {s['crashes']:5d} "
               f"{s['divergences']:4d} {s['flights_with_intrusions']:5d} {s['reached']:5d} "
               f"{s['rms_mean']:9.4f} {s['rms_max']:9.4f} {s['max_mean']:9.4f} "
               f"{s['max_max']:9.4f} {s['over_rms_target']:5d} {s['over_max_target']:5d} "
-              f"{s['min_clearance']:6.2f} {s['speedup']:6.0f}x {s['speedup_cpu']:6.0f}x")
+              f"{s['min_clearance']:6.2f} {fmt(s['plan_f3_mean'])} {fmt(s['flown_f3_mean'])} "
+              f"{fmt(s['plan_f4_mean'])} {fmt(s['flown_f4_mean'])} "
+              f"{s['speedup']:6.0f}x {s['speedup_cpu']:6.0f}x")
     for r in rows:
         if r["outcome"] != "completed" or r["intrusions"]:
             print(f"  {r['scenario']} seed {r['seed']} {r['vehicle']}: {r['outcome']} "

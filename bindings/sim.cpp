@@ -12,9 +12,19 @@ namespace hhpso_py {
 #ifdef HHPSO_PY_WITH_SIM
 namespace {
 
+struct GustArgs {
+  double intensity = 0.0, time_constant = 2.0;
+  std::uint64_t seed = 0;
+  std::string controller;
+};
+
 hhpso::SimOptions sim_options(double step, double history_rate, const py::object& wind, double settle_time,
-                              double goal_tolerance) {
+                              double goal_tolerance, const GustArgs& extra) {
   hhpso::SimOptions o;
+  o.gust_intensity = extra.intensity;
+  o.gust_time_constant = extra.time_constant;
+  o.gust_seed = extra.seed;
+  o.controller = extra.controller;
   o.step = step;
   o.history_rate = history_rate;
   if (!wind.is_none()) o.wind = to_point(wind, "wind");
@@ -34,6 +44,7 @@ py::tuple report_and_history(const hhpso::FlightReport& r) {
   h["motor_speeds"] = r.history.motor_speeds;
   h["reference"] = r.history.reference;
   h["tracking_error"] = r.history.tracking_error;
+  h["wind"] = r.history.wind;
   return py::make_tuple(report, h);
 }
 
@@ -99,13 +110,17 @@ simulate_flight. `callback(t, state)` is called at `callback_rate` Hz of simulat
 with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
 returning True ends the flight there (report["stopped"]).)doc")
       .def(py::init([](const hhpso::Scenario& scenario, const hhpso::VehicleProfile& vehicle, double scale, double step,
-                       double history_rate, const py::object& wind, double settle_time, double goal_tolerance) {
+                       double history_rate, const py::object& wind, double settle_time, double goal_tolerance,
+                       double gust_intensity, double gust_time_constant, std::uint64_t gust_seed,
+                       const std::string& controller) {
+             const GustArgs extra{gust_intensity, gust_time_constant, gust_seed, controller};
              return std::make_unique<Simulator>(scenario, vehicle, scale,
-                                                sim_options(step, history_rate, wind, settle_time, goal_tolerance));
+                                                sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra));
            }),
            py::arg("scenario"), py::arg("vehicle"), py::arg("scale"), py::arg("step") = 0.001,
            py::arg("history_rate") = 100.0, py::arg("wind") = py::none(), py::arg("settle_time") = 1.0,
-           py::arg("goal_tolerance") = 0.0)
+           py::arg("goal_tolerance") = 0.0, py::arg("gust_intensity") = 0.0, py::arg("gust_time_constant") = 2.0,
+           py::arg("gust_seed") = 0, py::arg("controller") = "")
       .def(
           "fly",
           [](Simulator& sim, const hhpso::Trajectory& trajectory, const py::object& callback, double callback_rate) {
@@ -123,13 +138,16 @@ returning True ends the flight there (report["stopped"]).)doc")
       .def("state", [](const Simulator& sim) { return state_dict(sim); },
            "The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.")
       .def_property_readonly("scale", &Simulator::scale)
+      .def_property_readonly("controller", &Simulator::controller_type, "se3 or mellinger: the controller that flies")
       .def_property_readonly("hover_rotor_speed", &Simulator::hover_rotor_speed);
 
   m.def(
       "simulate_flight",
       [](const hhpso::Scenario& scenario, const hhpso::Trajectory& trajectory, double step, double history_rate,
-         const py::object& wind, double settle_time, double goal_tolerance) {
-        const SimOptions o = sim_options(step, history_rate, wind, settle_time, goal_tolerance);
+         const py::object& wind, double settle_time, double goal_tolerance, double gust_intensity,
+         double gust_time_constant, std::uint64_t gust_seed, const std::string& controller) {
+        const GustArgs extra{gust_intensity, gust_time_constant, gust_seed, controller};
+        const SimOptions o = sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra);
         FlightReport r;
         {
           py::gil_scoped_release release;
@@ -140,14 +158,18 @@ returning True ends the flight there (report["stopped"]).)doc")
       },
       py::arg("scenario"), py::arg("trajectory"), py::arg("step") = 0.001, py::arg("history_rate") = 100.0,
       py::arg("wind") = py::none(), py::arg("settle_time") = 1.0, py::arg("goal_tolerance") = 0.0,
+      py::arg("gust_intensity") = 0.0, py::arg("gust_time_constant") = 2.0, py::arg("gust_seed") = 0,
+      py::arg("controller") = "",
       R"doc(
 Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
 controller section) over the scenario scaled by the trajectory's scale. Returns (report,
 history): the report a dict (outcome completed/crashed/diverged, tracking errors in vehicle
 metres, min_clearance_scenario_m, zone_intrusions, saturation_time_s, event ...), the
 history a dict of numpy arrays at history_rate (t, position, velocity, quaternion w x y z,
-body_rates, motor_speeds, reference, tracking_error). goal_tolerance 0: half a scenario
-metre.)doc");
+body_rates, motor_speeds, reference, tracking_error, wind). goal_tolerance 0: half a scenario
+metre. gust_intensity (m/s, 0: none), gust_time_constant (s) and gust_seed: seeded
+first-order Gauss-Markov gusts on top of wind (the same seed, the same flight). controller:
+"se3", "mellinger" or "" for the profile's.)doc");
 #else
   m.attr("HAVE_SIM") = false;
 #endif

@@ -52,6 +52,12 @@ ones are VehicleProfile.builtin("generic") and VehicleProfile.builtin("crazyflie
       .def_readonly("a_max", &VehicleProfile::a_max)
       .def_readonly("yaw_rate_max", &VehicleProfile::yaw_rate_max)
       .def_readonly("sources", &VehicleProfile::sources)
+      .def_property_readonly("has_body", [](const VehicleProfile& p) { return p.has_body; },
+                             "Whether it has the body and controller sections a simulation needs.")
+      .def_property_readonly("collision_radius", [](const VehicleProfile& p) { return p.body.collision_radius; },
+                             "The radius of the sphere that collides in the simulator (m; 0 without a body).")
+      .def_property_readonly("controller_type", [](const VehicleProfile& p) { return p.controller.type; },
+                             "The controller the profile flies with: se3 or mellinger.")
       .def_static("from_json", &VehicleProfile::from_json, py::arg("text"))
       .def_static("load", &VehicleProfile::load, py::arg("path"))
       .def_static("builtin", &VehicleProfile::builtin, py::arg("name"))

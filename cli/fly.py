@@ -5,6 +5,7 @@ from __future__ import annotations
 import click
 
 import pyhhpso
+from pyhhpso import sim
 from pyhhpso.io import write_text_atomic
 
 from . import plan as _plan
@@ -15,20 +16,42 @@ PLAN_OPTIONS = ("scenario", "algorithm", "seed", "particles", "iterations", "way
                 "control_points", "time_budget_ms", "restarts", "threads", "paper")
 
 
+def zone_margin(text: str, vehicle: str) -> float:
+    """--zone-margin: "vehicle" (the collision radius in scenario metres), or metres >= 0."""
+    if text == "vehicle":
+        return sim.nfz_margin(vehicle)
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value >= 0 and value != float("inf")):
+        raise click.BadParameter(f"must be 'vehicle' or metres >= 0, got {text!r}",
+                                 param_hint="--zone-margin")
+    return value
+
+
 @click.command("fly")
 @sim_options
+@click.option("--zone-margin", "zone_margin_text", default="vehicle", show_default=True,
+              metavar="vehicle|M", help="Plan with the no-fly zones inflated by M scenario "
+              "metres; 'vehicle': the vehicle's collision radius / scale, so the whole "
+              "vehicle stays out; 0: plan as `hhpso plan` does.")
 @click.option("--save-plan", "save_plan", type=click.Path(dir_okay=False), default=None,
               metavar="plan.json", help="Also write the plan's result JSON.")
-def command(vehicle: str, wind: str | None, step: float, history_rate: float,
-            output: str | None, plot: str | None, as_json: bool, save_plan: str | None,
-            **plan_options) -> int:
+def command(vehicle: str, wind: str | None, gusts: float, gust_time: float,
+            controller: str | None, step: float, history_rate: float,
+            output: str | None, plot: str | None, as_json: bool, zone_margin_text: str,
+            save_plan: str | None, **plan_options) -> int:
     """Plan a path (as `hhpso plan`, same options) and fly it on the simulated quadrotor
-    (as `hhpso simulate`). Exit status 1 when the flight crashed or diverged.
+    (as `hhpso simulate`). The plan keeps the vehicle's collision radius from every
+    no-fly zone (--zone-margin). --seed seeds the plan and the gusts. Exit status 1 when
+    the flight crashed or diverged.
 
     \b
     Examples:
       hhpso fly --scenario 4 --plot flight.png
       hhpso fly --scenario 2 --seed 3 --vehicle crazyflie --json
+      hhpso fly --scenario 4 --gusts 1.0 --zone-margin 0
     """
     s = pyhhpso.load_scenario(plan_options.pop("scenario"))
     algorithm = plan_options.pop("algorithm")
@@ -37,19 +60,23 @@ def command(vehicle: str, wind: str | None, step: float, history_rate: float,
     time_budget_ms = plan_options.pop("time_budget_ms")
     if plan_options.get("control_points") is None:
         plan_options.pop("control_points", None)
+    margin = zone_margin(zone_margin_text, vehicle)
+    if margin > 0:
+        plan_options["margins"] = sim.flight_margins(margin, algorithm, paper)
     result = pyhhpso.plan(s, algorithm, seed, paper=paper, time_budget_ms=time_budget_ms,
                           **plan_options)
     if save_plan is not None:
         write_text_atomic(save_plan, result.to_json() + "\n")
     extra = {"scenario": s.name, "algorithm": algorithm, "seed": seed,
              "plan_success": bool(result.success),
-             "plan_strict_success": bool(result.strict_success)}
+             "plan_strict_success": bool(result.strict_success), "zone_margin_m": margin}
     if not as_json:
         click.echo(f"{s.name}: {algorithm} seed {seed}: plan "
                    f"{'strict success' if result.strict_success else 'success' if result.success else 'failed'}"
-                   f", fitness {result.fitness:.4f}")
+                   f", fitness {result.fitness:.4f}, zone margin {margin:g} m")
     return fly_and_report(result, s, vehicle, wind, step, history_rate, output, plot, as_json,
-                          extra)
+                          extra, gusts=gusts, gust_time=gust_time, seed=seed,
+                          controller=controller)
 
 
 # The planning options, the very ones of `hhpso plan`.

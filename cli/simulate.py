@@ -13,6 +13,13 @@ SIM_OPTIONS = [
                       "profile JSON file."),
     click.option("--wind", default=None, metavar="X,Y,Z",
                  help="Constant wind (m/s, world frame: x east, y north, z up)."),
+    click.option("--gusts", "gusts", type=float, default=0.0, show_default=True,
+                 metavar="INTENSITY", help="Gusts on top of the wind: seeded first-order "
+                 "Gauss-Markov wind, INTENSITY the std of x and y (m/s; z half of it)."),
+    click.option("--gust-time", "gust_time", type=float, default=2.0, show_default=True,
+                 metavar="S", help="Correlation time of the gusts (s)."),
+    click.option("--controller", "controller", default=None, metavar="se3|mellinger",
+                 help="Tracking controller [default: the vehicle profile's]."),
     click.option("--step", type=float, default=0.001, show_default=True, metavar="S",
                  help="Fixed simulation step (s)."),
     click.option("--rate", "history_rate", type=float, default=100.0, show_default=True,
@@ -34,7 +41,8 @@ def sim_options(f):
 
 def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
                    history_rate: float, output: str | None, plot: str | None, as_json: bool,
-                   extra: dict | None = None) -> int:
+                   extra: dict | None = None, *, gusts: float = 0.0, gust_time: float = 2.0,
+                   seed: int = 0, controller: str | None = None) -> int:
     """Simulate, write what was asked and print the report; exit status 0 if the flight
     completed, 1 on a crash or a divergence."""
     from pyhhpso import sim
@@ -43,12 +51,24 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
         raise click.BadParameter(f"must be > 0, got {step}", param_hint="--step")
     if not history_rate > 0:
         raise click.BadParameter(f"must be > 0, got {history_rate}", param_hint="--rate")
+    if not gusts >= 0 or gusts == float("inf"):
+        raise click.BadParameter(f"must be >= 0 and finite (m/s), got {gusts}",
+                                 param_hint="--gusts")
+    if not gust_time > 0 or gust_time == float("inf"):
+        raise click.BadParameter(f"must be > 0 and finite (s), got {gust_time}",
+                                 param_hint="--gust-time")
+    if controller is not None and controller not in sim.CONTROLLERS:
+        raise click.BadParameter(f"must be se3 or mellinger, got {controller!r}",
+                                 param_hint="--controller")
+    if seed < 0:
+        raise click.BadParameter(f"must be >= 0, got {seed}", param_hint="--seed")
     try:
         wind_xyz = None if wind is None else sim.parse_wind(wind)
     except ValueError as exc:
         raise click.BadParameter(str(exc), param_hint="--wind") from None
     flight = sim.simulate(plan, scenario, vehicle, wind=wind_xyz, step=step,
-                          history_rate=history_rate)
+                          history_rate=history_rate, gusts=gusts, gust_time=gust_time,
+                          seed=seed, controller=controller)
     report = dict(extra or {}, **flight.report)
     if output is not None:
         sim.write_flight_csv(output, flight)
@@ -63,9 +83,11 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
     else:
         r = report
         unit = "m" if r["scale"] >= 1 else f"m (vehicle, scale {r['scale']:g})"
-        click.echo(f"{r['vehicle']}: {r['outcome']} after {r['flight_time_s']:.3f} s "
-                   f"(trajectory {r['trajectory_duration_s']:.3f} s, {r['steps']} steps of "
-                   f"{r['step_s'] * 1e3:g} ms)")
+        gust_text = (f", gusts {r['gust_intensity_m_s']:g} m/s seed {r['seed']}"
+                     if r["gust_intensity_m_s"] > 0 else "")
+        click.echo(f"{r['vehicle']} ({r['controller']}{gust_text}): {r['outcome']} after "
+                   f"{r['flight_time_s']:.3f} s (trajectory {r['trajectory_duration_s']:.3f} s, "
+                   f"{r['steps']} steps of {r['step_s'] * 1e3:g} ms)")
         if r["outcome"] != "completed":
             p = r["event_position_m"]
             click.echo(f"  {r['outcome']} at t = {r['event_time_s']:.3f} s at "
@@ -77,6 +99,11 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
         click.echo(f"  min clearance above terrain {r['min_clearance_scenario_m']:.2f} "
                    f"scenario m; no-fly-zone intrusions {r['zone_intrusions']}; motor "
                    f"saturation {r['saturation_time_s']:.3f} s")
+        flown = ("n/a" if r["flown_f3_radar"] is None else
+                 f"{r['flown_f3_radar']:.4f}, missile f4 {r['flown_f4_missile']:.4f}")
+        click.echo(f"  exposure at the plan's {r['exposure_points']} waypoints: radar f3 "
+                   f"{flown} flown; plan radar f3 {r['plan_f3_radar']:.4f}, missile f4 "
+                   f"{r['plan_f4_missile']:.4f}")
         for key in ("output", "plot"):
             if key in report:
                 click.echo(f"wrote {report[key]}", err=True)
@@ -88,14 +115,19 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
 @click.option("--scenario", "scenario", default=None, metavar="1|2|3|4|FILE",
               help="The scenario the plan was made for [default: the plan's own, when it "
                    "is a built-in one].")
+@click.option("--seed", type=int, default=0, show_default=True, metavar="N",
+              help="Seed of the gusts (>= 0); the same seed gives the same flight.")
 @sim_options
-def command(plan_file: str, scenario: str | None, vehicle: str, wind: str | None, step: float,
-            history_rate: float, output: str | None, plot: str | None, as_json: bool) -> int:
+def command(plan_file: str, scenario: str | None, vehicle: str, wind: str | None, gusts: float,
+            gust_time: float, controller: str | None, step: float, history_rate: float,
+            output: str | None, plot: str | None, as_json: bool, seed: int) -> int:
     """Fly a plan (written by `hhpso plan -o PLAN.json`) on a physically simulated
-    quadrotor (ODE): the plan timed for the vehicle as by `hhpso export`, tracked by a
-    geometric SE(3) controller, over the scenario's terrain among its no-fly zones scaled
-    to the vehicle. Reports whether the goal was reached, the tracking error, the lowest
-    clearance above the terrain, no-fly-zone intrusions of the flown path, motor
+    quadrotor (ODE): the plan timed for the vehicle as by `hhpso export`, tracked by the
+    profile's controller (geometric SE(3), or the Crazyflie firmware's Mellinger one),
+    over the scenario's terrain among its no-fly zones scaled to the vehicle, in a constant
+    wind and seeded gusts if asked. Reports whether the goal was reached, the tracking
+    error, the lowest clearance above the terrain, no-fly-zone intrusions of the flown path,
+    the radar and missile exposure (f3, f4) of the flown path beside the plan's, motor
     saturation, and any crash or divergence with where and when. Exit status 1 when the
     flight crashed or diverged.
 
@@ -104,9 +136,11 @@ def command(plan_file: str, scenario: str | None, vehicle: str, wind: str | None
       hhpso plan --scenario 4 -o plan.json
       hhpso simulate plan.json --plot flight.png
       hhpso simulate plan.json --vehicle crazyflie --wind 0.3,0,0 -o flight.csv --json
+      hhpso simulate plan.json --gusts 1.5 --seed 7 --controller mellinger
     """
     from pyhhpso.trajectory import read_plan
 
     result = read_plan(plan_file)
     return fly_and_report(result, scenario, vehicle, wind, step, history_rate, output, plot,
-                          as_json)
+                          as_json, gusts=gusts, gust_time=gust_time, seed=seed,
+                          controller=controller)

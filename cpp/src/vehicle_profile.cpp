@@ -1,5 +1,6 @@
 #include "hhpso/vehicle_profile.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -44,7 +45,33 @@ void reject_unknown(const Json& j, const std::set<std::string>& known, const std
     if (!known.count(it.key())) throw InvalidInput(prefix + it.key() + " is not a known key");
 }
 
+// The Mellinger gains by their JSON names (the firmware's parameter names).
+const std::vector<std::pair<const char*, double MellingerGains::*>>& mellinger_fields() {
+  static const std::vector<std::pair<const char*, double MellingerGains::*>> fields{
+      {"kp_xy", &MellingerGains::kp_xy},   {"kd_xy", &MellingerGains::kd_xy},
+      {"ki_xy", &MellingerGains::ki_xy},   {"i_range_xy", &MellingerGains::i_range_xy},
+      {"kp_z", &MellingerGains::kp_z},     {"kd_z", &MellingerGains::kd_z},
+      {"ki_z", &MellingerGains::ki_z},     {"i_range_z", &MellingerGains::i_range_z},
+      {"kR_xy", &MellingerGains::kR_xy},   {"kw_xy", &MellingerGains::kw_xy},
+      {"ki_m_xy", &MellingerGains::ki_m_xy}, {"i_range_m_xy", &MellingerGains::i_range_m_xy},
+      {"kR_z", &MellingerGains::kR_z},     {"kw_z", &MellingerGains::kw_z},
+      {"ki_m_z", &MellingerGains::ki_m_z}, {"i_range_m_z", &MellingerGains::i_range_m_z},
+      {"kd_omega_rp", &MellingerGains::kd_omega_rp}};
+  return fields;
+}
+
+// Gains that must be > 0 (the others, integral and derivative extras, may be 0).
+bool mellinger_gain_required_positive(const std::string& name) {
+  return name == "kp_xy" || name == "kd_xy" || name == "kp_z" || name == "kd_z" || name == "kR_xy" ||
+         name == "kw_xy" || name == "kR_z" || name == "kw_z";
+}
+
 }  // namespace
+
+const std::vector<std::string>& ControllerGains::controller_types() {
+  static const std::vector<std::string> types{"se3", "mellinger"};
+  return types;
+}
 
 void VehicleProfile::validate() const {
   auto positive = [&](const char* field, double v) {
@@ -71,6 +98,20 @@ void VehicleProfile::validate() const {
   positive("controller.k_v", controller.k_v);
   positive("controller.k_R", controller.k_R);
   positive("controller.k_omega", controller.k_omega);
+  const auto& types = ControllerGains::controller_types();
+  if (std::find(types.begin(), types.end(), controller.type) == types.end())
+    throw InvalidInput("vehicle '" + name + "': controller.type must be se3 or mellinger, got '" + controller.type + "'");
+  if (controller.type == "mellinger" && !controller.has_mellinger)
+    throw InvalidInput("vehicle '" + name + "': controller.type is mellinger but controller.mellinger (its gains) is missing");
+  if (controller.has_mellinger)
+    for (const auto& [key, field] : mellinger_fields()) {
+      const double v = controller.mellinger.*field;
+      const std::string path = std::string("controller.mellinger.") + key;
+      if (mellinger_gain_required_positive(key))
+        positive(path.c_str(), v);
+      else if (!(v >= 0) || !std::isfinite(v))
+        throw InvalidInput("vehicle '" + name + "': " + path + " must be >= 0 and finite, got " + num(v));
+    }
 }
 
 VehicleProfile VehicleProfile::from_json(const std::string& text) {
@@ -124,7 +165,21 @@ VehicleProfile VehicleProfile::from_json(const std::string& text) {
     p.body.collision_radius = read_number(b["collision_radius"], "body.collision_radius");
     const Json& c = doc["controller"];
     if (!c.is_object()) throw InvalidInput("controller must be an object");
-    reject_unknown(c, {"k_x", "k_v", "k_R", "k_omega"}, "controller.");
+    reject_unknown(c, {"type", "k_x", "k_v", "k_R", "k_omega", "mellinger"}, "controller.");
+    if (c.contains("type")) p.controller.type = read_text(c["type"], "controller.type");
+    if (c.contains("mellinger")) {
+      const Json& m = c["mellinger"];
+      if (!m.is_object()) throw InvalidInput("controller.mellinger must be an object");
+      std::set<std::string> keys;
+      for (const auto& [key, field] : mellinger_fields()) keys.insert(key);
+      reject_unknown(m, keys, "controller.mellinger.");
+      for (const auto& [key, field] : mellinger_fields()) {
+        const std::string path = std::string("controller.mellinger.") + key;
+        if (!m.contains(key)) throw InvalidInput(path + " is required");
+        p.controller.mellinger.*field = read_number(m[key], path);
+      }
+      p.controller.has_mellinger = true;
+    }
     for (const char* key : {"k_x", "k_v", "k_R", "k_omega"})
       if (!c.contains(key)) throw InvalidInput(std::string("controller.") + key + " is required");
     p.controller.k_x = read_number(c["k_x"], "controller.k_x");
@@ -193,8 +248,13 @@ std::string VehicleProfile::to_json(int indent) const {
                  {"max_rotor_speed", body.max_rotor_speed},
                  {"drag_coefficient", body.drag_coefficient},
                  {"collision_radius", body.collision_radius}};
-    j["controller"] = {{"k_x", controller.k_x}, {"k_v", controller.k_v}, {"k_R", controller.k_R},
-                       {"k_omega", controller.k_omega}};
+    j["controller"] = {{"type", controller.type}, {"k_x", controller.k_x}, {"k_v", controller.k_v},
+                       {"k_R", controller.k_R}, {"k_omega", controller.k_omega}};
+    if (controller.has_mellinger) {
+      Json m;
+      for (const auto& [key, field] : mellinger_fields()) m[key] = controller.mellinger.*field;
+      j["controller"]["mellinger"] = m;
+    }
   }
   j["sources"] = sources;
   return j.dump(indent);

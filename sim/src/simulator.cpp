@@ -10,6 +10,7 @@
 #include <ode/ode.h>
 
 #include "hhpso/error.hpp"
+#include "hhpso/random.hpp"
 #include "hhpso/segment_zone_test.hpp"
 
 namespace hhpso {
@@ -21,6 +22,13 @@ std::string num(double v) {
   s.precision(10);
   s << v;
   return s.str();
+}
+
+// The body of a vehicle that has one (InvalidInput otherwise, before anything is built on it).
+const VehicleBody& body_of(const VehicleProfile& vehicle) {
+  if (!vehicle.has_body)
+    throw InvalidInput("vehicle '" + vehicle.name + "' has no body and controller section to simulate");
+  return vehicle.body;
 }
 
 void init_ode() {
@@ -97,6 +105,10 @@ void SimOptions::validate() const {
   positive("divergence_attitude", divergence_attitude);
   non_negative("divergence_hold", divergence_hold);
   if (step > 0.05) throw InvalidInput("step must be <= 0.05 s for a stable simulation, got " + num(step));
+  non_negative("gust_intensity", gust_intensity);
+  positive("gust_time_constant", gust_time_constant);
+  if (!controller.empty() && controller != "se3" && controller != "mellinger")
+    throw InvalidInput("controller must be se3 or mellinger, got '" + controller + "'");
 }
 
 std::string FlightReport::outcome_name(Outcome o) {
@@ -112,6 +124,8 @@ std::string FlightReport::to_json(int indent) const {
   nlohmann::json j;
   j["outcome"] = outcome_name(outcome);
   j["vehicle"] = vehicle;
+  j["controller"] = controller;
+  j["gust_intensity_m_s"] = gust_intensity;
   j["scale"] = scale;
   j["step_s"] = step;
   j["trajectory_duration_s"] = trajectory_duration;
@@ -145,10 +159,10 @@ Simulator::Simulator(const Scenario& scenario, const VehicleProfile& vehicle, do
       vehicle_(vehicle),
       scale_(scale),
       options_(options),
-      controller_(vehicle),
-      mixer_(vehicle.body) {
+      mixer_(body_of(vehicle)) {
   if (!(scale > 0) || !std::isfinite(scale)) throw InvalidInput("scale must be > 0 and finite, got " + num(scale));
   options_.validate();
+  controller_ = Controller::make(vehicle, options_.controller);
   if (options_.goal_tolerance == 0) options_.goal_tolerance = 0.5 * scale_;
   if (options_.divergence_distance == 0) options_.divergence_distance = 20.0 * scale_;
   init_ode();
@@ -156,7 +170,7 @@ Simulator::Simulator(const Scenario& scenario, const VehicleProfile& vehicle, do
   world_ = std::make_unique<World>();
   World& w = *world_;
   w.world = dWorldCreate();
-  dWorldSetGravity(w.world, 0, 0, -Se3Controller::kGravity);
+  dWorldSetGravity(w.world, 0, 0, -Controller::kGravity);
   w.space = dSimpleSpaceCreate(nullptr);
 
   // The terrain: the height grid as triangles split along the same diagonal as
@@ -231,12 +245,13 @@ Simulator::Simulator(const Scenario& scenario, const VehicleProfile& vehicle, do
   w.body_geom = dCreateSphere(nullptr, b.collision_radius);
   dGeomSetBody(w.body_geom, w.body);
   reset(Vector3(scale_ * scenario_.start), 0.0);
+  reset_gusts();
 }
 
 Simulator::~Simulator() = default;
 
 double Simulator::hover_rotor_speed() const {
-  return std::sqrt(vehicle_.body.mass * Se3Controller::kGravity / (4.0 * vehicle_.body.k_f));
+  return std::sqrt(vehicle_.body.mass * Controller::kGravity / (4.0 * vehicle_.body.k_f));
 }
 
 void Simulator::reset(const Vector3& position, double yaw) {
@@ -248,6 +263,23 @@ void Simulator::reset(const Vector3& position, double yaw) {
   dBodySetLinearVel(body, 0, 0, 0);
   dBodySetAngularVel(body, 0, 0, 0);
   motor_speeds_.fill(std::min(hover_rotor_speed(), vehicle_.body.max_rotor_speed));
+  controller_->reset();
+}
+
+void Simulator::reset_gusts() {
+  gust_rng_.seed(options_.gust_seed);
+  gust_.setZero();
+  if (options_.gust_intensity == 0) return;
+  const Vector3 sigma = options_.gust_intensity * Vector3(1.0, 1.0, 0.5);
+  for (int i = 0; i < 3; ++i) gust_[i] = sigma[i] * standard_normal(gust_rng_);
+}
+
+void Simulator::advance_gusts() {
+  if (options_.gust_intensity == 0) return;
+  const Vector3 sigma = options_.gust_intensity * Vector3(1.0, 1.0, 0.5);
+  const double a = std::exp(-options_.step / options_.gust_time_constant);
+  const double b = std::sqrt(1.0 - a * a);
+  for (int i = 0; i < 3; ++i) gust_[i] = a * gust_[i] + sigma[i] * b * standard_normal(gust_rng_);
 }
 
 BodyState Simulator::state() const {
@@ -298,7 +330,7 @@ void Simulator::apply_forces(const std::array<double, 4>& commanded) {
     dBodyAddRelTorque(body, 0, 0, mixer_.spin(i) * b.k_m * w * w);
   }
   const dReal* v = dBodyGetLinearVel(body);
-  const Vector3 air = Vector3(v[0], v[1], v[2]) - options_.wind;
+  const Vector3 air = Vector3(v[0], v[1], v[2]) - wind();
   dBodyAddForce(body, -b.drag_coefficient * air.x(), -b.drag_coefficient * air.y(), -b.drag_coefficient * air.z());
 }
 
@@ -345,6 +377,7 @@ FlightReport Simulator::fly(const Reference& reference, double duration, const V
   if (!(duration >= 0) || !std::isfinite(duration)) throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
   init_ode();
   reset(start, start_yaw);
+  reset_gusts();
   placed_ = true;
   return run(reference, duration, goal, hook);
 }
@@ -360,6 +393,8 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   stop_requested_ = false;
   FlightReport report;
   report.vehicle = vehicle_.name;
+  report.controller = controller_->type();
+  report.gust_intensity = options_.gust_intensity;
   report.scale = scale_;
   report.step = options_.step;
   report.trajectory_duration = duration;
@@ -369,7 +404,7 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   const long steps = static_cast<long>(std::ceil((duration + options_.settle_time) / dt - 1e-9));
   const double record_every = 1.0 / options_.history_rate;
   std::vector<double> ht;
-  std::vector<Vector3> hp, hv, hw, href;
+  std::vector<Vector3> hp, hv, hw, href, hwind;
   std::vector<Eigen::Vector4d> hq, hm;
   std::vector<double> herr;
   double next_record = 0.0, sum_sq = 0.0, attitude_bad_since = -1.0;
@@ -382,6 +417,7 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
     hv.push_back(s.velocity);
     hw.push_back(s.body_rates);
     href.push_back(ref);
+    hwind.push_back(wind());
     hq.push_back(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()));
     hm.push_back(Eigen::Vector4d(motor_speeds_[0], motor_speeds_[1], motor_speeds_[2], motor_speeds_[3]));
     herr.push_back((s.position - ref).norm());
@@ -403,7 +439,7 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
       break;
     }
     const TrajectorySample ref = reference(t);
-    const ControlOutput control = controller_.update(s, ref);
+    const ControlOutput control = controller_->update(s, ref, dt);
     const double error = control.position_error.norm();
     sum_sq += error * error;
     ++error_samples;
@@ -440,6 +476,7 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
     if (saturated) report.saturation_time += dt;
     apply_forces(commanded);
     dWorldStep(world_->world, dt);
+    advance_gusts();
     ++report.steps;
     if (hook) hook(*this, (k + 1) * dt);
     const std::string hit = contact();
@@ -475,6 +512,7 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   h.quaternion.resize(n, 4);
   h.motor_speeds.resize(n, 4);
   h.tracking_error.resize(n);
+  h.wind.resize(n, 3);
   for (std::size_t i = 0; i < n; ++i) {
     const auto r = static_cast<Eigen::Index>(i);
     h.t[r] = ht[i];
@@ -485,6 +523,7 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
     h.quaternion.row(r) = hq[i].transpose();
     h.motor_speeds.row(r) = hm[i].transpose();
     h.tracking_error[r] = herr[i];
+    h.wind.row(r) = hwind[i].transpose();
   }
 
   // No-fly-zone intrusions of the flown path: its segments at the history rate, in scenario

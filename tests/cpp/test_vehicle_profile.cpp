@@ -111,3 +111,43 @@ TEST(VehicleProfile, BadBodyNamesTheField) {
                 .find("controller.k_omega is required"),
             std::string::npos);
 }
+
+TEST(VehicleProfile, ControllerTypeAndMellingerGains) {
+  const VehicleProfile cf = VehicleProfile::builtin("crazyflie");
+  EXPECT_EQ(cf.controller.type, "mellinger");
+  ASSERT_TRUE(cf.controller.has_mellinger);
+  // The firmware's kp_xy = 0.4 N/m at its CF_MASS = 0.027 kg.
+  EXPECT_NEAR(cf.controller.mellinger.kp_xy, 0.4 / 0.027, 0.01);
+  EXPECT_TRUE(cf.sources.count("controller.mellinger"));
+  EXPECT_EQ(VehicleProfile::builtin("generic").controller.type, "se3");
+  const VehicleProfile q = VehicleProfile::from_json(cf.to_json());
+  EXPECT_EQ(q.controller.type, "mellinger");
+  EXPECT_EQ(q.controller.mellinger.kR_z, cf.controller.mellinger.kR_z);
+  EXPECT_EQ(q.controller.mellinger.i_range_m_z, cf.controller.mellinger.i_range_m_z);
+
+  auto message = [](const std::string& text) {
+    try {
+      VehicleProfile::from_json(text);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = cf.to_json();
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  EXPECT_NE(message(with("\"type\": \"mellinger\"", "\"type\": \"pid\"")).find("controller.type must be se3 or mellinger, got 'pid'"),
+            std::string::npos);
+  EXPECT_NE(message(with("\"type\": \"mellinger\"", "\"type\": 3")).find("controller.type must be a string"),
+            std::string::npos);
+  EXPECT_NE(message(with("\"kp_xy\"", "\"kp_xyz\"")).find("controller.mellinger.kp_xyz is not a known key"),
+            std::string::npos);
+  EXPECT_NE(message(with("\"ki_z\": ", "\"ki_z\": -")).find("controller.mellinger.ki_z must be >= 0"),
+            std::string::npos);
+  VehicleProfile no_gains = cf;
+  no_gains.controller.has_mellinger = false;
+  EXPECT_THROW(no_gains.validate(), InvalidInput);
+}

@@ -1,12 +1,16 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 
+#include <random>
+
 #include <Eigen/Core>
 
+#include "hhpso/controller.hpp"
 #include "hhpso/rotor_mixer.hpp"
 #include "hhpso/scenario.hpp"
 #include "hhpso/se3_controller.hpp"
@@ -22,6 +26,18 @@ struct SimOptions {
   double step = 0.001;           ///< fixed ODE step (s), > 0
   double history_rate = 100.0;   ///< states kept per second (Hz), > 0
   Vector3 wind = Vector3::Zero();  ///< constant wind (m/s, world frame): drag acts on v − wind
+  /// Gusts on top of the constant wind: each component a first-order Gauss–Markov process
+  /// (an exponentially correlated random wind, the Dryden model's first-order form):
+  /// g(t + dt) = a g(t) + σ √(1 − a²) n, a = exp(−dt/τ), n ~ N(0, 1) from gust_seed, starting
+  /// from its stationary N(0, σ²). σ is gust_intensity (m/s) for x and y and half of it for
+  /// z (vertical gusts are about half as strong near the ground: MIL-F-8785C's low-altitude
+  /// σ_u/σ_w = (0.177 + 0.000823 h)^−0.4 ≈ 2 at 10 m). 0: no gusts. The same seed gives the
+  /// same gusts, hence the same flight, bit for bit.
+  double gust_intensity = 0.0;
+  double gust_time_constant = 2.0;  ///< τ (s), > 0
+  std::uint64_t gust_seed = 0;
+  /// Which controller flies: "se3", "mellinger", or empty for the profile's controller.type.
+  std::string controller;
   double settle_time = 1.0;      ///< flown on after the trajectory ends, holding its end (s)
   /// Final distance to the goal that counts as reached (m); 0: half a scenario metre.
   double goal_tolerance = 0.0;
@@ -42,6 +58,7 @@ struct FlightHistory {
   Points position, velocity, body_rates, reference;
   Eigen::MatrixX4d quaternion, motor_speeds;
   Eigen::VectorXd tracking_error;
+  Points wind;  ///< the wind at each sample, gusts included (m/s)
 };
 
 /// How a flight went. Positions in the vehicle's metres unless named `_scenario`.
@@ -49,6 +66,8 @@ struct FlightReport {
   enum class Outcome { Completed, Crashed, Diverged };
   Outcome outcome = Outcome::Completed;
   std::string vehicle;
+  std::string controller;                ///< "se3" or "mellinger"
+  double gust_intensity = 0.0;           ///< σ of the gusts (m/s), 0 without
   double scale = 1.0;
   double step = 0.0;
   double trajectory_duration = 0.0;
@@ -78,7 +97,8 @@ struct FlightReport {
 /// plane when flat) among its no-fly zones (boxes, cylinders, polygon prisms as trimeshes),
 /// all scaled to the vehicle's metres: rotor thrust k_f ω² and drag torque k_m ω² at the
 /// rotor positions, first-order motors with speed limits, gravity, linear air drag, a
-/// constant wind; the SE(3) controller tracks the reference through the X mixer. A contact
+/// constant wind and seeded gusts; the profile's controller (SE(3) or Mellinger, or the one
+/// SimOptions::controller names) tracks the reference through the X mixer. A contact
 /// of the body's collision sphere with the terrain or a zone ends the flight (Crashed); a
 /// non-finite state, a tracking error beyond divergence_distance or a lasting attitude error
 /// ends it too (Diverged).
@@ -117,6 +137,9 @@ class Simulator {
   const std::array<double, 4>& motor_speeds() const { return motor_speeds_; }
   double hover_rotor_speed() const;
   const SimOptions& options() const { return options_; }
+  /// The wind now: the constant wind plus the current gust (m/s).
+  Vector3 wind() const { return options_.wind + gust_; }
+  std::string controller_type() const { return controller_->type(); }
   double scale() const { return scale_; }
 
  private:
@@ -124,14 +147,18 @@ class Simulator {
   void reset(const Vector3& position, double yaw);
   FlightReport run(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook);
   void apply_forces(const std::array<double, 4>& commanded);
+  void reset_gusts();    // the gust process from its seed, at its stationary start
+  void advance_gusts();  // one step of the gust process
   std::string contact() const;  // what the body touches, empty if nothing
 
   Scenario scenario_;
   VehicleProfile vehicle_;
   double scale_;
   SimOptions options_;
-  Se3Controller controller_;
+  std::unique_ptr<Controller> controller_;
   RotorMixer mixer_;
+  std::mt19937_64 gust_rng_;
+  Vector3 gust_ = Vector3::Zero();
   std::array<double, 4> motor_speeds_{};
   std::unique_ptr<World> world_;
   bool placed_ = false;          // a flight or set_state has placed the vehicle

@@ -48,6 +48,7 @@ TEST_P(EachVehicle, HoverAgainstWindHoldsWithinCentimetres) {
   const VehicleProfile v = VehicleProfile::builtin(GetParam());
   SimOptions o;
   o.wind = Vector3(2.0, -1.0, 0.0);
+  o.controller = "se3";  // proportional only: the offset below (the Mellinger one integrates it away)
   Simulator sim(open_field(), v, o);
   const Vector3 p(2.0, 3.0, 1.5);
   const FlightReport r = sim.fly([&](double) { return hold(p); }, 6.0, p, 0.0, p);
@@ -60,7 +61,9 @@ TEST_P(EachVehicle, HoverAgainstWindHoldsWithinCentimetres) {
 
 TEST_P(EachVehicle, StepInTheSetPointSettlesWithoutOvershoot) {
   const VehicleProfile v = VehicleProfile::builtin(GetParam());
-  Simulator sim(open_field(), v);
+  SimOptions o;
+  o.controller = "se3";  // the critically damped loop (test_mellinger_controller.cpp: the other)
+  Simulator sim(open_field(), v, o);
   const Vector3 p0(2.0, 3.0, 1.5), step(0.5, 0.0, 0.3), p1 = p0 + step;
   const FlightReport r = sim.fly([&](double) { return hold(p1); }, 4.0, p0, 0.0, p1);
   ASSERT_EQ(r.outcome, FlightReport::Outcome::Completed) << r.event;
@@ -207,6 +210,83 @@ TEST(Simulator, BadOptionsAndVehiclesAreInvalidInput) {
   }
 }
 
+FlightReport gusty_flight(std::uint64_t seed, double intensity = 1.0) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  SimOptions o;
+  o.gust_intensity = intensity;
+  o.gust_seed = seed;
+  o.history_rate = 50.0;
+  Simulator sim(open_field(), v, o);
+  return sim.fly(Trajectory(line(Vector3(10, 50, 20), Vector3(60, 50, 20)), v));
+}
+
+TEST(Simulator, GustsAreTheSameForASeedAndDifferentForAnother) {
+  const FlightReport a = gusty_flight(7), b = gusty_flight(7), c = gusty_flight(8), calm = gusty_flight(7, 0.0);
+  ASSERT_EQ(a.outcome, FlightReport::Outcome::Completed) << a.event;
+  ASSERT_EQ(c.outcome, FlightReport::Outcome::Completed) << c.event;
+  // Bit for bit: every state and every wind sample.
+  EXPECT_TRUE((a.history.position.array() == b.history.position.array()).all());
+  EXPECT_TRUE((a.history.quaternion.array() == b.history.quaternion.array()).all());
+  EXPECT_TRUE((a.history.wind.array() == b.history.wind.array()).all());
+  EXPECT_EQ(a.rms_tracking_error, b.rms_tracking_error);
+  // Another seed: other gusts, another flight.
+  EXPECT_GT((a.history.wind - c.history.wind).cwiseAbs().maxCoeff(), 0.1);
+  EXPECT_GT((a.history.position - c.history.position).cwiseAbs().maxCoeff(), 1e-3);
+  // Without gusts the wind is zero and the flight another.
+  EXPECT_EQ(calm.history.wind.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT((a.history.position - calm.history.position).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_EQ(a.gust_intensity, 1.0);
+}
+
+TEST(Simulator, GustsHaveTheirIntensityAndCorrelationTime) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  SimOptions o;
+  o.gust_intensity = 2.0;
+  o.gust_time_constant = 0.5;
+  o.gust_seed = 3;
+  o.history_rate = 20.0;
+  o.settle_time = 0.0;
+  Simulator sim(open_field(), v, o);
+  const Vector3 p(50, 50, 20);
+  const FlightReport r = sim.fly([&](double) { return hold(p); }, 100.0, p, 0.0, p);
+  ASSERT_EQ(r.outcome, FlightReport::Outcome::Completed) << r.event;
+  const Points& w = r.history.wind;
+  const Eigen::Index n = w.rows();
+  for (int k = 0; k < 3; ++k) {
+    const double mean = w.col(k).mean();
+    const double sd = std::sqrt((w.col(k).array() - mean).square().mean());
+    EXPECT_NEAR(sd, k < 2 ? 2.0 : 1.0, k < 2 ? 0.3 : 0.15) << k;  // 200 correlation times
+    // Lag-one (0.05 s) correlation exp(−0.05 / 0.5) = 0.905.
+    const Eigen::ArrayXd x = w.col(k).array() - mean;
+    const double lag1 = (x.head(n - 1) * x.tail(n - 1)).mean() / x.square().mean();
+    EXPECT_NEAR(lag1, std::exp(-0.1), 0.03) << k;
+  }
+}
+
+TEST(Simulator, BadGustsAndControllersAreInvalidInputNamingTheField) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  auto message = [&](const SimOptions& o) {
+    try {
+      Simulator sim(open_field(), v, o);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  SimOptions o;
+  o.gust_intensity = -0.5;
+  EXPECT_NE(message(o).find("gust_intensity"), std::string::npos);
+  o = SimOptions{};
+  o.gust_intensity = std::nan("");
+  EXPECT_NE(message(o).find("gust_intensity"), std::string::npos);
+  o = SimOptions{};
+  o.gust_time_constant = 0.0;
+  EXPECT_NE(message(o).find("gust_time_constant"), std::string::npos);
+  o = SimOptions{};
+  o.controller = "pid";
+  EXPECT_NE(message(o).find("controller must be se3 or mellinger, got 'pid'"), std::string::npos);
+}
+
 TEST(Simulator, ReportJsonNamesTheOutcome) {
   const VehicleProfile v = VehicleProfile::builtin("generic");
   Simulator sim(open_field(), v);
@@ -215,6 +295,7 @@ TEST(Simulator, ReportJsonNamesTheOutcome) {
   const std::string j = r.to_json();
   EXPECT_NE(j.find("\"outcome\": \"completed\""), std::string::npos);
   EXPECT_NE(j.find("rms_tracking_error_m"), std::string::npos);
+  EXPECT_NE(j.find("\"controller\": \"se3\""), std::string::npos);
 }
 
 }  // namespace
