@@ -91,6 +91,7 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
       report_(&report),
       options_(options),
       zones_(report.scenario().no_fly_zones),
+      search_zones_(search.scenario().no_fly_zones),
       ws_(search),
       report_ws_(report) {
   options_.validate();
@@ -122,7 +123,9 @@ void Search::evaluate(const double* xi, double& f, double& cv) {
     if (options_.segment_checks) {
       const Points& w = ws_.waypoints;
       const int n = static_cast<int>(w.rows());
-      cuts = zones_.segments_hit(w.data(), n);
+      // Against the zones as the search sees them: inflated by margins.nfz, so that the
+      // segments between the waypoints keep the margin too, not only the waypoints.
+      cuts = search_zones_.segments_hit(w.data(), n);
       // Clearance at the segments' midpoints too: the terrain can rise between waypoints,
       // and a flown segment must clear it (strict success). The margin covers the rest.
       const Terrain& terrain = search_->scenario().terrain;

@@ -22,7 +22,7 @@ struct ConstraintMargins {
   double altitude = 0.0;  ///< metres added to H_safe
   double slope = 0.0;     ///< subtracted from the max climb slope, added to the min glide slope
   double turn = 0.0;      ///< radians subtracted from θ_max
-  double nfz = 0.0;       ///< metres every no-fly zone is inflated by (footprint and z range)
+  double nfz = 0.0;       ///< metres every no-fly zone is inflated by (footprint and z range), for the waypoints and, with segment_checks, the segments between them
 
   bool any() const { return altitude != 0.0 || slope != 0.0 || turn != 0.0 || nfz != 0.0; }
 };
