@@ -13,6 +13,7 @@
 #include "hhpso/error.hpp"
 #include "hhpso/hhpso.hpp"
 #include "hhpso/scenario_generator.hpp"
+#include "hhpso/segment_zone_test.hpp"
 
 using namespace hhpso;
 using namespace hhpso_test;
@@ -206,3 +207,23 @@ TEST(TightenedScenario, InflatesZonesAndNarrowsLimits) {
   }
 }
 
+
+TEST(Search, ZoneMarginHoldsForTheSegmentsToo) {
+  // With margins.nfz the segments between the waypoints keep the margin as well (checked
+  // against the inflated zones), not only the waypoints: what a vehicle of that radius needs.
+  for (int k : {1, 2}) {
+    PlannerOptions o;
+    o.margins.nfz = 0.7;
+    int clear = 0;
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      o.seed = seed;
+      const Result r = plan(paper(k), o);
+      ConstraintMargins zones_only;
+      zones_only.nfz = 0.7;
+      const SegmentZoneTest inflated(tightened_scenario(paper(k), zones_only).no_fly_zones);
+      const Points& w = r.waypoints;
+      if (r.evaluation.strict_success && inflated.segments_hit(w.data(), static_cast<int>(w.rows())) == 0) ++clear;
+    }
+    EXPECT_EQ(clear, 5) << "scenario " << k;
+  }
+}

@@ -36,8 +36,10 @@ def test_straight_line_history_and_targets():
         np.testing.assert_allclose(np.diff(h["t"][:-1]), 0.02, atol=1.5e-3)
         np.testing.assert_allclose(np.linalg.norm(h["quaternion"], axis=1), 1.0, atol=1e-9)
         scale = flight.trajectory.scale
+        # The Crazyflie's Mellinger controller is 1.4 cm off 1 s after the end: its firmware
+        # integral, wound up by the lag behind the accelerating reference, unwinds slowly.
         np.testing.assert_allclose(h["position"][-1], np.array([90, 50, 20]) * scale,
-                                   atol=0.05 * scale)
+                                   atol=(0.05 if name == "generic" else 0.2) * scale)
 
 
 def test_simulator_keeps_the_vehicle_between_flights():
@@ -92,7 +94,8 @@ def test_simulate_cli_writes_csv_plot_and_json(tmp_path, plan_file):
     assert report["outcome"] == "completed" and report["reached_goal"]
     assert report["zone_intrusions"] == 0 and report["rms_tracking_error_m"] < 0.3
     data = np.loadtxt(csv, delimiter=",", skiprows=1)
-    assert data.shape[1] == 22 and png.stat().st_size > 10000
+    assert data.shape[1] == 25 and png.stat().st_size > 10000
+    np.testing.assert_array_equal(data[:, 22:], 0.0)  # no wind, no gusts
     assert csv.read_text().splitlines()[0].startswith("t,x,y,z,vx,vy,vz,qw")
 
 
@@ -103,8 +106,15 @@ def test_fly_cli_plans_then_flies():
     assert report["scenario"] == "scenario1" and report["seed"] == 0
     assert report["vehicle"] == "crazyflie" and report["scale"] == 0.1
     assert report["outcome"] == "completed"
+    # Planned with the Crazyflie's collision radius (0.07 m at 1:10) around every zone, and
+    # flown with its firmware's Mellinger controller.
+    assert report["zone_margin_m"] == pytest.approx(0.7)
+    assert report["controller"] == "mellinger"
     human = run("fly", "--scenario", "1", "--iterations", "5")
-    assert human.code == 0 and "tracking error" in human.out
+    assert human.code == 0 and "tracking error" in human.out and "exposure" in human.out
+    assert "zone margin 0.27 m" in human.out
+    off = run("fly", "--scenario", "1", "--iterations", "5", "--zone-margin", "0", "--json")
+    assert off.code == 0 and json.loads(off.out)["zone_margin_m"] == 0.0
 
 
 @pytest.mark.parametrize("args, needle", [
@@ -114,6 +124,11 @@ def test_fly_cli_plans_then_flies():
     (("--wind", "1,2"), "wind"),
     (("--wind", "a,b,c"), "wind"),
     (("--rate", "0"), "--rate"),
+    (("--gusts", "-1"), "--gusts"),
+    (("--gusts", "nan"), "--gusts"),
+    (("--gust-time", "0"), "--gust-time"),
+    (("--controller", "pid"), "--controller"),
+    (("--seed", "-1"), "--seed"),
 ])
 def test_bad_options_are_one_line_errors(plan_file, args, needle):
     r = run("simulate", plan_file, *args)
@@ -124,3 +139,92 @@ def test_wind_parsing():
     assert sim.parse_wind("1, -2.5,0") == (1.0, -2.5, 0.0)
     with pytest.raises(ValueError, match="wind"):
         sim.parse_wind("1,2,nan")
+
+
+@pytest.mark.parametrize("args, needle", [
+    (("--zone-margin", "wide"), "--zone-margin"),
+    (("--zone-margin", "-1"), "--zone-margin"),
+    (("--gusts", "-0.5"), "--gusts"),
+    (("--controller", "lqr"), "--controller"),
+])
+def test_fly_bad_options_are_one_line_errors(args, needle):
+    assert_one_line_error(run("fly", "--scenario", "1", "--iterations", "2", *args), needle)
+
+
+def test_unknown_controller_type_in_a_profile_is_a_one_line_error(tmp_path, plan_file):
+    profile = json.loads(pyhhpso.load_vehicle("generic").to_json())
+    profile["controller"]["type"] = "pid"
+    path = tmp_path / "pid.json"
+    path.write_text(json.dumps(profile))
+    assert_one_line_error(run("simulate", plan_file, "--vehicle", path), "controller.type")
+    with pytest.raises(ValueError, match="controller.type must be se3 or mellinger"):
+        pyhhpso.load_vehicle(path)
+
+
+def test_gusts_are_reproducible_for_a_seed_and_differ_for_another():
+    control = np.linspace([10.0, 50.0, 20.0], [60.0, 50.0, 20.0], 6)
+    world = pyhhpso.Scenario()
+    fly = lambda seed, gusts=1.5: sim.simulate(control, world, "generic", gusts=gusts,  # noqa: E731
+                                               seed=seed, history_rate=50.0)
+    a, b, c, calm = fly(3), fly(3), fly(4), fly(3, 0.0)
+    assert a.report["outcome"] == c.report["outcome"] == "completed"
+    for key in ("position", "velocity", "quaternion", "motor_speeds", "wind"):
+        np.testing.assert_array_equal(a.history[key], b.history[key])  # bit for bit
+    assert a.report == b.report
+    assert np.abs(a.history["wind"] - c.history["wind"]).max() > 0.1
+    assert np.abs(a.history["position"] - c.history["position"]).max() > 1e-3
+    np.testing.assert_array_equal(calm.history["wind"], 0.0)
+    assert a.report["gust_intensity_m_s"] == 1.5 and a.report["seed"] == 3
+    with pytest.raises(ValueError, match="gust_intensity"):
+        fly(0, -1.0)
+
+
+def test_controller_choice_and_mellinger_tracking():
+    control = np.linspace([10.0, 50.0, 20.0], [90.0, 50.0, 20.0], 6)
+    world = pyhhpso.Scenario()
+    default = sim.simulate(control, world, "crazyflie")
+    se3 = sim.simulate(control, world, "crazyflie", controller="se3")
+    assert default.report["controller"] == "mellinger" and se3.report["controller"] == "se3"
+    for flight in (default, se3):
+        r = flight.report
+        assert r["outcome"] == "completed" and r["reached_goal"]
+        assert r["rms_tracking_error_m"] <= 0.03 and r["max_tracking_error_m"] <= 0.1
+    assert default.report["rms_tracking_error_m"] != se3.report["rms_tracking_error_m"]
+    with pytest.raises(ValueError, match="controller"):
+        sim.simulate(control, world, "crazyflie", controller="pid")
+
+
+def test_exposure_of_the_flown_path_beside_the_plan():
+    world = pyhhpso.load_scenario("4")
+    result = pyhhpso.plan(world, seed=2)
+    flight = sim.simulate(result, world, "generic", history_rate=50.0)
+    r = flight.report
+    # The plan's own f3/f4, from its waypoints, exactly.
+    ev = pyhhpso.evaluate(world, result.waypoints)
+    assert r["plan_f3_radar"] == ev.f3_radar and r["plan_f4_missile"] == ev.f4_missile
+    assert r["exposure_points"] == len(result.waypoints)
+    # The flown path at the times the reference passes the waypoints is the plan's path up
+    # to the tracking error, and is what the flown exposure is computed from.
+    times = sim.waypoint_times(flight.trajectory, len(result.waypoints))
+    assert times[0] == 0.0 and times[-1] == pytest.approx(flight.trajectory.duration)
+    planned = np.asarray(flight.trajectory.sample(times)["position"])
+    np.testing.assert_allclose(planned, result.waypoints, atol=0.02)
+    h = flight.history
+    flown = np.column_stack([np.interp(times, h["t"], h["position"][:, k]) for k in range(3)])
+    assert np.abs(flown - planned).max() <= r["max_tracking_error_m"] + 0.01
+    flown_ev = pyhhpso.evaluate(world, flown)
+    assert r["flown_f3_radar"] == flown_ev.f3_radar
+    assert r["flown_f4_missile"] == flown_ev.f4_missile
+    # And it shows on the command line.
+    out = run("fly", "--scenario", "4", "--seed", "2", "--json")
+    assert out.code in (0, 1)
+    report = json.loads(out.out)
+    for key in ("plan_f3_radar", "plan_f4_missile", "flown_f3_radar", "flown_f4_missile"):
+        assert key in report
+
+
+def test_nfz_margin_is_the_collision_radius_in_scenario_metres():
+    assert sim.nfz_margin("generic") == pytest.approx(0.27)
+    assert sim.nfz_margin("crazyflie") == pytest.approx(0.7)
+    m = sim.flight_margins(0.7)
+    assert m["nfz"] == 0.7 and m["altitude"] == pyhhpso.planner_options().margins.altitude
