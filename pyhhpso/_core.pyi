@@ -1476,8 +1476,23 @@ class VehicleProfile:
     def a_max(self) -> float:
         ...
     @property
+    def collision_radius(self) -> float:
+        """
+        The radius of the sphere that collides in the simulator (m; 0 without a body).
+        """
+    @property
+    def controller_type(self) -> str:
+        """
+        The controller the profile flies with: se3 or mellinger.
+        """
+    @property
     def description(self) -> str:
         ...
+    @property
+    def has_body(self) -> bool:
+        """
+        Whether it has the body and controller sections a simulation needs.
+        """
     @property
     def name(self) -> str:
         ...
@@ -1568,7 +1583,7 @@ class Simulator:
     with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
     returning True ends the flight there (report["stopped"]).
     """
-    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '') -> None:
         ...
     def fly(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> tuple:
         """
@@ -1581,6 +1596,11 @@ class Simulator:
     def state(self) -> dict:
         """
         The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.
+        """
+    @property
+    def controller(self) -> str:
+        """
+        se3 or mellinger: the controller that flies
         """
     @property
     def hover_rotor_speed(self) -> float:
@@ -1630,15 +1650,17 @@ def restart_seed(seed: typing.SupportsInt | typing.SupportsIndex, restart: typin
     """
     Seed of restart k of a plan seeded `seed`.
     """
-def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
+def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '') -> tuple:
     """
     Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
     controller section) over the scenario scaled by the trajectory's scale. Returns (report,
     history): the report a dict (outcome completed/crashed/diverged, tracking errors in vehicle
     metres, min_clearance_scenario_m, zone_intrusions, saturation_time_s, event ...), the
     history a dict of numpy arrays at history_rate (t, position, velocity, quaternion w x y z,
-    body_rates, motor_speeds, reference, tracking_error). goal_tolerance 0: half a scenario
-    metre.
+    body_rates, motor_speeds, reference, tracking_error, wind). goal_tolerance 0: half a scenario
+    metre. gust_intensity (m/s, 0: none), gust_time_constant (s) and gust_seed: seeded
+    first-order Gauss-Markov gusts on top of wind (the same seed, the same flight). controller:
+    "se3", "mellinger" or "" for the profile's.
     """
 def tightened_scenario(scenario: Scenario, margins: ConstraintMargins) -> Scenario:
     """
