@@ -1,5 +1,6 @@
 # hhpso::sim: a quadrotor flying a Trajectory in an ODE world (double precision) over the
-# scenario's terrain among its no-fly zones, tracked by a geometric SE(3) controller.
+# scenario's terrain among its no-fly zones, tracked by a geometric SE(3) controller or the
+# Crazyflie firmware's Mellinger controller (controller.hpp).
 # Included by the top level when HHPSO_WITH_SIM is ON and ODE is found. ODE has no CMake
 # config: it is found with pkg-config (module `ode`).
 find_package(PkgConfig QUIET)
