@@ -53,6 +53,12 @@ target_compile_features(hhpso PUBLIC cxx_std_17)
 target_link_libraries(hhpso PUBLIC Eigen3::Eigen fcl Threads::Threads
                             PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(hhpso PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-deprecated-copy>)
+# The hot path's loops vectorize only without errno from sqrt and without treating a
+# division as a possible trap (-fno-math-errno -fno-trapping-math: no result changes), and
+# the batch evaluation equals the single one to the last bit only if neither contracts
+# a*b+c into an FMA on its own (-ffp-contract=off; also keeps -march builds exact).
+target_compile_options(hhpso PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math -ffp-contract=off>)
 
 install(TARGETS hhpso EXPORT hhpso-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -8,19 +8,25 @@
 //
 //   bench_fitness [--scenario FILE | --paper K] [--samples N] [--passes P] [--repeats R]
 //                 [--waypoints N] [--control-points M] [--distribution uniform|near-line]
-//                 [--seed S] [--breakdown] [--json]
+//                 [--seed S] [--breakdown] [--batch N] [--strict] [--cpu-time] [--json]
 //
 // --distribution near-line draws ξ about the start–goal line (±15 m across, ±5 m up), the
 // region an optimizer spends its time in, where the threats and zones are; uniform (default)
 // draws over the whole box bounds. --breakdown also times the spline and the cost model alone.
+// --batch N also times Problem::fitness_batch on populations of N (where the library has it:
+// this file builds against older versions too, for benchmarks/speed.py). --strict also times
+// the full evaluation with the strict segment checks (Problem::evaluate of a vector) on the
+// first 1,000 samples. --cpu-time times with the process's CPU time instead of the wall clock.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <exception>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "hhpso/error.hpp"
@@ -31,6 +37,18 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Seconds on the wall clock, or of CPU time of this process with --cpu-time (steadier on a
+// shared machine, where the wall clock also counts the time other jobs hold the core).
+bool g_cpu_time = false;
+double now_seconds() {
+  if (g_cpu_time) {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
 
 struct Options {
   std::string scenario_file;
@@ -43,6 +61,8 @@ struct Options {
   std::string distribution = "uniform";
   unsigned long long seed = 1;
   bool breakdown = false;
+  int batch = 0;
+  bool strict = false;
   bool json = false;
 };
 
@@ -50,7 +70,7 @@ struct Options {
   std::fprintf(stderr,
                "%s\nusage: %s [--scenario FILE | --paper K] [--samples N] [--passes P] [--repeats R]\n"
                "       [--waypoints N] [--control-points M] [--distribution uniform|near-line]\n"
-               "       [--seed S] [--breakdown] [--json]\n",
+               "       [--seed S] [--breakdown] [--batch N] [--strict] [--cpu-time] [--json]\n",
                why.c_str(), prog);
   std::exit(2);
 }
@@ -80,6 +100,9 @@ Options parse(int argc, char** argv) {
     else if (a == "--distribution") o.distribution = value();
     else if (a == "--seed") o.seed = static_cast<unsigned long long>(integer(0));
     else if (a == "--breakdown") o.breakdown = true;
+    else if (a == "--batch") o.batch = integer(1);
+    else if (a == "--strict") o.strict = true;
+    else if (a == "--cpu-time") g_cpu_time = true;
     else if (a == "--json") o.json = true;
     else if (a == "-h" || a == "--help") usage(argv[0], "Times hhpso::Problem::fitness on one thread.");
     else usage(argv[0], "unknown option " + a);
@@ -140,12 +163,37 @@ std::vector<double> time_repeats(const Options& o, Body&& body) {
   body();  // warm-up: caches, page faults
   std::vector<double> rates;
   for (int r = 0; r < o.repeats; ++r) {
-    const auto t0 = Clock::now();
+    const double t0 = now_seconds();
     for (int pass = 0; pass < o.passes; ++pass) body();
-    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double seconds = now_seconds() - t0;
     rates.push_back(static_cast<double>(o.samples) * o.passes / seconds);
   }
   return rates;
+}
+
+// Problem::fitness_batch where the library has it (detected, so that this file builds
+// against versions without it): evaluations/s over populations of o.batch, else 0.
+template <typename P, typename = void>
+struct HasBatch : std::false_type {};
+template <typename P>
+struct HasBatch<P, std::void_t<decltype(&P::fitness_batch)>> : std::true_type {};
+
+template <typename P>
+Stats time_batch(const P& problem, const std::vector<double>& xs, const Options& o, double& checksum) {
+  if constexpr (HasBatch<P>::value) {
+    typename P::BatchWorkspace ws(problem, o.batch);
+    std::vector<double> out(static_cast<std::size_t>(o.samples));
+    const int dim = problem.dimension();
+    return stats(time_repeats(o, [&] {
+      for (int k = 0; k < o.samples; k += o.batch)
+        problem.fitness_batch(xs.data() + static_cast<std::size_t>(k) * dim, std::min(o.batch, o.samples - k),
+                              hhpso::kFinalPenalty, ws, out.data() + k);
+      checksum += out[o.samples / 2];
+    }));
+  } else {
+    (void)problem, (void)xs, (void)o, (void)checksum;
+    return Stats{};
+  }
 }
 
 }  // namespace
@@ -177,6 +225,21 @@ int main(int argc, char** argv) {
         sum += problem.fitness(xs.data() + static_cast<std::size_t>(k) * dim, hhpso::kFinalPenalty, ws);
       checksum += sum;
     }));
+
+    Stats batch, strict;
+    if (o.batch > 0) batch = time_batch(problem, xs, o, checksum);
+    if (o.strict) {
+      // The full evaluation as the planner's strict archive and final choice run it.
+      Options so = o;
+      so.samples = std::min(o.samples, 1000);
+      so.passes = 1;
+      std::vector<Eigen::VectorXd> vs;
+      for (int k = 0; k < so.samples; ++k)
+        vs.push_back(Eigen::Map<const Eigen::VectorXd>(xs.data() + static_cast<std::size_t>(k) * dim, dim));
+      strict = stats(time_repeats(so, [&] {
+        for (const Eigen::VectorXd& v : vs) checksum += problem.evaluate(v).strict_success;
+      }));
+    }
 
     Stats spline, cost;
     if (o.breakdown) {
@@ -216,6 +279,9 @@ int main(int argc, char** argv) {
                   scenario.name.c_str(), scenario.radars.size(), scenario.missiles.size(),
                   scenario.no_fly_zones.size(), waypoints, problem.decision_points(), o.distribution.c_str(),
                   o.samples, o.passes, o.repeats, fitness.median, fitness.min, fitness.max);
+      if (o.batch > 0)
+        std::printf(", \"batch\": %d, \"batch_evals_per_second\": {\"median\": %.0f}", o.batch, batch.median);
+      if (o.strict) std::printf(", \"strict_evals_per_second\": {\"median\": %.0f}", strict.median);
       if (o.breakdown)
         std::printf(", \"spline_per_second\": {\"median\": %.0f}, \"cost_per_second\": {\"median\": %.0f}",
                     spline.median, cost.median);
@@ -228,6 +294,14 @@ int main(int argc, char** argv) {
                   o.distribution.c_str(), o.passes, o.repeats, 100.0 * feasible / o.samples);
       std::printf("Problem::fitness: %.0f evals/s median (min %.0f, max %.0f), %.2f us/eval\n", fitness.median,
                   fitness.min, fitness.max, 1e6 / fitness.median);
+      if (o.batch > 0 && batch.median > 0)
+        std::printf("Problem::fitness_batch (populations of %d): %.0f evals/s median, %.2f us/eval\n", o.batch,
+                    batch.median, 1e6 / batch.median);
+      else if (o.batch > 0)
+        std::printf("Problem::fitness_batch: not in this version\n");
+      if (o.strict)
+        std::printf("full strict evaluation (Problem::evaluate): %.0f evals/s median, %.2f us/eval\n", strict.median,
+                    1e6 / strict.median);
       if (o.breakdown)
         std::printf("  spline alone %.0f /s (%.2f us), cost model alone %.0f /s (%.2f us)\n", spline.median,
                     1e6 / spline.median, cost.median, 1e6 / cost.median);

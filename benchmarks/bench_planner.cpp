@@ -10,12 +10,14 @@
 // Options: --scenarios LIST, --algorithms LIST, --seeds N (0..N-1), --first-seed S,
 //          --paper, --set KEY=VALUE (repeatable; keys listed in apply()), --quiet,
 //          --budget-ms B (the budget row; 0 = skip it), --why (count why plans are not
-//          strictly successful).
+//          strictly successful), --cpu-time (plan times as the process's CPU time, steadier
+//          on a shared machine; budgets stay wall-clock).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,6 +36,16 @@ std::vector<std::string> split(const std::string& s, char sep = ',') {
   while (std::getline(ss, item, sep))
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+// Milliseconds on the wall clock, or of the process's CPU time.
+double now_ms(bool cpu_time) {
+  if (cpu_time) {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+  }
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 bool as_bool(const std::string& v) { return v == "1" || v == "true" || v == "on" || v == "yes"; }
@@ -101,7 +113,7 @@ int main(int argc, char** argv) {
   std::vector<int> scenarios = {1, 2, 3, 4};
   std::vector<std::string> algorithms = algorithm_names();  // HHPSO, its ablations, the baselines
   int seeds = 100, first_seed = 0;
-  bool paper = false, quiet = false, why = false;
+  bool paper = false, quiet = false, why = false, cpu_time = false;
   double budget_ms = 50.0;
   std::vector<std::pair<std::string, std::string>> sets;
   for (int i = 1; i < argc; ++i) {
@@ -128,6 +140,8 @@ int main(int argc, char** argv) {
       budget_ms = std::atof(next().c_str());
     } else if (a == "--why") {
       why = true;
+    } else if (a == "--cpu-time") {
+      cpu_time = true;
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "--set") {
@@ -164,10 +178,9 @@ int main(int argc, char** argv) {
       long evals = 0;
       for (int s = first_seed; s < first_seed + seeds; ++s) {
         o.seed = static_cast<std::uint64_t>(s);
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = now_ms(cpu_time);
         const Result r = plan(scenario, o);
-        const auto t1 = std::chrono::steady_clock::now();
-        ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        ms.push_back(now_ms(cpu_time) - t0);
         fit.push_back(r.fitness());
         cv.push_back(r.evaluation.constraint_value);
         ok += r.success();

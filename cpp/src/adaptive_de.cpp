@@ -33,10 +33,8 @@ void AdaptiveDe::initialize(Search& search, double r) {
   archive_count_ = 0;
   success_cr_.clear();
   success_f_.clear();
-  for (int k = 0; k < size(); ++k) {
-    search.sample_uniform(x_.row(k).data());
-    search.evaluate(x_.row(k).data(), f_[k], cv_[k]);
-  }
+  for (int k = 0; k < size(); ++k) search.sample_uniform(x_.row(k).data());
+  search.evaluate_batch(x_.data(), size(), f_.data(), cv_.data());
   select_best(search, r);
 }
 
@@ -84,8 +82,9 @@ void AdaptiveDe::step(Search& search, double /*progress*/, double r) {
       u[d] = from_mutant ? xi[d] + fi * (g[d] - xi[d]) + fi * (x1[d] - x2[d]) : xi[d];
     }
     search.enforce_bounds(u, nullptr);
-    search.evaluate(u, trial_f_[i], trial_cv_[i]);
   }
+  // The trials read only the current population: one batch evaluation.
+  search.evaluate_batch(trial_x_.data(), n, trial_f_.data(), trial_cv_.data());
   success_cr_.clear();
   success_f_.clear();
   for (int i = 0; i < n; ++i) {

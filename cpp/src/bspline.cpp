@@ -73,13 +73,29 @@ Points BSpline::evaluate(const Points& control) const {
   return out;
 }
 
-void BSpline::evaluate(const double* control, double* out) const {
+template <bool kOne>
+void BSpline::evaluate_lanes(const double* control, int stride_arg, int count_arg, double* out) const {
+  // With one polygon and stride 1 the structure of arrays is the row-major (m + 1) × 3 array.
+  const int stride = kOne ? 1 : stride_arg, count = kOne ? 1 : count_arg;
   const int n = waypoints();
   for (int i = 0; i < n; ++i) {
-    const double* p = control + 3 * first_[i];
     const double w0 = weights_(i, 0), w1 = weights_(i, 1), w2 = weights_(i, 2), w3 = weights_(i, 3);
-    for (int d = 0; d < 3; ++d) out[3 * i + d] = w0 * p[d] + w1 * p[3 + d] + w2 * p[6 + d] + w3 * p[9 + d];
+    for (int d = 0; d < 3; ++d) {
+      const double* p0 = control + (3 * first_[i] + d) * stride;
+      const double *p1 = p0 + 3 * stride, *p2 = p1 + 3 * stride, *p3 = p2 + 3 * stride;
+      double* o = out + (3 * i + d) * stride;
+      for (int p = 0; p < count; ++p) o[p] = w0 * p0[p] + w1 * p1[p] + w2 * p2[p] + w3 * p3[p];
+    }
   }
+}
+
+void BSpline::evaluate(const double* control, double* out) const { evaluate_lanes<true>(control, 1, 1, out); }
+
+void BSpline::evaluate_batch(const double* control, int stride, int count, double* out) const {
+  if (count < 0 || stride < count)
+    throw InvalidInput("evaluate_batch needs 0 <= count <= stride, got count " + std::to_string(count) +
+                       ", stride " + std::to_string(stride));
+  evaluate_lanes<false>(control, stride, count, out);
 }
 
 Points BSpline::derivatives(const Points& control, double u, int order) const {

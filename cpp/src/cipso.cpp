@@ -55,10 +55,8 @@ void Cipso::initialize(Search& search, double r) {
     }
   }
   v_.setZero();
-  for (int k = 0; k < n; ++k) {
-    search.enforce_bounds(x_.row(k).data(), nullptr);  // z < 1 keeps it inside; no-op
-    search.evaluate(x_.row(k).data(), f_[k], cv_[k]);
-  }
+  for (int k = 0; k < n; ++k) search.enforce_bounds(x_.row(k).data(), nullptr);  // z < 1 keeps it inside; no-op
+  search.evaluate_batch(x_.data(), n, f_.data(), cv_.data());
   best_x_ = x_;
   best_f_ = f_;
   best_cv_ = cv_;
@@ -93,13 +91,16 @@ void Cipso::step(Search& search, double progress, double r) {
       for (int d = 0; d < dim; ++d)
         x[d] += (2.0 * next_chaos(search, chaos_(k, d)) - 1.0) * amplitude * range_[d];
     search.enforce_bounds(x, v);
-    search.evaluate(x, f_[k], cv_[k]);
+  }
+  // The moves read only the fixed leader: all of them, then one batch evaluation.
+  search.evaluate_batch(x_.data(), n, f_.data(), cv_.data());
+  for (int k = 0; k < n; ++k) {
     if (search.better(f_[k], cv_[k], best_f_[k], best_cv_[k], r)) {
       best_x_.row(k) = x_.row(k);
       best_f_[k] = f_[k];
       best_cv_[k] = cv_[k];
     }
-    consider_global(search, x, f_[k], cv_[k], r);
+    consider_global(search, x_.row(k).data(), f_[k], cv_[k], r);
   }
 }
 

@@ -16,6 +16,38 @@ namespace {
 constexpr double kMinHorizontal = 1e-6;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The turning angle atan2(c, d) for c >= 0 (so in [0, π]), branch-free so that the batch
+// loops vectorize: Cephes' arctangent (S. L. Moshier; also Go's math.Atan), which reduces
+// t = c / |d| to |x| <= 0.66 (x = t, (t − 1)/(t + 1) or −1/t, each as one division of c and
+// |d|) and uses atan x = x + x·z·P(z)/Q(z), z = x². Within a few ulp of std::atan2
+// (tests/cpp/test_cost.cpp); several times cheaper than libm's correctly rounded atan2.
+constexpr double kAtanP0 = -8.750608600031904122785e-01, kAtanP1 = -1.615753718733365076637e+01,
+                 kAtanP2 = -7.500855792314704667340e+01, kAtanP3 = -1.228866684490136173410e+02,
+                 kAtanP4 = -6.485021904942025371773e+01;
+constexpr double kAtanQ0 = 2.485846490142306297962e+01, kAtanQ1 = 1.650270098316988542046e+02,
+                 kAtanQ2 = 4.328810604912902668951e+02, kAtanQ3 = 4.853903996359136964868e+02,
+                 kAtanQ4 = 1.945506571482613964425e+02;
+constexpr double kTan3Pi8 = 2.41421356237309504880;     // tan(3π/8)
+constexpr double kMoreBits = 6.123233995736765886130e-17;  // π/2 − double(π/2)
+constexpr double kPi = 3.14159265358979323846, kPi2 = 1.57079632679489661923, kPi4 = 0.78539816339744830962;
+
+inline double turn_angle(double c, double d) {
+  const double ad = std::abs(d);
+  const bool small = c <= 0.66 * ad;   // t <= 0.66: atan t
+  const bool big = c > kTan3Pi8 * ad;  // t > tan(3π/8): π/2 + atan(−1/t)
+  const double num = small ? c : big ? -ad : c - ad;  // else π/4 + atan((t − 1)/(t + 1))
+  const double den = small ? ad : big ? c : c + ad;
+  // c = d = 0 (only by underflow: both legs have length) gives 0, as atan2(0, 0) does.
+  const double x = num / (den == 0.0 ? 1.0 : den);
+  const double z = x * x;
+  const double r = z * ((((kAtanP0 * z + kAtanP1) * z + kAtanP2) * z + kAtanP3) * z + kAtanP4) /
+                   (((((z + kAtanQ0) * z + kAtanQ1) * z + kAtanQ2) * z + kAtanQ3) * z + kAtanQ4);
+  const double offset = small ? 0.0 : big ? kPi2 : kPi4;
+  const double more = small ? 0.0 : big ? kMoreBits : 0.5 * kMoreBits;
+  const double a = offset + (x * r + x + more);
+  return d < 0.0 ? kPi - a : a;
+}
+
 bool circle_meets_rect(double cx, double cy, double r, double x0, double y0, double x1, double y1) {
   const double dx = cx < x0 ? x0 - cx : cx > x1 ? cx - x1 : 0.0;
   const double dy = cy < y0 ? y0 - cy : cy > y1 ? cy - y1 : 0.0;
@@ -24,14 +56,11 @@ bool circle_meets_rect(double cx, double cy, double r, double x0, double y0, dou
 
 }  // namespace
 
-CostModel::CostModel(const Scenario& scenario) : scenario_(scenario), world_(scenario.no_fly_zones) {
+CostModel::CostModel(const Scenario& scenario)
+    : scenario_(scenario), world_(scenario.no_fly_zones), segment_test_(scenario.no_fly_zones) {
   // A scenario built in code has not been through from_json: check it here, once.
   scenario_.validate();
   world_box_ = scenario_.bounds.world();
-  for (const Radar& r : scenario_.radars)
-    radar_data_.insert(radar_data_.end(), {r.position.x(), r.position.y(), r.position.z(), r.range * r.range});
-  for (const Missile& m : scenario_.missiles)
-    missile_data_.insert(missile_data_.end(), {m.position.x(), m.position.y(), m.position.z(), m.range * m.range});
   build_grid();
 }
 
@@ -49,37 +78,43 @@ void CostModel::build_grid() {
   if (!(x1 >= x0)) {  // no hazards at all
     gnx_ = gny_ = 1;
     gx0_ = gy0_ = 0;
-    cell_size_ = 1;
+    cell_size_ = inv_cell_size_ = 1;
     cells_.assign(1, Cell{});
-    items_.clear();
+    sites_.clear();
+    zone_items_.clear();
     outside_ = true;
     return;
   }
   outside_ = false;
   // About 16 cells across the larger side: a 10 m threat on the paper's 100 m map then
-  // touches ~16 cells, and a waypoint is tested against a handful of hazards, not all.
+  // touches ~16 cells, and a waypoint is tested against a handful of hazards, not all. The
+  // cell size is a power of two (4 m there), so that finding a cell multiplies exactly.
   const double extent = std::max({x1 - x0, y1 - y0, 1e-6});
-  cell_size_ = extent / 16.0;
+  int exponent = 0;
+  std::frexp(extent / 16.0, &exponent);
+  cell_size_ = std::ldexp(1.0, exponent - 1);  // the largest power of two <= extent / 16
+  inv_cell_size_ = 1.0 / cell_size_;
   gx0_ = x0;
   gy0_ = y0;
   gnx_ = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell_size_)));
   gny_ = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell_size_)));
   gx1_ = x1;
   gy1_ = y1;
-  std::vector<std::vector<Item>> lists(static_cast<std::size_t>(gnx_) * gny_);
-  auto add_disc = [&](int kind, int index, double cx, double cy, double r) {
+  const std::size_t n_cells = static_cast<std::size_t>(gnx_) * gny_;
+  std::vector<std::vector<int>> radars(n_cells), missiles(n_cells), zones(n_cells);
+  auto add_disc = [&](std::vector<std::vector<int>>& lists, int index, double cx, double cy, double r) {
     for (int cyi = 0; cyi < gny_; ++cyi)
       for (int cxi = 0; cxi < gnx_; ++cxi) {
         const double rx0 = gx0_ + cxi * cell_size_, ry0 = gy0_ + cyi * cell_size_;
         if (circle_meets_rect(cx, cy, r, rx0, ry0, rx0 + cell_size_, ry0 + cell_size_))
-          lists[cyi * gnx_ + cxi].push_back({kind, index});
+          lists[cyi * gnx_ + cxi].push_back(index);
       }
   };
   for (std::size_t i = 0; i < scenario_.radars.size(); ++i)
-    add_disc(kRadar, static_cast<int>(i), scenario_.radars[i].position.x(), scenario_.radars[i].position.y(),
+    add_disc(radars, static_cast<int>(i), scenario_.radars[i].position.x(), scenario_.radars[i].position.y(),
              scenario_.radars[i].range);
   for (std::size_t i = 0; i < scenario_.missiles.size(); ++i)
-    add_disc(kMissile, static_cast<int>(i), scenario_.missiles[i].position.x(), scenario_.missiles[i].position.y(),
+    add_disc(missiles, static_cast<int>(i), scenario_.missiles[i].position.x(), scenario_.missiles[i].position.y(),
              scenario_.missiles[i].range);
   for (std::size_t i = 0; i < scenario_.no_fly_zones.size(); ++i) {
     const NoFlyZone& z = scenario_.no_fly_zones[i];
@@ -88,117 +123,183 @@ void CostModel::build_grid() {
         const double rx0 = gx0_ + cxi * cell_size_, ry0 = gy0_ + cyi * cell_size_;
         if (z.lower().x() <= rx0 + cell_size_ && z.upper().x() >= rx0 && z.lower().y() <= ry0 + cell_size_ &&
             z.upper().y() >= ry0)
-          lists[cyi * gnx_ + cxi].push_back({kZone, static_cast<int>(i)});
+          zones[cyi * gnx_ + cxi].push_back(static_cast<int>(i));
       }
   }
-  cells_.resize(lists.size());
-  items_.clear();
-  for (std::size_t c = 0; c < lists.size(); ++c) {
-    cells_[c].begin = static_cast<int>(items_.size());
-    items_.insert(items_.end(), lists[c].begin(), lists[c].end());
-    cells_[c].end = static_cast<int>(items_.size());
+  // Each cell's sites copied in (radars, then missiles, in index order: the sums add up in
+  // the same order whatever the grid), its zones by index.
+  cells_.resize(n_cells);
+  sites_.clear();
+  zone_items_.clear();
+  auto site = [](const Vector3& p, double range) { return Site{p.x(), p.y(), p.z(), range * range}; };
+  for (std::size_t c = 0; c < n_cells; ++c) {
+    Cell& cell = cells_[c];
+    cell.radars = static_cast<int>(sites_.size());
+    for (int i : radars[c]) sites_.push_back(site(scenario_.radars[i].position, scenario_.radars[i].range));
+    cell.missiles = static_cast<int>(sites_.size());
+    for (int i : missiles[c]) sites_.push_back(site(scenario_.missiles[i].position, scenario_.missiles[i].range));
+    cell.sites_end = static_cast<int>(sites_.size());
+    // Above every dome of the cell no site can reach a point (with room for rounding).
+    cell.sites_top = -kInf;
+    for (int k = cell.radars; k < cell.sites_end; ++k)
+      cell.sites_top = std::max(cell.sites_top, sites_[k].z + std::sqrt(sites_[k].range2));
+    if (cell.sites_end > cell.radars) cell.sites_top += 1e-6 * (1.0 + std::abs(cell.sites_top));
+    cell.zones = static_cast<int>(zone_items_.size());
+    zone_items_.insert(zone_items_.end(), zones[c].begin(), zones[c].end());
+    cell.zones_end = static_cast<int>(zone_items_.size());
   }
 }
 
 int CostModel::cell_of(double x, double y) const {
   if (outside_ || !(x >= gx0_ && x <= gx1_ && y >= gy0_ && y <= gy1_)) return -1;
-  const int cx = std::min(gnx_ - 1, static_cast<int>((x - gx0_) / cell_size_));
-  const int cy = std::min(gny_ - 1, static_cast<int>((y - gy0_) / cell_size_));
+  const int cx = std::min(gnx_ - 1, static_cast<int>((x - gx0_) * inv_cell_size_));
+  const int cy = std::min(gny_ - 1, static_cast<int>((y - gy0_) * inv_cell_size_));
   return cy * gnx_ + cx;
 }
 
-void CostModel::evaluate(const double* w, int n, Evaluation& e) const {
+void CostModel::add_hazards(double x, double y, double z, double& radar, double& missile, int& in_zones) const {
+  const int c = cell_of(x, y);
+  if (c < 0) return;
+  const Cell& cell = cells_[c];
+  const RadarModel& model = scenario_.radar_model;
+  const Site* sites = sites_.data();
+  const int sites_end = z > cell.sites_top ? cell.radars : cell.sites_end;  // above the domes: none
+  const int missiles = std::min(cell.missiles, sites_end);
+  // A site out of range adds exactly +0.0 (no change), so the loops need no branch on the
+  // range test (it is taken or not at random, and a mispredicted branch costs more than the
+  // divisions); the sums are the same as those of the in-range sites alone.
+  if (model.zeta1 == 1.0) {
+    for (int k = cell.radars; k < missiles; ++k) {
+      const Site& s = sites[k];
+      const double sx = x - s.x, sy = y - s.y, sz = z - s.z;
+      const double d2 = sx * sx + sy * sy + sz * sz;
+      const double term = 1.0 / (1.0 + model.zeta2 * (d2 * d2 / model.sigma));
+      radar += d2 > s.range2 ? 0.0 : term;
+    }
+  } else {
+    for (int k = cell.radars; k < missiles; ++k) {
+      const Site& s = sites[k];
+      const double sx = x - s.x, sy = y - s.y, sz = z - s.z;
+      const double d2 = sx * sx + sy * sy + sz * sz;
+      if (d2 > s.range2) continue;
+      radar += 1.0 / (1.0 + model.zeta2 * std::pow(d2 * d2 / model.sigma, model.zeta1));
+    }
+  }
+  for (int k = missiles; k < sites_end; ++k) {
+    const Site& s = sites[k];
+    const double sx = x - s.x, sy = y - s.y, sz = z - s.z;
+    const double d2 = sx * sx + sy * sy + sz * sz;
+    const double r4 = s.range2 * s.range2;
+    const double term = r4 / (r4 + d2 * d2);
+    missile += d2 > s.range2 ? 0.0 : term;
+  }
+  for (int k = cell.zones; k < cell.zones_end; ++k)
+    if (scenario_.no_fly_zones[zone_items_[k]].contains(Vector3(x, y, z))) {
+      ++in_zones;
+      break;
+    }
+}
+
+template <bool kOnePath>
+void CostModel::evaluate_lanes(const double* w, int n, int stride_arg, int lanes_arg, Evaluation* out) const {
+  const int stride = kOnePath ? 1 : stride_arg;
+  const int lanes = kOnePath ? 1 : lanes_arg;
   const Terrain& terrain = scenario_.terrain;
   const VehicleLimits& limits = scenario_.limits;
-  const RadarModel& radar_model = scenario_.radar_model;
+  const double c0 = limits.climb[0], c1 = limits.climb[1], c2 = limits.climb[2];
+  const double l0 = limits.glide[0], l1 = limits.glide[1], l2 = limits.glide[2];
+  // Coordinate c of waypoint i of path p.
+  auto at = [&](int i, int c) { return w + (3 * i + c) * stride; };
 
-  // Segments 0..n-2: length, climb/glide slopes, and the turn at each segment's start.
-  double length = 0.0, g1 = -kInf, g2 = -kInf, turn_sum = 0.0, turn_max = 0.0;
-  double pdx = 0.0, pdy = 0.0, ph = 0.0;
+  // Segments 0..n-2: length, climb/glide slopes, and the turn at each segment's start. One
+  // pass over the segments, the paths innermost (contiguous: these loops vectorize).
+  double length[kLanes], g1[kLanes], g2[kLanes], turn_sum[kLanes], turn_max[kLanes];
+  double pdx[kLanes], pdy[kLanes], ph[kLanes];
+  for (int p = 0; p < lanes; ++p) {
+    length[p] = 0.0, g1[p] = -kInf, g2[p] = -kInf, turn_sum[p] = 0.0, turn_max[p] = 0.0;
+    pdx[p] = 0.0, pdy[p] = 0.0, ph[p] = 0.0;
+  }
   for (int i = 0; i + 1 < n; ++i) {
-    const double* a = w + 3 * i;
-    const double dx = a[3] - a[0], dy = a[4] - a[1], dz = a[5] - a[2];
-    const double h2 = dx * dx + dy * dy;
-    const double h = std::sqrt(h2);
-    length += std::sqrt(h2 + dz * dz);
-    const double slope = dz / std::max(h, kMinHorizontal);
-    g1 = std::max(g1, slope - limits.max_climb(a[2]));
-    g2 = std::max(g2, limits.min_glide(a[2]) - slope);
-    if (i > 0) {
-      // Horizontal turning angle at waypoint i (eq. 12): arccos(a·b / |a||b|), computed as
-      // atan2(|a×b|, a·b), the same angle without arccos's cancellation near 0 and π (a
-      // straight path gives exactly 0). A zero-length leg turns by 0.
-      double theta = 0.0;
-      if (ph > 0.0 && h > 0.0) theta = std::atan2(std::abs(pdx * dy - pdy * dx), pdx * dx + pdy * dy);
-      turn_sum += theta;
-      turn_max = std::max(turn_max, theta);
+    const double *ax = at(i, 0), *ay = at(i, 1), *az = at(i, 2);
+    const double *bx = at(i + 1, 0), *by = at(i + 1, 1), *bz = at(i + 1, 2);
+    for (int p = 0; p < lanes; ++p) {
+      const double dx = bx[p] - ax[p], dy = by[p] - ay[p], dz = bz[p] - az[p], z = az[p];
+      const double h2 = dx * dx + dy * dy;
+      const double h = std::sqrt(h2);
+      length[p] += std::sqrt(h2 + dz * dz);
+      const double slope = dz / std::max(h, kMinHorizontal);
+      // α(z) and β(z) of eq. 15–16 (VehicleLimits::max_climb, min_glide).
+      g1[p] = std::max(g1[p], slope - ((c0 * z + c1) * z + c2));
+      g2[p] = std::max(g2[p], ((l0 * z + l1) * z + l2) - slope);
+      // Horizontal turning angle at waypoint i (eq. 12), 0 at i = 0 (no previous leg) and
+      // for a zero-length leg: arccos(a·b / |a||b|) as atan2(|a×b|, a·b), the same angle
+      // without arccos's cancellation near 0 and π (a straight path gives exactly 0).
+      // (Computed for every leg and then selected: no branch, so the loop vectorizes.)
+      const double angle = turn_angle(std::abs(pdx[p] * dy - pdy[p] * dx), pdx[p] * dx + pdy[p] * dy);
+      const double theta = (ph[p] > 0.0) & (h > 0.0) ? angle : 0.0;
+      turn_sum[p] += theta;
+      turn_max[p] = std::max(turn_max[p], theta);
+      pdx[p] = dx, pdy[p] = dy, ph[p] = h;
     }
-    pdx = dx, pdy = dy, ph = h;
   }
-  const double* first = w;
-  const double* last = w + 3 * (n - 1);
-  const double direct = std::sqrt((last[0] - first[0]) * (last[0] - first[0]) + (last[1] - first[1]) * (last[1] - first[1]) +
-                                  (last[2] - first[2]) * (last[2] - first[2]));
 
-  // Interior waypoints 1..n-2: altitude, threats, zones.
-  double altitude = 0.0, radar = 0.0, missile = 0.0, min_clearance = kInf;
-  int in_zones = 0;
+  // Interior waypoints 1..n-2: altitude, threats, zones (a terrain lookup and a broad-phase
+  // cell per point: scalar).
+  double altitude[kLanes], radar[kLanes], missile[kLanes], min_clearance[kLanes];
+  int in_zones[kLanes];
+  for (int p = 0; p < lanes; ++p) altitude[p] = radar[p] = missile[p] = 0.0, min_clearance[p] = kInf, in_zones[p] = 0;
   for (int i = 1; i + 1 < n; ++i) {
-    const double x = w[3 * i], y = w[3 * i + 1], z = w[3 * i + 2];
-    const double clearance = z - terrain.height(x, y);
-    altitude += std::max(0.0, clearance);
-    min_clearance = std::min(min_clearance, clearance);
-    const int cell = cell_of(x, y);
-    if (cell < 0) continue;
-    bool counted = false;
-    for (int k = cells_[cell].begin; k < cells_[cell].end; ++k) {
-      const Item item = items_[k];
-      if (item.kind == kZone) {
-        if (!counted && scenario_.no_fly_zones[item.index].contains(Vector3(x, y, z))) {
-          ++in_zones;
-          counted = true;
-        }
-        continue;
-      }
-      const double* site = (item.kind == kRadar ? radar_data_.data() : missile_data_.data()) + 4 * item.index;
-      const double sx = x - site[0], sy = y - site[1], sz = z - site[2];
-      const double d2 = sx * sx + sy * sy + sz * sz;
-      if (d2 > site[3]) continue;
-      if (item.kind == kRadar) {
-        const double ratio = d2 * d2 / radar_model.sigma;
-        const double term = radar_model.zeta1 == 1.0 ? ratio : std::pow(ratio, radar_model.zeta1);
-        radar += 1.0 / (1.0 + radar_model.zeta2 * term);
-      } else {
-        const double r4 = site[3] * site[3];
-        missile += r4 / (r4 + d2 * d2);
-      }
+    const double *xs = at(i, 0), *ys = at(i, 1), *zs = at(i, 2);
+    for (int p = 0; p < lanes; ++p) {
+      const double x = xs[p], y = ys[p], z = zs[p];
+      const double clearance = z - terrain.height(x, y);
+      altitude[p] += std::max(0.0, clearance);
+      min_clearance[p] = std::min(min_clearance[p], clearance);
+      add_hazards(x, y, z, radar[p], missile[p], in_zones[p]);
     }
-  }
-  if (n <= 2) {
-    // No interior waypoint: the altitude condition falls back to the end points.
-    min_clearance = std::min(first[2] - terrain.height(first[0], first[1]), last[2] - terrain.height(last[0], last[1]));
   }
 
   const int interior = std::max(0, n - 2);
-  e.f1_length = direct > 0.0 ? length / direct : length;
-  e.f2_altitude = altitude / n;
-  e.f3_radar = radar;
-  e.f4_missile = missile;
-  e.f5_smoothness = interior > 0 ? turn_sum / interior : 0.0;
-  e.g1_climb = g1;
-  e.g2_glide = g2;
-  e.g3_turn = turn_max - limits.theta_max;
-  e.g4_altitude = limits.h_safe - min_clearance;
-  e.h1_nfz = in_zones;
-  const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
-  e.constraint_value = sq(e.g1_climb) + sq(e.g2_glide) + sq(e.g3_turn) + sq(e.g4_altitude) + e.h1_nfz;
   const auto& wt = scenario_.weights;
-  e.objective = wt[0] * e.f1_length + wt[1] * e.f2_altitude + wt[2] * e.f3_radar + wt[3] * e.f4_missile +
-                wt[4] * e.f5_smoothness;
-  e.success = e.constraint_value <= kSuccessMaxConstraintValue && e.conditions_met() >= kSuccessMinConditions;
-  e.strict_success = false;
-  e.first_segment_in_nfz = -1;
-  e.min_polyline_clearance = std::numeric_limits<double>::quiet_NaN();  // not checked here
+  const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
+  for (int p = 0; p < lanes; ++p) {
+    const double sx = at(0, 0)[p], sy = at(0, 1)[p], sz = at(0, 2)[p];
+    const double tx = at(n - 1, 0)[p], ty = at(n - 1, 1)[p], tz = at(n - 1, 2)[p];
+    const double direct = std::sqrt((tx - sx) * (tx - sx) + (ty - sy) * (ty - sy) + (tz - sz) * (tz - sz));
+    // No interior waypoint: the altitude condition falls back to the end points.
+    if (n <= 2) min_clearance[p] = std::min(sz - terrain.height(sx, sy), tz - terrain.height(tx, ty));
+    Evaluation& e = out[p];
+    e.f1_length = direct > 0.0 ? length[p] / direct : length[p];
+    e.f2_altitude = altitude[p] / n;
+    e.f3_radar = radar[p];
+    e.f4_missile = missile[p];
+    e.f5_smoothness = interior > 0 ? turn_sum[p] / interior : 0.0;
+    e.g1_climb = g1[p];
+    e.g2_glide = g2[p];
+    e.g3_turn = turn_max[p] - limits.theta_max;
+    e.g4_altitude = limits.h_safe - min_clearance[p];
+    e.h1_nfz = in_zones[p];
+    e.constraint_value = sq(e.g1_climb) + sq(e.g2_glide) + sq(e.g3_turn) + sq(e.g4_altitude) + e.h1_nfz;
+    e.objective = wt[0] * e.f1_length + wt[1] * e.f2_altitude + wt[2] * e.f3_radar + wt[3] * e.f4_missile +
+                  wt[4] * e.f5_smoothness;
+    e.success = e.constraint_value <= kSuccessMaxConstraintValue && e.conditions_met() >= kSuccessMinConditions;
+    e.strict_success = false;
+    e.first_segment_in_nfz = -1;
+    e.min_polyline_clearance = std::numeric_limits<double>::quiet_NaN();  // not checked here
+  }
+}
+
+void CostModel::evaluate(const double* w, int n, Evaluation& e) const {
+  // One path is a batch of one: with stride 1 the structure of arrays is the n × 3 array.
+  evaluate_lanes<true>(w, n, 1, 1, &e);
+}
+
+void CostModel::evaluate_batch(const double* soa, int n, int stride, int count, Evaluation* out) const {
+  if (count < 0 || stride < count)
+    throw InvalidInput("evaluate_batch needs 0 <= count <= stride, got count " + std::to_string(count) +
+                       ", stride " + std::to_string(stride));
+  for (int p0 = 0; p0 < count; p0 += kLanes)
+    evaluate_lanes<false>(soa + p0, n, stride, std::min(kLanes, count - p0), out + p0);
 }
 
 void CostModel::check_waypoints(const Points& waypoints) const {
@@ -220,7 +321,7 @@ void CostModel::check_waypoints(const Points& waypoints) const {
 
 bool CostModel::polyline_clear(const Points& waypoints, Evaluation& out) const {
   check_waypoints(waypoints);
-  out.first_segment_in_nfz = world_.first_segment_hit(waypoints);
+  out.first_segment_in_nfz = segment_test_.first_segment_hit(waypoints.data(), static_cast<int>(waypoints.rows()));
   const double lowest = scenario_.terrain.min_clearance_along(waypoints.data(), static_cast<int>(waypoints.rows()));
   out.min_polyline_clearance = lowest;
   return out.first_segment_in_nfz < 0 && lowest >= scenario_.limits.h_safe;

@@ -25,10 +25,9 @@ Ga::Ga(const PlannerOptions& options, int dimension, const double* lower, const 
 }
 
 void Ga::initialize(Search& search, double r) {
-  for (int k = 0; k < x_.rows(); ++k) {
-    search.sample_uniform(x_.row(k).data());
-    search.evaluate(x_.row(k).data(), f_[k], cv_[k]);
-  }
+  const int n = static_cast<int>(x_.rows());
+  for (int k = 0; k < n; ++k) search.sample_uniform(x_.row(k).data());
+  search.evaluate_batch(x_.data(), n, f_.data(), cv_.data());
   select_best(search, r);
 }
 
@@ -67,8 +66,11 @@ void Ga::step(Search& search, double /*progress*/, double r) {
     if (uniform01(rng) < options_.mutation)
       for (int d = 0; d < dim; ++d) child[d] += sigma_[d] * standard_normal(rng);
     search.enforce_bounds(child, nullptr);
-    search.evaluate(child, next_f_[k], next_cv_[k]);
   }
+  // The children read only the current generation: one batch evaluation.
+  if (n > elites_)
+    search.evaluate_batch(next_x_.row(elites_).data(), n - elites_, next_f_.data() + elites_,
+                          next_cv_.data() + elites_);
   x_.swap(next_x_);
   f_.swap(next_f_);
   cv_.swap(next_cv_);

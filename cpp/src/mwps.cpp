@@ -20,6 +20,9 @@ Mwps::Mwps(const PlannerOptions& options, int dimension, const double* lower,
   scouts_ = std::min(options_.scouts, n - 1);
   eliminated_ = std::min(options_.eliminated, n - 1);
   x_.setZero(n, dimension);
+  scout_trials_.setZero(std::max(options_.directions, 1), dimension);
+  scout_f_.setZero(std::max(options_.directions, 1));
+  scout_cv_.setZero(std::max(options_.directions, 1));
   f_.setZero(n);
   cv_.setZero(n);
   step_a_.resize(dimension);
@@ -48,10 +51,8 @@ void Mwps::rank(const Search& search, double r) {
 }
 
 void Mwps::initialize(Search& search, double r) {
-  for (int k = 0; k < x_.rows(); ++k) {
-    search.sample_uniform(x_.row(k).data());
-    search.evaluate(x_.row(k).data(), f_[k], cv_[k]);
-  }
+  for (int k = 0; k < x_.rows(); ++k) search.sample_uniform(x_.row(k).data());
+  search.evaluate_batch(x_.data(), static_cast<int>(x_.rows()), f_.data(), cv_.data());
   rank(search, r);
   phase_ = Phase::Scout;
   index_ = 0;
@@ -96,16 +97,19 @@ void Mwps::move(Search& search, double r) {
       for (int d = 0; d < dim; ++d) phase_offsets_[d] = kTwoPi * uniform01(rng);
       double best_f = f_[k], best_cv = cv_[k];
       bool improved = false;
+      // The h directions, then one batch evaluation of them.
       for (int p = 1; p <= h; ++p) {
+        double* trial = scout_trials_.row(p - 1).data();
         for (int d = 0; d < dim; ++d)
-          trial_[d] = x_(k, d) + std::sin(kTwoPi * p / h + phase_offsets_[d]) * step_a_[d];
-        search.enforce_bounds(trial_.data(), nullptr);
-        double f, cv;
-        search.evaluate(trial_.data(), f, cv);
-        if (search.better(f, cv, best_f, best_cv, r)) {
-          best_trial_ = trial_;
-          best_f = f;
-          best_cv = cv;
+          trial[d] = x_(k, d) + std::sin(kTwoPi * p / h + phase_offsets_[d]) * step_a_[d];
+        search.enforce_bounds(trial, nullptr);
+      }
+      search.evaluate_batch(scout_trials_.data(), h, scout_f_.data(), scout_cv_.data());
+      for (int p = 0; p < h; ++p) {
+        if (search.better(scout_f_[p], scout_cv_[p], best_f, best_cv, r)) {
+          best_trial_ = scout_trials_.row(p).transpose();
+          best_f = scout_f_[p];
+          best_cv = scout_cv_[p];
           improved = true;
         }
       }

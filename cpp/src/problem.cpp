@@ -1,5 +1,6 @@
 #include "hhpso/problem.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "hhpso/error.hpp"
@@ -9,6 +10,18 @@ namespace hhpso {
 
 Problem::Workspace::Workspace(const Problem& problem)
     : control(problem.decision_points() + 2, 3), waypoints(problem.spline().waypoints(), 3) {}
+
+Problem::BatchWorkspace::BatchWorkspace(const Problem& problem, int capacity_)
+    : capacity(capacity_), waypoint_count(problem.spline().waypoints()) {
+  if (capacity < 1) throw InvalidInput("batch capacity must be >= 1, got " + std::to_string(capacity));
+  control.assign(static_cast<std::size_t>(problem.decision_points() + 2) * 3 * capacity, 0.0);
+  waypoints.assign(static_cast<std::size_t>(waypoint_count) * 3 * capacity, 0.0);
+  evaluations.resize(static_cast<std::size_t>(capacity));
+}
+
+void Problem::BatchWorkspace::copy_waypoints(int p, double* out) const {
+  for (int k = 0; k < 3 * waypoint_count; ++k) out[k] = waypoints[static_cast<std::size_t>(k) * capacity + p];
+}
 
 void ProblemOptions::validate() const {
   if (waypoints < 4) throw InvalidInput("waypoints must be >= 4, got " + std::to_string(waypoints));
@@ -59,6 +72,34 @@ double Problem::fitness(const double* xi, double r, Workspace& ws) const {
   Evaluation e;
   evaluate(xi, ws, e);
   return e.fitness(r);
+}
+
+void Problem::evaluate_batch(const double* xs, int count, BatchWorkspace& ws) const {
+  if (count < 0 || count > ws.capacity)
+    throw InvalidInput("evaluate_batch: count must be in [0, " + std::to_string(ws.capacity) + "], got " +
+                       std::to_string(count));
+  const int cap = ws.capacity, dim = dimension(), m = options_.control_points + 1;
+  double* control = ws.control.data();
+  for (int c = 0; c < 3; ++c) {
+    const double s = scenario().start[c], t = scenario().goal[c];
+    double* first = control + c * cap;
+    double* last = control + (3 * m + c) * cap;
+    for (int p = 0; p < count; ++p) first[p] = s, last[p] = t;
+  }
+  for (int p = 0; p < count; ++p) {
+    const double* xi = xs + static_cast<std::size_t>(p) * dim;
+    for (int k = 0; k < dim; ++k) control[static_cast<std::size_t>(k + 3) * cap + p] = xi[k];
+  }
+  spline_.evaluate_batch(control, cap, count, ws.waypoints.data());
+  cost_.evaluate_batch(ws.waypoints.data(), ws.waypoint_count, cap, count, ws.evaluations.data());
+}
+
+void Problem::fitness_batch(const double* xs, int count, double r, BatchWorkspace& ws, double* out) const {
+  for (int p0 = 0; p0 < count; p0 += ws.capacity) {
+    const int chunk = std::min(ws.capacity, count - p0);
+    evaluate_batch(xs + static_cast<std::size_t>(p0) * dimension(), chunk, ws);
+    for (int p = 0; p < chunk; ++p) out[p0 + p] = ws.evaluations[p].fitness(r);
+  }
 }
 
 Evaluation Problem::evaluate(const Eigen::VectorXd& xi) const {

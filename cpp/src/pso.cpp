@@ -38,7 +38,9 @@ Pso::Pso(const Problem& problem, const PlannerOptions& options)
   new_x_.setZero(n, dim);
   new_f_.setZero(n);
   new_cv_.setZero(n);
-  trial_.setZero(dim);
+  trials_.setZero(n / 2, dim);
+  trial_f_.setZero(n / 2);
+  trial_cv_.setZero(n / 2);
   leader_.setZero(dim);
   vmax_.resize(dim);
   for (int d = 0; d < dim; ++d) {
@@ -65,11 +67,8 @@ void Pso::draw(Search& search, double* xi) {
 void Pso::initialize(Search& search, double r) {
   const int n = swarm_.size();
   swarm_.v.setZero();
-  for (int k = 0; k < n; ++k) {
-    double* x = swarm_.x.row(k).data();
-    draw(search, x);
-    search.evaluate(x, swarm_.f[k], swarm_.cv[k]);
-  }
+  for (int k = 0; k < n; ++k) draw(search, swarm_.x.row(k).data());
+  search.evaluate_batch(swarm_.x.data(), n, swarm_.f.data(), swarm_.cv.data());
   swarm_.best_x = swarm_.x;
   swarm_.best_f = swarm_.f;
   swarm_.best_cv = swarm_.cv;
@@ -106,6 +105,8 @@ void Pso::move(Search& search, double r) {
   const double w = options_.pso.w, c1 = options_.pso.c1, c2 = options_.pso.c2;
   std::mt19937_64& rng = search.rng();
   leader_ = swarm_.global_x;  // Algorithm 1: gb is fixed during the moves
+  // All moves first, then one batch evaluation: the moves read only the fixed leader, so
+  // this is the same as evaluating each particle after its move.
   for (int k = 0; k < n; ++k) {
     double* x = swarm_.x.row(k).data();
     double* v = swarm_.v.row(k).data();
@@ -119,13 +120,15 @@ void Pso::move(Search& search, double r) {
       x[d] += vd;
     }
     search.enforce_bounds(x, v);
-    search.evaluate(x, swarm_.f[k], swarm_.cv[k]);
+  }
+  search.evaluate_batch(swarm_.x.data(), n, swarm_.f.data(), swarm_.cv.data());
+  for (int k = 0; k < n; ++k) {
     if (search.better(swarm_.f[k], swarm_.cv[k], swarm_.best_f[k], swarm_.best_cv[k], r)) {
       swarm_.best_x.row(k) = swarm_.x.row(k);
       swarm_.best_f[k] = swarm_.f[k];
       swarm_.best_cv[k] = swarm_.cv[k];
     }
-    consider_global(search, x, swarm_.f[k], swarm_.cv[k], r);
+    consider_global(search, swarm_.x.row(k).data(), swarm_.f[k], swarm_.cv[k], r);
   }
 }
 
@@ -136,25 +139,32 @@ int Pso::mutate(Search& search, double r) {
     return search.better(swarm_.f[a], swarm_.cv[a], swarm_.f[b], swarm_.cv[b], r);
   });
   const double scale = options_.pso.cauchy_scale;
+  // Trials of the worse half, drawn in order, evaluated as one batch (a trial reads only
+  // its own particle, which no earlier acceptance changes).
+  const int first = n - n / 2;
+  for (int i = first; i < n; ++i) {
+    double* trial = trials_.row(i - first).data();
+    for (int d = 0; d < dim; ++d) trial[d] = swarm_.x(order_[i], d) + cauchy(search.rng(), scale);
+    search.enforce_bounds(trial, nullptr);
+  }
+  search.evaluate_batch(trials_.data(), n / 2, trial_f_.data(), trial_cv_.data());
   int accepted = 0;
-  for (int i = n - n / 2; i < n; ++i) {  // the worse half
+  for (int i = first; i < n; ++i) {
     const int k = order_[i];
-    for (int d = 0; d < dim; ++d) trial_[d] = swarm_.x(k, d) + cauchy(search.rng(), scale);
-    search.enforce_bounds(trial_.data(), nullptr);
-    double f, cv;
-    search.evaluate(trial_.data(), f, cv);
+    const double* trial = trials_.row(i - first).data();
+    const double f = trial_f_[i - first], cv = trial_cv_[i - first];
     if (!search.better(f, cv, swarm_.f[k], swarm_.cv[k], r)) continue;
     ++accepted;
-    swarm_.x.row(k) = trial_.transpose();
+    swarm_.x.row(k) = trials_.row(i - first);
     swarm_.v.row(k).setZero();
     swarm_.f[k] = f;
     swarm_.cv[k] = cv;
     if (search.better(f, cv, swarm_.best_f[k], swarm_.best_cv[k], r)) {
-      swarm_.best_x.row(k) = trial_.transpose();
+      swarm_.best_x.row(k) = trials_.row(i - first);
       swarm_.best_f[k] = f;
       swarm_.best_cv[k] = cv;
     }
-    consider_global(search, trial_.data(), f, cv, r);
+    consider_global(search, trial, f, cv, r);
   }
   return accepted;
 }
@@ -164,11 +174,10 @@ int Pso::inject(Search& search, int count, double r) {
   count = std::min(std::max(count, 0), n);
   if (count == 0) return 0;
   for (int j = 0; j < count; ++j) {
-    double* x = new_x_.row(j).data();
-    draw(search, x);
-    search.evaluate(x, new_f_[j], new_cv_[j]);
+    draw(search, new_x_.row(j).data());
     inject_order_[j] = j;
   }
+  search.evaluate_batch(new_x_.data(), count, new_f_.data(), new_cv_.data());
   std::sort(inject_order_.begin(), inject_order_.begin() + count, [&](int a, int b) {
     return search.better(new_f_[a], new_cv_[a], new_f_[b], new_cv_[b], r);
   });

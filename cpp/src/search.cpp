@@ -92,7 +92,8 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
       options_(options),
       zones_(report.scenario().no_fly_zones),
       ws_(search),
-      report_ws_(report) {
+      report_ws_(report),
+      batch_(search, std::min(std::max(1, options.particles), 64)) {  // chunks of at most 64
   options_.validate();
   const ConstraintMargins& m = options_.margins;
   tight_ = m.altitude != 0.0 || m.slope != 0.0 || m.turn != 0.0 ||
@@ -112,37 +113,54 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
 
 void Search::evaluate(const double* xi, double& f, double& cv) {
   search_->evaluate(xi, ws_, eval_);
+  finish_evaluation(xi, eval_, ws_.waypoints.data(), f, cv);
+}
+
+void Search::evaluate_batch(const double* xs, int count, double* f, double* cv) {
+  const int dim = dimension();
+  const bool need_waypoints = tight_ && options_.segment_checks;
+  for (int p0 = 0; p0 < count; p0 += batch_.capacity) {
+    const int chunk = std::min(batch_.capacity, count - p0);
+    const double* chunk_xs = xs + static_cast<std::size_t>(p0) * dim;
+    search_->evaluate_batch(chunk_xs, chunk, batch_);
+    for (int p = 0; p < chunk; ++p) {
+      if (need_waypoints) batch_.copy_waypoints(p, ws_.waypoints.data());
+      finish_evaluation(chunk_xs + static_cast<std::size_t>(p) * dim, batch_.evaluations[p], ws_.waypoints.data(),
+                        f[p0 + p], cv[p0 + p]);
+    }
+  }
+}
+
+void Search::finish_evaluation(const double* xi, const Evaluation& e, const double* w, double& f, double& cv) {
   ++evaluations_;
-  f = eval_.objective;
+  f = e.objective;
   int cuts = 0;
   if (!tight_) {
-    cv = eval_.constraint_value;
+    cv = e.constraint_value;
   } else {
-    double g4 = eval_.g4_altitude;
+    double g4 = e.g4_altitude;
     if (options_.segment_checks) {
-      const Points& w = ws_.waypoints;
-      const int n = static_cast<int>(w.rows());
-      cuts = zones_.segments_hit(w.data(), n);
+      const int n = search_->spline().waypoints();
+      cuts = zones_.segments_hit(w, n);
       // Clearance at the segments' midpoints too: the terrain can rise between waypoints,
       // and a flown segment must clear it (strict success). The margin covers the rest.
       const Terrain& terrain = search_->scenario().terrain;
       const double h_safe = search_->scenario().limits.h_safe;
       if (!terrain.is_flat())
         for (int i = 0; i + 1 < n; ++i) {
-          const double* a = w.data() + 3 * i;
+          const double* a = w + 3 * i;
           const double x = 0.5 * (a[0] + a[3]), y = 0.5 * (a[1] + a[4]), z = 0.5 * (a[2] + a[5]);
           g4 = std::max(g4, h_safe - (z - terrain.height(x, y)));
         }
     }
     const ConstraintMargins& m = options_.margins;
     const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
-    cv = sq(eval_.g1_climb + m.slope) + sq(eval_.g2_glide + m.slope) +
-         sq(eval_.g3_turn + m.turn) + sq(g4 + m.altitude) + eval_.h1_nfz + cuts;
+    cv = sq(e.g1_climb + m.slope) + sq(e.g2_glide + m.slope) + sq(e.g3_turn + m.turn) + sq(g4 + m.altitude) +
+         e.h1_nfz + cuts;
   }
   // The same evaluation tells whether the point is feasible on the scenario as given: the
   // search problem differs from it only by inflated zones, which hold the original ones.
-  if (options_.feasible_archive && cuts == 0 && eval_.constraint_value <= 0.0 &&
-      (!have_feasible_ || f < feasible_f_)) {
+  if (options_.feasible_archive && cuts == 0 && e.constraint_value <= 0.0 && (!have_feasible_ || f < feasible_f_)) {
     feasible_x_ = Eigen::Map<const Eigen::VectorXd>(xi, feasible_x_.size());
     feasible_f_ = f;
     have_feasible_ = true;

@@ -110,32 +110,35 @@ bool SegmentZoneTest::hits(const Zone& z, const double* a, const double* b) cons
   return true;
 }
 
+bool SegmentZoneTest::segment_hits(const double* a, const double* b) const {
+  const double lx = std::min(a[0], b[0]), hx = std::max(a[0], b[0]);
+  const double ly = std::min(a[1], b[1]), hy = std::max(a[1], b[1]);
+  if (hx < gx0_ || lx > gx1_ || hy < gy0_ || ly > gy1_) return false;
+  const int i0 = std::max(0, static_cast<int>((lx - gx0_) / cell_));
+  const int i1 = std::min(gnx_ - 1, static_cast<int>((hx - gx0_) / cell_));
+  const int j0 = std::max(0, static_cast<int>((ly - gy0_) / cell_));
+  const int j1 = std::min(gny_ - 1, static_cast<int>((hy - gy0_) / cell_));
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const int c = j * gnx_ + i;
+      for (int k = cells_[c]; k < cells_[c + 1]; ++k)
+        if (hits(zones_[items_[k]], a, b)) return true;
+    }
+  return false;
+}
+
 int SegmentZoneTest::segments_hit(const double* w, int n) const {
   if (zones_.empty()) return 0;
   int count = 0;
-  for (int s = 0; s + 1 < n; ++s) {
-    const double* a = w + 3 * s;
-    const double* b = a + 3;
-    const double lx = std::min(a[0], b[0]), hx = std::max(a[0], b[0]);
-    const double ly = std::min(a[1], b[1]), hy = std::max(a[1], b[1]);
-    if (hx < gx0_ || lx > gx1_ || hy < gy0_ || ly > gy1_) continue;
-    const int i0 = std::max(0, static_cast<int>((lx - gx0_) / cell_));
-    const int i1 = std::min(gnx_ - 1, static_cast<int>((hx - gx0_) / cell_));
-    const int j0 = std::max(0, static_cast<int>((ly - gy0_) / cell_));
-    const int j1 = std::min(gny_ - 1, static_cast<int>((hy - gy0_) / cell_));
-    bool hit = false;
-    for (int j = j0; j <= j1 && !hit; ++j)
-      for (int i = i0; i <= i1 && !hit; ++i) {
-        const int c = j * gnx_ + i;
-        for (int k = cells_[c]; k < cells_[c + 1]; ++k)
-          if (hits(zones_[items_[k]], a, b)) {
-            hit = true;
-            break;
-          }
-      }
-    count += hit;
-  }
+  for (int s = 0; s + 1 < n; ++s) count += segment_hits(w + 3 * s, w + 3 * s + 3);
   return count;
+}
+
+int SegmentZoneTest::first_segment_hit(const double* w, int n) const {
+  if (zones_.empty()) return -1;
+  for (int s = 0; s + 1 < n; ++s)
+    if (segment_hits(w + 3 * s, w + 3 * s + 3)) return s;
+  return -1;
 }
 
 }  // namespace hhpso

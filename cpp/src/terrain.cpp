@@ -190,23 +190,11 @@ void Terrain::finish() {
   min_height_ = grid_.minCoeff();
   max_height_ = grid_.maxCoeff();
   flat_ = min_height_ == 0.0 && max_height_ == 0.0;
-}
-
-double Terrain::interpolate(double x, double y) const {
-  const Eigen::Index cols = grid_.cols(), rows = grid_.rows();
-  double u = (x - x0_) / spacing_, v = (y - y0_) / spacing_;
-  // Clamp to the grid: outside points take the border's height.
-  // Written so that NaN lands on 0 (a border height), never in an out-of-range index.
-  const double umax = static_cast<double>(cols - 1), vmax = static_cast<double>(rows - 1);
-  u = u > 0.0 ? (u < umax ? u : umax) : 0.0;
-  v = v > 0.0 ? (v < vmax ? v : vmax) : 0.0;
-  Eigen::Index l = std::min<Eigen::Index>(static_cast<Eigen::Index>(u), cols - 2);
-  Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(v), rows - 2);
-  const double a = u - static_cast<double>(l), b = v - static_cast<double>(k);
-  const double h00 = grid_(k, l), h10 = grid_(k, l + 1), h01 = grid_(k + 1, l), h11 = grid_(k + 1, l + 1);
-  // The diagonal runs from (x_l, y_k) to (x_{l+1}, y_{k+1}): a >= b is the lower-right triangle.
-  if (a >= b) return h00 + a * (h10 - h00) + b * (h11 - h10);
-  return h00 + b * (h01 - h00) + a * (h11 - h01);
+  umax_ = static_cast<double>(grid_.cols() - 1);
+  vmax_ = static_cast<double>(grid_.rows() - 1);
+  int exponent = 0;
+  exact_inverse_ = std::frexp(spacing_, &exponent) == 0.5;  // spacing = 2^(exponent - 1)
+  inv_spacing_ = 1.0 / spacing_;
 }
 
 Eigen::VectorXd Terrain::heights(const Points& points) const {

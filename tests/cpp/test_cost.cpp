@@ -536,6 +536,69 @@ TEST(Cost, BroadPhaseMatchesBruteForce) {
   EXPECT_GT(nonzero_h1, 200);
 }
 
+TEST(Cost, TurningAnglesWithinAFewUlpOfLibmAtan2) {
+  // The hot path computes the turning angle without libm (a branch-free arctangent, so that
+  // the batch loops vectorize): f5 and g3 of three-point paths against std::atan2, over
+  // every turn from straight on to straight back, tiny and huge legs, and exact right angles.
+  const CostModel cost(flat_world());
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), u01(0, 1);
+  double worst = 0;
+  for (int t = 0; t < 200000; ++t) {
+    const double a1 = angle(rng);
+    double turn = angle(rng);
+    if (t % 7 == 0) turn = (t % 14 == 0 ? 1 : -1) * std::ldexp(u01(rng), -int(u01(rng) * 40));  // near 0
+    if (t % 11 == 0) turn = kPi - std::ldexp(u01(rng), -int(u01(rng) * 40));  // near reversal
+    if (t % 13 == 0) turn = (t % 26 == 0 ? 0.5 : -0.5) * kPi;
+    const double l1 = std::ldexp(0.5 + u01(rng), -int(u01(rng) * 20));
+    const double l2 = std::ldexp(0.5 + u01(rng), int(u01(rng) * 6));
+    const Points w = points({{50, 50, 10},
+                             {50 + l1 * std::cos(a1), 50 + l1 * std::sin(a1), 10},
+                             {50 + l1 * std::cos(a1) + l2 * std::cos(a1 + turn),
+                              50 + l1 * std::sin(a1) + l2 * std::sin(a1 + turn), 10}});
+    const double ax = w(1, 0) - w(0, 0), ay = w(1, 1) - w(0, 1), bx = w(2, 0) - w(1, 0), by = w(2, 1) - w(1, 1);
+    const double expected = std::atan2(std::abs(ax * by - ay * bx), ax * bx + ay * by);
+    Evaluation e;
+    cost.evaluate(w.data(), 3, e);
+    worst = std::max(worst, std::abs(e.f5_smoothness - expected));
+    ASSERT_NEAR(e.f5_smoothness, expected, 4.5e-16) << "turn " << turn << " legs " << l1 << ", " << l2;
+    ASSERT_EQ(e.g3_turn, e.f5_smoothness - cost.scenario().limits.theta_max);
+  }
+  EXPECT_LT(worst, 4.5e-16);
+  // Exact cases: straight on is exactly 0, straight back exactly π, a right angle π/2.
+  Evaluation e;
+  cost.evaluate(points({{10, 10, 10}, {20, 20, 10}, {30, 30, 10}}).data(), 3, e);
+  EXPECT_EQ(e.f5_smoothness, 0.0);
+  cost.evaluate(points({{10, 10, 10}, {20, 20, 10}, {15, 15, 10}}).data(), 3, e);
+  EXPECT_EQ(e.f5_smoothness, std::atan2(0.0, -1.0));
+  cost.evaluate(points({{10, 10, 10}, {20, 10, 10}, {20, 30, 10}}).data(), 3, e);
+  EXPECT_EQ(e.f5_smoothness, std::atan2(1.0, 0.0));
+}
+
+TEST(Cost, StrictCheckAgreesWithFcl) {
+  // The strict segment check is the analytic SegmentZoneTest; FCL's CollisionWorld must give
+  // the same first segment on random paths through scenario 4's zones.
+  const Scenario& s = paper(4);
+  const CostModel cost(s);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0, 100), step(-9, 9), z(0, 60);
+  int hit = 0;
+  for (int t = 0; t < 300; ++t) {
+    const int n = 35;
+    Points w(n, 3);
+    w.row(0) << u(rng), u(rng), z(rng);
+    for (int i = 1; i < n; ++i)
+      w.row(i) << std::clamp(w(i - 1, 0) + step(rng), 0.0, 100.0), std::clamp(w(i - 1, 1) + step(rng), 0.0, 100.0),
+          std::clamp(w(i - 1, 2) + step(rng) / 3, 0.0, 60.0);
+    Evaluation e;
+    cost.polyline_clear(w, e);
+    EXPECT_EQ(e.first_segment_in_nfz, cost.collision_world().first_segment_hit(w)) << "path " << t;
+    hit += e.first_segment_in_nfz >= 0;
+  }
+  EXPECT_GT(hit, 50);
+  EXPECT_LT(hit, 290);
+}
+
 TEST(Cost, RejectsBadWaypointArrays) {
   const CostModel cost(flat_world());
   EXPECT_THROW(cost.evaluate(Points(1, 3)), InvalidInput);

@@ -1,6 +1,10 @@
 // Problem: the decision vector, the bounds, the spline and the fitness.
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <iterator>
 #include <limits>
+#include <string>
 #include <random>
 #include <thread>
 #include <vector>
@@ -163,4 +167,92 @@ TEST(Problem, RejectsAnInvalidScenario) {
   Scenario s = flat_world();
   s.goal = s.start;
   EXPECT_THROW(Problem{s}, InvalidInput);
+}
+
+namespace {
+
+// Every field of two breakdowns, compared bit for bit (NaN equals NaN).
+void expect_same_bits(const Evaluation& a, const Evaluation& b, const std::string& where) {
+  const double da[] = {a.f1_length, a.f2_altitude, a.f3_radar, a.f4_missile, a.f5_smoothness, a.g1_climb,
+                       a.g2_glide,  a.g3_turn,     a.g4_altitude, a.constraint_value, a.objective,
+                       a.min_polyline_clearance};
+  const double db[] = {b.f1_length, b.f2_altitude, b.f3_radar, b.f4_missile, b.f5_smoothness, b.g1_climb,
+                       b.g2_glide,  b.g3_turn,     b.g4_altitude, b.constraint_value, b.objective,
+                       b.min_polyline_clearance};
+  for (std::size_t k = 0; k < std::size(da); ++k)
+    EXPECT_EQ(0, std::memcmp(&da[k], &db[k], sizeof(double))) << where << " field " << k << ": " << da[k]
+                                                              << " vs " << db[k];
+  EXPECT_EQ(a.h1_nfz, b.h1_nfz) << where;
+  EXPECT_EQ(a.success, b.success) << where;
+  EXPECT_EQ(a.first_segment_in_nfz, b.first_segment_in_nfz) << where;
+}
+
+}  // namespace
+
+TEST(Problem, BatchEvaluationEqualsTheSingleOneToTheLastBit) {
+  // Random populations over the whole box and about the start–goal line (where the threats
+  // and zones are), of sizes around the kernel's 16 lanes, on every paper scenario.
+  for (int k = 1; k <= 4; ++k) {
+    for (int cp : {2, 4, 7}) {
+      ProblemOptions o;
+      o.control_points = cp;
+      o.waypoints = k == 4 ? 35 : 20 + 3 * cp;
+      const Problem p(paper(k), o);
+      Problem::Workspace ws(p);
+      Problem::BatchWorkspace batch(p, 40);
+      std::mt19937_64 rng(100 * k + cp);
+      for (int count : {1, 7, 16, 17, 30, 40}) {
+        std::vector<double> xs(static_cast<std::size_t>(count) * p.dimension());
+        const Vector3 d = p.scenario().goal - p.scenario().start;
+        for (int q = 0; q < count; ++q) {
+          const bool near_line = q % 2 == 1;
+          for (int j = 0; j < cp; ++j) {
+            const Vector3 c = p.scenario().start + d * ((j + 1.0) / (cp + 1.0));
+            for (int a = 0; a < 3; ++a) {
+              const int i = 3 * j + a;
+              std::uniform_real_distribution<double> u(p.lower()(i), p.upper()(i));
+              std::uniform_real_distribution<double> jitter(-12, 12);
+              double v = near_line ? c(a) + jitter(rng) : u(rng);
+              if (near_line && a == 2) v = p.scenario().terrain.height(c.x(), c.y()) + 8 + jitter(rng) / 3;
+              xs[static_cast<std::size_t>(q) * p.dimension() + i] = std::clamp(v, p.lower()(i), p.upper()(i));
+            }
+          }
+        }
+        p.evaluate_batch(xs.data(), count, batch);
+        std::vector<double> fit(count);
+        p.fitness_batch(xs.data(), count, 0.37, batch, fit.data());
+        for (int q = 0; q < count; ++q) {
+          Evaluation single;
+          p.evaluate(xs.data() + static_cast<std::size_t>(q) * p.dimension(), ws, single);
+          // evaluate_batch's results were overwritten by fitness_batch's identical chunks.
+          const std::string where = "scenario " + std::to_string(k) + " cp " + std::to_string(cp) + " count " +
+                                    std::to_string(count) + " path " + std::to_string(q);
+          if (count <= batch.capacity) expect_same_bits(batch.evaluations[q], single, where);
+          EXPECT_EQ(fit[q], p.fitness(xs.data() + static_cast<std::size_t>(q) * p.dimension(), 0.37, ws)) << where;
+          // The batch's waypoints are the single evaluation's.
+          Points w(p.spline().waypoints(), 3);
+          batch.copy_waypoints(q, w.data());
+          EXPECT_EQ(0, std::memcmp(w.data(), ws.waypoints.data(), sizeof(double) * w.size())) << where;
+        }
+      }
+    }
+  }
+}
+
+TEST(Problem, BatchFitnessTakesAnyCountInChunks) {
+  const Problem p(paper(4));
+  Problem::BatchWorkspace batch(p, 16);
+  Problem::Workspace ws(p);
+  std::mt19937_64 rng(9);
+  const int count = 50;  // 16 + 16 + 16 + 2
+  std::vector<double> xs;
+  for (int q = 0; q < count; ++q) {
+    const Eigen::VectorXd xi = random_xi(p, rng);
+    xs.insert(xs.end(), xi.data(), xi.data() + xi.size());
+  }
+  std::vector<double> fit(count);
+  p.fitness_batch(xs.data(), count, 10.0, batch, fit.data());
+  for (int q = 0; q < count; ++q) EXPECT_EQ(fit[q], p.fitness(xs.data() + q * p.dimension(), 10.0, ws));
+  EXPECT_THROW(p.evaluate_batch(xs.data(), 17, batch), InvalidInput);
+  EXPECT_THROW(Problem::BatchWorkspace(p, 0), InvalidInput);
 }

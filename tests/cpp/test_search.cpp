@@ -1,6 +1,7 @@
 // The search layer shared by every optimizer: the penalty schedule, the comparisons,
 // tightened scenarios, and the archives, history and final choice, tested once with a
 // scripted optimizer (what holds here holds for every algorithm, which all run in it).
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -110,6 +111,42 @@ TEST(Search, EvaluateAppliesTheMarginsAndCountsEvaluations) {
   tight.evaluate(pts.strict.data(), f1, cv1);
   EXPECT_EQ(f1, f0);
   EXPECT_GT(cv1, 0.0);
+}
+
+TEST(Search, BatchEvaluationEqualsOneByOne) {
+  // Populations about a strict plan (some feasible, some cutting zones or too low) through
+  // evaluate_batch and through evaluate() one by one: the same F, CV, archive and count,
+  // with the defaults (margins, segment checks, inflated zones) and in the paper's mode.
+  for (bool paper_mode : {false, true}) {
+    PlannerOptions o = paper_mode ? PlannerOptions::paper() : PlannerOptions();
+    o.particles = 12;  // chunks of 12: populations of 30 take three
+    const SearchProblems problems(paper(4), o);
+    const Points2 pts = two_points(problems.report());
+    const int dim = problems.search().dimension();
+    std::mt19937_64 rng(paper_mode ? 1 : 2);
+    std::normal_distribution<double> jitter(0.0, 2.0);
+    std::vector<double> xs;
+    const int count = 30;
+    for (int q = 0; q < count; ++q)
+      for (int d = 0; d < dim; ++d)
+        xs.push_back(std::clamp(pts.strict[d] + (q % 3 == 0 ? 0.0 : jitter(rng) * (1 + q % 4)),
+                                problems.search().lower()[d], problems.search().upper()[d]));
+    Search one(problems.search(), problems.report(), o), batch(problems.search(), problems.report(), o);
+    one.reset(5);
+    batch.reset(5);
+    std::vector<double> f1(count), cv1(count), f2(count), cv2(count);
+    for (int q = 0; q < count; ++q) one.evaluate(xs.data() + q * dim, f1[q], cv1[q]);
+    batch.evaluate_batch(xs.data(), count, f2.data(), cv2.data());
+    EXPECT_EQ(f1, f2);
+    EXPECT_EQ(cv1, cv2);
+    EXPECT_EQ(one.evaluations(), batch.evaluations());
+    ASSERT_EQ(one.feasible_point() != nullptr, batch.feasible_point() != nullptr);
+    if (one.feasible_point()) EXPECT_EQ(*one.feasible_point(), *batch.feasible_point());
+    int feasible = 0, infeasible = 0;
+    for (double cv : cv1) (cv <= 0 ? feasible : infeasible) += 1;
+    EXPECT_GT(feasible, 0);
+    EXPECT_GT(infeasible, 0);
+  }
 }
 
 TEST(Search, FeasibleArchiveWinsOverAnInfeasibleBest) {

@@ -12,36 +12,174 @@
 using namespace hhpso;
 using namespace hhpso_test;
 
-TEST(SegmentZoneTest, AgreesWithFcl) {
-  std::vector<NoFlyZone> zones = {
+namespace {
+
+// Within `eps` of touching: some translation of the segment by eps (along x, y or z) or a
+// change of its length by eps changes the analytic answer.
+bool near_touching(const SegmentZoneTest& test, int k, const Vector3& a, const Vector3& b, double eps) {
+  const bool here = test.hits(k, a, b);
+  for (int d = 0; d < 3; ++d)
+    for (double sign : {-1.0, 1.0}) {
+      const Vector3 shift = Vector3::Unit(d) * (sign * eps);
+      if (test.hits(k, a + shift, b + shift) != here) return true;
+    }
+  const Vector3 along = (b - a).normalized() * eps;
+  return test.hits(k, a - along, b + along) != here || test.hits(k, a + along, b - along) != here;
+}
+
+// One zone of each shape, rotated, sloped and capped: the shapes the strict check sees.
+std::vector<NoFlyZone> every_shape() {
+  return {
       NoFlyZone::box(30, 40, 6, 3, 0.7),
       NoFlyZone::box(60, 60, 4, 4, 0.0, 2.0, 12.0),
       NoFlyZone::cylinder(45, 70, 3.5, -100, 15),
+      NoFlyZone::cylinder(25, 20, 2.0, 3.0, 9.0),
       NoFlyZone::polygon((Eigen::MatrixX2d(5, 2) << 70, 20, 78, 22, 80, 30, 74, 34, 68, 27).finished()),
+      NoFlyZone::polygon((Eigen::MatrixX2d(3, 2) << 40, 45, 48, 47, 43, 53).finished(), 1.0, 6.0),
   };
+}
+
+}  // namespace
+
+TEST(SegmentZoneTest, AgreesWithFclOnRandomAndGrazingSegments) {
+  // 100,000 segments, each tested against every zone alone, by the analytic test and by
+  // FCL: random ones about the zones, and ones built to graze them (along a face, through
+  // a corner, tangent to the cylinder, level with a cap), with offsets from 0 to 1e-3 m
+  // either side. The two may differ only for segments within rounding of touching.
+  const std::vector<NoFlyZone> zones = every_shape();
+  const SegmentZoneTest test(zones);
+  std::vector<CollisionWorld> worlds;
+  for (const NoFlyZone& z : zones) worlds.emplace_back(std::vector<NoFlyZone>{z});
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u01(0, 1), sym(-1, 1);
+  int hits = 0, grazing = 0, disagreements = 0;
+  const int total = 100000;
+  for (int t = 0; t < total; ++t) {
+    const int k = t % static_cast<int>(zones.size());
+    const NoFlyZone& zone = zones[k];
+    const double z0 = std::max(zone.z_min(), -30.0), z1 = std::min(zone.z_max(), 30.0);
+    Vector3 a, b;
+    const int kind = (t / static_cast<int>(zones.size())) % 4;
+    // Offsets of the grazing kinds: exact touching, rounding-size, and clearly off.
+    const double offsets[] = {0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6, 1e-3, -1e-3};
+    const double off = offsets[static_cast<int>(u01(rng) * 9) % 9];
+    const double zc = z0 + (z1 - z0) * u01(rng);
+    if (kind == 0) {  // random, about the zone
+      a = Vector3(zone.center().x() + 10 * sym(rng), zone.center().y() + 10 * sym(rng), z0 - 3 + (z1 - z0 + 6) * u01(rng));
+      b = a + Vector3(8 * sym(rng), 8 * sym(rng), 4 * sym(rng));
+    } else if (kind == 1 && zone.shape() != NoFlyZone::Shape::Cylinder) {
+      // Along an edge's line (a face of the prism), shifted outward by off, or through a
+      // corner in a direction that leaves the footprint on one side.
+      const Eigen::MatrixX2d& v = zone.vertices();
+      const int i = static_cast<int>(u01(rng) * v.rows()) % static_cast<int>(v.rows());
+      const Eigen::Vector2d p = v.row(i).transpose(), q = v.row((i + 1) % v.rows()).transpose();
+      const Eigen::Vector2d e = (q - p).normalized(), outward(e.y(), -e.x());
+      Eigen::Vector2d from, dir;
+      if (u01(rng) < 0.5) {
+        from = p + outward * off - e * (2 * u01(rng));
+        dir = e;
+      } else {  // pivot about the corner p: between the outward normals of its two edges
+        const Eigen::Vector2d r = v.row((i + v.rows() - 1) % v.rows()).transpose();
+        const Eigen::Vector2d e0 = (p - r).normalized(), n0(e0.y(), -e0.x());
+        const Eigen::Vector2d n = (n0 + outward).normalized();
+        dir = Eigen::Vector2d(-n.y(), n.x());
+        from = p + n * off - dir * (1 + 2 * u01(rng));
+      }
+      const double len = 2 + 6 * u01(rng);
+      a = Vector3(from.x(), from.y(), zc);
+      b = Vector3(from.x() + len * dir.x(), from.y() + len * dir.y(), zc + 0.5 * sym(rng));
+    } else if (kind == 1) {  // tangent to the cylinder
+      const double phi = 2 * kPi * u01(rng);
+      const Eigen::Vector2d rad(std::cos(phi), std::sin(phi)), tan(-rad.y(), rad.x());
+      const Eigen::Vector2d touch = zone.center() + rad * (zone.radius() + off);
+      const double before = 3 * u01(rng), after = 3 * u01(rng);
+      a = Vector3(touch.x() - before * tan.x(), touch.y() - before * tan.y(), zc);
+      b = Vector3(touch.x() + after * tan.x(), touch.y() + after * tan.y(), zc);
+    } else if (kind == 2) {  // level with a cap (top or bottom), over or beside the footprint
+      const bool top = u01(rng) < 0.5;
+      const double level = (top ? z1 + off : z0 - off);
+      a = Vector3(zone.center().x() + 6 * sym(rng), zone.center().y() + 6 * sym(rng), level);
+      b = Vector3(zone.center().x() + 6 * sym(rng), zone.center().y() + 6 * sym(rng), level);
+    } else {  // ending on (or just short of) the surface: from outside towards the centre
+      const Eigen::Vector2d dir2 = Eigen::Vector2d(sym(rng), sym(rng)).normalized();
+      const Vector3 c(zone.center().x(), zone.center().y(), zc);
+      const Vector3 far = c + Vector3(dir2.x(), dir2.y(), 0) * 12;
+      // Bisect for the surface point along far -> c with the analytic test itself.
+      double lo = 0, hi = 1;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (test.hits(k, far, far + (c - far) * mid) ? hi : lo) = mid;
+      }
+      a = far;
+      b = far + (c - far) * (hi + off);
+    }
+    const bool analytic = test.hits(k, a, b);
+    const bool fcl = worlds[k].zone_hit_by_segment(a, b) >= 0;
+    grazing += kind != 0;
+    hits += analytic;
+    if (analytic != fcl) {
+      ++disagreements;
+      EXPECT_TRUE(near_touching(test, k, a, b, 1e-6))
+          << "zone " << k << " kind " << kind << " offset " << off << ": segment " << a.transpose() << " -> "
+          << b.transpose() << " analytic " << analytic << " fcl " << fcl;
+    }
+  }
+  EXPECT_GT(hits, total / 5);       // the sample does exercise hits ...
+  EXPECT_LT(hits, total * 4 / 5);   // ... and misses
+  EXPECT_GT(grazing, total / 2);
+  EXPECT_LT(disagreements, total / 100);  // rare, and only at rounding distance (above)
+}
+
+TEST(SegmentZoneTest, TouchingCountsAsAHitExactly) {
+  // Axis-aligned faces with exactly representable coordinates: a segment lying in a face,
+  // one through a corner, one tangent to the cylinder and one on the top cap all touch;
+  // the same moved 1e-9 m away do not. FCL (a capsule of radius 1e-9) agrees on each.
+  const std::vector<NoFlyZone> zones = {NoFlyZone::box(50, 50, 4, 4, 0.0, 0.0, 10.0),
+                                        NoFlyZone::cylinder(20, 20, 2, 0.0, 10.0)};
   const SegmentZoneTest test(zones);
   const CollisionWorld world(zones);
-  std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> u(15, 85), z(0, 20), step(-8, 8);
-  int hits = 0;
-  for (int t = 0; t < 20000; ++t) {
-    const Vector3 a(u(rng), u(rng), z(rng));
-    const Vector3 b = a + Vector3(step(rng), step(rng), step(rng) / 2);
-    bool any = false;
-    for (int k = 0; k < static_cast<int>(zones.size()); ++k) any = any || test.hits(k, a, b);
-    const bool fcl = world.zone_hit_by_segment(a, b) >= 0;
-    // FCL and the analytic test may disagree only within rounding of touching contact.
-    if (any != fcl) {
-      bool near = false;
-      for (int k = 0; k < static_cast<int>(zones.size()); ++k) {
-        const Vector3 d = (b - a) * 1e-6;
-        near = near || test.hits(k, a - d, b + d) != test.hits(k, a + d, b - d);
-      }
-      EXPECT_TRUE(near) << "segment " << a.transpose() << " -> " << b.transpose();
-    }
-    hits += any;
+  struct Case {
+    Vector3 a, b;
+    bool hit;
+  };
+  const double e = 1e-8;
+  const std::vector<Case> cases = {
+      {{52, 40, 5}, {52, 60, 5}, true},          // in the face x = 52
+      {{52 + e, 40, 5}, {52 + e, 60, 5}, false},
+      {{50, 54, 5}, {54, 50, 5}, true},          // through the corner (52, 52) diagonally
+      {{50 + e, 54, 5}, {54 + e, 50, 5}, false},
+      {{10, 22, 5}, {30, 22, 5}, true},          // tangent to the cylinder at (20, 22)
+      {{10, 22 + e, 5}, {30, 22 + e, 5}, false},
+      {{40, 50, 10}, {60, 50, 10}, true},        // on the top cap
+      {{40, 50, 10 + e}, {60, 50, 10 + e}, false},
+      {{50, 40, 5}, {50, 48, 5}, true},          // ending on the face y = 48
+      {{50, 40, 5}, {50, 48 - e, 5}, false},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(test.first_segment_hit(points({{c.a.x(), c.a.y(), c.a.z()}, {c.b.x(), c.b.y(), c.b.z()}}).data(), 2) == 0,
+              c.hit)
+        << c.a.transpose() << " -> " << c.b.transpose();
+    EXPECT_EQ(world.zone_hit_by_segment(c.a, c.b) >= 0, c.hit) << "FCL: " << c.a.transpose() << " -> " << c.b.transpose();
   }
-  EXPECT_GT(hits, 500);  // the sample does exercise hits
+}
+
+TEST(SegmentZoneTest, FirstSegmentHitAgreesWithFcl) {
+  const std::vector<NoFlyZone> zones = every_shape();
+  const SegmentZoneTest test(zones);
+  const CollisionWorld world(zones);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(15, 85), step(-6, 6);
+  int hit = 0;
+  for (int t = 0; t < 500; ++t) {
+    Points w(20, 3);
+    w.row(0) << u(rng), u(rng), 5;
+    for (int i = 1; i < 20; ++i) w.row(i) << w(i - 1, 0) + step(rng), w(i - 1, 1) + step(rng), 5 + step(rng) / 2;
+    const int first = test.first_segment_hit(w.data(), 20);
+    EXPECT_EQ(first, world.first_segment_hit(w)) << "path " << t;
+    EXPECT_EQ(first < 0, test.segments_hit(w.data(), 20) == 0);
+    hit += first >= 0;
+  }
+  EXPECT_GT(hit, 50);
 }
 
 TEST(SegmentZoneTest, CountsTheCornerCutBetweenWaypoints) {

@@ -26,6 +26,10 @@ class BSpline {
   /// Allocation-free form: `control` is (m + 1) × 3 row-major, `out` n × 3 row-major.
   /// Uses that each row of B has at most 4 non-zeros.
   void evaluate(const double* control, double* out) const;
+  /// Batch form for `count` control polygons as a structure of arrays: coordinate c of
+  /// control point j of polygon p at control[(3 j + c) · stride + p], waypoint i likewise in
+  /// out (stride >= count). The same arithmetic as evaluate(), so the same bits.
+  void evaluate_batch(const double* control, int stride, int count, double* out) const;
 
   /// The curve and its derivatives with respect to the parameter at any u in [0, 1] (clamped
   /// to it): row k of the result is the k-th derivative, k = 0..order, order <= 3 (the
@@ -39,6 +43,8 @@ class BSpline {
   static double basis_function(const Eigen::VectorXd& knots, int j, int k, double t);
 
  private:
+  template <bool kOne>
+  void evaluate_lanes(const double* control, int stride, int count, double* out) const;
   Eigen::MatrixXd basis_;
   Eigen::VectorXd knots_;
   Eigen::VectorXi first_;      // first non-zero column of each row

@@ -5,6 +5,7 @@
 #include "hhpso/collision.hpp"
 #include "hhpso/evaluation.hpp"
 #include "hhpso/scenario.hpp"
+#include "hhpso/segment_zone_test.hpp"
 
 namespace hhpso {
 
@@ -12,17 +13,26 @@ namespace hhpso {
 ///
 /// Built once per scenario; evaluating allocates nothing. A uniform grid over the map
 /// (the broad phase) lists for each cell the threats and zones that can reach it, so a
-/// waypoint is tested exactly only against those. FCL is used for the segment-level checks
-/// of strict success. Safe to use from several threads at once.
+/// waypoint is tested exactly only against those. The segment-level checks of strict success
+/// use the exact analytic SegmentZoneTest (FCL's CollisionWorld, which gives the same
+/// answers ~50 times slower, stays for cross-checks and queries). Safe to use from several
+/// threads at once.
 class CostModel {
  public:
   explicit CostModel(const Scenario& scenario);
 
   const Scenario& scenario() const { return scenario_; }
   const CollisionWorld& collision_world() const { return world_; }
+  const SegmentZoneTest& segment_test() const { return segment_test_; }
 
   /// Hot path: everything but strict_success, for n waypoints stored row-major (n × 3).
   void evaluate(const double* waypoints, int n, Evaluation& out) const;
+  /// Batch form of the hot path: `count` paths of n waypoints each as a structure of arrays,
+  /// coordinate c of waypoint i of path p at soa[(3 i + c) · stride + p] (stride >= count),
+  /// so that the loops over the paths vectorize. Gives out[p] equal, to the last bit, to
+  /// evaluate() of path p: with stride 1 and one path the layout is the row-major n × 3
+  /// array, and both run the same code.
+  void evaluate_batch(const double* soa, int n, int stride, int count, Evaluation* out) const;
   /// Full evaluation including the strict (segment-level) checks. Validates the array:
   /// it must be (n, 3) with n >= 2 and finite, else InvalidInput.
   Evaluation evaluate(const Points& waypoints) const;
@@ -36,29 +46,37 @@ class CostModel {
   void check_waypoints(const Points& waypoints) const;
 
  private:
+  // A cell's radar sites are sites_[radars, missiles), its missile sites
+  // sites_[missiles, sites_end), its zones zone_items_[zones, zones_end).
   struct Cell {
-    int begin = 0, end = 0;  // range in items_
+    int radars = 0, missiles = 0, sites_end = 0, zones = 0, zones_end = 0;
+    double sites_top = 0;  // no site reaches a point above this altitude
   };
-  enum ItemKind : int { kRadar = 0, kMissile = 1, kZone = 2 };
-  struct Item {
-    int kind;
-    int index;
+  struct Site {
+    double x, y, z, range2;
   };
+  /// Paths evaluated together by the batch kernel (its per-path sums live on the stack).
+  static constexpr int kLanes = 16;
   void build_grid();
   int cell_of(double x, double y) const;
+  /// The kernel behind both evaluate()s: `lanes` <= kLanes paths at soa (layout of
+  /// evaluate_batch). kOnePath fixes stride and lanes to 1 for the single evaluation.
+  template <bool kOnePath>
+  void evaluate_lanes(const double* soa, int n, int stride, int lanes, Evaluation* out) const;
+  /// Radar and missile terms and the zone count of one interior waypoint.
+  void add_hazards(double x, double y, double z, double& radar, double& missile, int& in_zones) const;
 
   Scenario scenario_;
   WorldBox world_box_;
   CollisionWorld world_;
+  SegmentZoneTest segment_test_;
   // Broad phase.
-  double cell_size_ = 10.0, gx0_ = 0, gy0_ = 0, gx1_ = 0, gy1_ = 0;
+  double cell_size_ = 8.0, inv_cell_size_ = 0.125, gx0_ = 0, gy0_ = 0, gx1_ = 0, gy1_ = 0;
   int gnx_ = 1, gny_ = 1;
   bool outside_ = true;  // no hazards: every point is outside the grid
   std::vector<Cell> cells_;
-  std::vector<Item> items_;
-  // Flat copies for the inner loops.
-  std::vector<double> radar_data_;    // x, y, z, range² per radar
-  std::vector<double> missile_data_;  // x, y, z, range² per missile
+  std::vector<Site> sites_;      // copied per cell, for the inner loops
+  std::vector<int> zone_items_;
 };
 
 }  // namespace hhpso

@@ -63,8 +63,8 @@ class Mwps final : public Optimizer {
 
   MwpsOptions options_;
   int scouts_, eliminated_;
-  Matrix x_;
-  Eigen::VectorXd f_, cv_, step_a_, trial_, best_trial_, phase_offsets_;
+  Matrix x_, scout_trials_;  // the pack; one scout's trials, one a direction
+  Eigen::VectorXd f_, cv_, step_a_, trial_, best_trial_, phase_offsets_, scout_f_, scout_cv_;
   int lead_ = 0;
   std::vector<int> order_;
   double per_step_ = 0, allowance_ = 0;

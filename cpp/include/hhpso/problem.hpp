@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "hhpso/bspline.hpp"
@@ -31,6 +33,18 @@ class Problem {
     Points control;    // (m + 1) × 3
     Points waypoints;  // n × 3
   };
+  /// Per-thread scratch of the batch evaluation: up to `capacity` decision vectors at once,
+  /// their control polygons and waypoints as structures of arrays (coordinate c of point j
+  /// of path p at [(3 j + c) · capacity + p]).
+  struct BatchWorkspace {
+    BatchWorkspace(const Problem& problem, int capacity);
+    int capacity;
+    int waypoint_count;  ///< n
+    std::vector<double> control, waypoints;
+    std::vector<Evaluation> evaluations;  ///< the last batch's breakdowns
+    /// The waypoints of path p of the last batch as a row-major n × 3 array into out.
+    void copy_waypoints(int p, double* out) const;
+  };
 
   Problem(const Scenario& scenario, const ProblemOptions& options = {});
 
@@ -48,6 +62,12 @@ class Problem {
   double fitness(const double* xi, double r, Workspace& ws) const;
   /// The hot-path breakdown (no strict checks) of ξ.
   void evaluate(const double* xi, Workspace& ws, Evaluation& out) const;
+  /// Batch hot path: the breakdowns of `count` <= ws.capacity decision vectors (xs row-major,
+  /// count × dimension()) into ws.evaluations[0, count), each equal to the single
+  /// evaluate() to the last bit. Allocation-free; the loops over the vectors vectorize.
+  void evaluate_batch(const double* xs, int count, BatchWorkspace& ws) const;
+  /// Penalized fitness of any number of decision vectors (in chunks of ws.capacity).
+  void fitness_batch(const double* xs, int count, double r, BatchWorkspace& ws, double* out) const;
   /// Full breakdown including strict success.
   Evaluation evaluate(const Eigen::VectorXd& xi) const;
 

@@ -76,8 +76,8 @@ class Pso final : public Optimizer {
   Swarm swarm_;
   // Indices and scratch for sorting, preallocated.
   std::vector<int> order_, inject_order_;
-  Swarm::Matrix new_x_;
-  Eigen::VectorXd new_f_, new_cv_, trial_, leader_, vmax_;
+  Swarm::Matrix new_x_, trials_;  // injected newcomers, mutation trials (worse half)
+  Eigen::VectorXd new_f_, new_cv_, trial_f_, trial_cv_, leader_, vmax_;
 };
 
 }  // namespace hhpso

@@ -70,6 +70,10 @@ class Search {
   /// segments' midpoints too and the number of segments cutting a zone added. Updates the
   /// feasible archive.
   void evaluate(const double* xi, double& f, double& cv);
+  /// The same for `count` points at once (xs row-major, count × dimension()), through the
+  /// batch hot path: f[k], cv[k] and the archive exactly as `count` calls of evaluate() in
+  /// order would give them, faster. Optimizers evaluate whole populations with it.
+  void evaluate_batch(const double* xs, int count, double* f, double* cv);
   /// True if (fa, cva) is better than (fb, cvb) under penalty r (feasibility first if on).
   bool better(double fa, double cva, double fb, double cvb, double r) const;
   /// Bring x back into the box with options().bounds; v (may be null) as the rule says.
@@ -101,6 +105,9 @@ class Search {
   Result choose(const double* best_x, std::uint64_t seed);
 
  private:
+  /// The search's F and CV of ξ from its breakdown and waypoints (row-major n × 3, read with
+  /// segment checks only), and the feasible archive's update: the shared half of evaluate().
+  void finish_evaluation(const double* xi, const Evaluation& e, const double* waypoints, double& f, double& cv);
   /// Distance of ξ from strict success on the report problem without FCL (0 when strict).
   double strict_violation(const double* xi);
   /// Move ξ to strict success if a short local search can; true if it did.
@@ -112,6 +119,7 @@ class Search {
   SegmentZoneTest zones_;
   bool tight_ = false;  // the search's CV differs from the report's
   Problem::Workspace ws_, report_ws_;
+  Problem::BatchWorkspace batch_;
   Evaluation eval_;
   std::mt19937_64 rng_;
   long evaluations_ = 0;

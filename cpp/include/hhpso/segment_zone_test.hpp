@@ -19,6 +19,9 @@ class SegmentZoneTest {
   bool hits(int zone, const Vector3& a, const Vector3& b) const;
   /// The number of segments of the polyline (n points, row-major n × 3) that touch any zone.
   int segments_hit(const double* waypoints, int n) const;
+  /// Index of the first segment of the polyline that touches a zone, or −1: the exact
+  /// strict check (the same answer as CollisionWorld::first_segment_hit, without FCL).
+  int first_segment_hit(const double* waypoints, int n) const;
   bool empty() const { return zones_.empty(); }
 
  private:
@@ -29,6 +32,8 @@ class SegmentZoneTest {
     int first, count;       // vertices (counter-clockwise) in vertices_; count 0: cylinder
   };
   bool hits(const Zone& z, const double* a, const double* b) const;
+  /// Does segment a→b touch any zone (broad phase, then the exact test)?
+  bool segment_hits(const double* a, const double* b) const;
   std::vector<Zone> zones_;
   std::vector<double> vertices_;  // x, y pairs
   // Grid over the union of the footprints: cells_[c] .. cells_[c + 1] index items_.

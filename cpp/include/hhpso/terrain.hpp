@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -36,10 +38,26 @@ class Terrain {
 
   Terrain();  // flat 2×2 grid over the unit square
 
-  /// Height at (x, y) by triangle interpolation; allocation-free.
+  /// Height at (x, y) by triangle interpolation; allocation-free and inline (the hot path
+  /// reads it at every waypoint).
   double height(double x, double y) const {
     if (flat_) return 0.0;
-    return interpolate(x, y);
+    // Grid units; a power-of-two spacing (the usual 1 m) divides exactly as a product.
+    double u = exact_inverse_ ? (x - x0_) * inv_spacing_ : (x - x0_) / spacing_;
+    double v = exact_inverse_ ? (y - y0_) * inv_spacing_ : (y - y0_) / spacing_;
+    // Clamp to the grid: outside points take the border's height.
+    // Written so that NaN lands on 0 (a border height), never in an out-of-range index.
+    u = u > 0.0 ? (u < umax_ ? u : umax_) : 0.0;
+    v = v > 0.0 ? (v < vmax_ ? v : vmax_) : 0.0;
+    const Eigen::Index cols = grid_.cols(), rows = grid_.rows();
+    const Eigen::Index l = std::min<Eigen::Index>(static_cast<Eigen::Index>(u), cols - 2);
+    const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(v), rows - 2);
+    const double a = u - static_cast<double>(l), b = v - static_cast<double>(k);
+    const double* col = grid_.data() + l * rows + k;  // column-major: (k, l), then (k + 1, l)
+    const double h00 = col[0], h01 = col[1], h10 = col[rows], h11 = col[rows + 1];
+    // The diagonal runs from (x_l, y_k) to (x_{l+1}, y_{k+1}): a >= b is the lower-right triangle.
+    if (a >= b) return h00 + a * (h10 - h00) + b * (h11 - h10);
+    return h00 + b * (h01 - h00) + a * (h11 - h01);
   }
   /// Heights of many points (only x and y are read).
   Eigen::VectorXd heights(const Points& points) const;
@@ -67,8 +85,7 @@ class Terrain {
   double min_clearance_along(const double* points, int n) const;
 
  private:
-  double interpolate(double x, double y) const;
-  void finish();  // min/max, flat flag
+  void finish();  // min/max, flat flag, the lookup's constants
 
   Source source_ = Source::Flat;
   double x0_ = 0.0, y0_ = 0.0, spacing_ = 1.0;
@@ -77,6 +94,9 @@ class Terrain {
   std::uint64_t seed_ = 0;
   double min_height_ = 0.0, max_height_ = 0.0;
   bool flat_ = true;
+  double umax_ = 1.0, vmax_ = 1.0;  // the last node in grid units
+  double inv_spacing_ = 1.0;
+  bool exact_inverse_ = true;       // spacing is a power of two: * inv_spacing_ == / spacing_
 };
 
 }  // namespace hhpso

@@ -1,0 +1,159 @@
+#!/usr/bin/env python3
+"""Raw speed, old against new: the hot path, the strict evaluation and a plan, as ratios.
+
+Builds the library twice with today's benchmark programs (benchmarks/bench_fitness.cpp and
+bench_planner.cpp, which build against older versions too): at the base commit (default: the
+code before the batch evaluation and the analytic strict check) and at the working tree.
+Then runs both, alternating old and new, --runs times, and prints the medians and the
+ratios old / new:
+
+- Problem::fitness on scenario 4 (one ξ at a time), and the new Problem::fitness_batch on
+  populations of 30 (what the optimizers call), for uniform ξ and ξ about the start–goal line;
+- the full evaluation with the strict segment checks (Problem::evaluate of a vector);
+- a plan of scenario 4 at the paper's settings (bench_planner --paper, seeds 0..S-1), and with
+  the defaults.
+
+    python3 benchmarks/speed.py                 # base c0a3cbd, 5 runs
+    python3 benchmarks/speed.py --base main --runs 3
+
+The machine is shared, so wall times swing with the load; alternating the two builds and
+taking medians keeps the ratios fair. Builds go to build/speed-{base,new} (ccache helps).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tarfile
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_BASE = "c0a3cbd"  # main before the batch evaluation and the analytic strict check
+BENCHES = ["bench_fitness", "bench_planner"]
+
+
+def run(cmd: list[str], **kw) -> str:
+    return subprocess.run(cmd, check=True, text=True, capture_output=True, **kw).stdout
+
+
+def configure_and_build(src: Path, build: Path, jobs: int) -> Path:
+    env = dict(os.environ)
+    if shutil.which("ccache"):
+        env.setdefault("CMAKE_CXX_COMPILER_LAUNCHER", "ccache")
+        env.setdefault("CCACHE_BASEDIR", str(ROOT.parent))
+    gen = ["-G", "Ninja"] if shutil.which("ninja") else []
+    run(["cmake", "-S", str(src), "-B", str(build), *gen, "-DCMAKE_BUILD_TYPE=Release",
+         "-DHHPSO_BUILD_BENCHMARKS=ON", "-DHHPSO_WITH_LCM=OFF", "-DHHPSO_WITH_SIM=OFF"], env=env)
+    run(["cmake", "--build", str(build), "-j", str(jobs), "--target", *BENCHES], env=env)
+    return build / "benchmarks"
+
+
+def base_sources(ref: str, dest: Path) -> Path:
+    """The tree at `ref`, with today's benchmark programs in its benchmarks/."""
+    commit = run(["git", "-C", str(ROOT), "rev-parse", "--verify", ref + "^{commit}"]).strip()
+    src = dest / "src"
+    stamp = dest / "commit"
+    if not (stamp.exists() and stamp.read_text() == commit and src.exists()):
+        shutil.rmtree(src, ignore_errors=True)
+        src.mkdir(parents=True)
+        with tempfile.TemporaryFile() as tar:
+            subprocess.run(["git", "-C", str(ROOT), "archive", commit], stdout=tar, check=True)
+            tar.seek(0)
+            with tarfile.open(fileobj=tar) as t:
+                t.extractall(src)
+        stamp.write_text(commit)
+    for name in BENCHES:
+        shutil.copy2(ROOT / "benchmarks" / f"{name}.cpp", src / "benchmarks" / f"{name}.cpp")
+    return src
+
+
+def fitness_figures(bin_dir: Path, distribution: str) -> dict[str, float]:
+    out = json.loads(run([str(bin_dir / "bench_fitness"), "--json", "--cpu-time", "--batch", "30", "--strict",
+                          "--distribution", distribution, "--samples", "10000", "--passes", "5",
+                          "--repeats", "5"]))
+    fig = {"fitness_us": 1e6 / out["evals_per_second"]["median"],
+           "strict_us": 1e6 / out["strict_evals_per_second"]["median"]}
+    batch = out["batch_evals_per_second"]["median"]
+    fig["batch_us"] = 1e6 / batch if batch > 0 else float("nan")
+    return fig
+
+
+def plan_figures(bin_dir: Path, paper: bool, seeds: int) -> dict[str, float]:
+    cmd = [str(bin_dir / "bench_planner"), "--scenarios", "4", "--algorithms", "hhpso", "--seeds",
+           str(seeds), "--budget-ms", "0", "--quiet", "--cpu-time"]
+    if paper:
+        cmd.append("--paper")
+    line = run(cmd).strip().splitlines()[-1]
+    # scn algorithm SR% strict% F ± sd CV ± sd median_ms p90_ms evals
+    tok = line.split()
+    return {"plan_ms": float(tok[-3]), "sr": float(tok[2]), "strict": float(tok[3]), "fitness": float(tok[4])}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--base", default=DEFAULT_BASE, help="git ref of the old code (default %(default)s)")
+    ap.add_argument("--runs", type=int, default=5, help="alternating runs of each (default %(default)s)")
+    ap.add_argument("--seeds", type=int, default=30, help="plans a run, seeds 0..N-1 (default %(default)s)")
+    ap.add_argument("--jobs", type=int, default=2, help="build jobs (default %(default)s)")
+    ap.add_argument("--json", action="store_true", help="one JSON object instead of the table")
+    args = ap.parse_args()
+    if args.runs < 1 or args.seeds < 1:
+        ap.error("--runs and --seeds must be >= 1")
+
+    work = ROOT / "build"
+    try:
+        old_bin = configure_and_build(base_sources(args.base, work / "speed-base"), work / "speed-base" / "build",
+                                      args.jobs)
+        new_bin = configure_and_build(ROOT, work / "speed-new", args.jobs)
+    except subprocess.CalledProcessError as e:
+        sys.stderr.write(f"speed.py: build failed: {' '.join(e.cmd)}\n{e.stdout}\n{e.stderr}\n")
+        return 2
+
+    samples: dict[str, dict[str, list[float]]] = {"old": {}, "new": {}}
+    for r in range(args.runs):
+        for side, bin_dir in (("old", old_bin), ("new", new_bin)) if r % 2 == 0 else (("new", new_bin), ("old", old_bin)):
+            figs: dict[str, float] = {}
+            for dist in ("uniform", "near-line"):
+                for k, v in fitness_figures(bin_dir, dist).items():
+                    figs[f"{k}:{dist}"] = v
+            for paper in (True, False):
+                for k, v in plan_figures(bin_dir, paper, args.seeds).items():
+                    figs[f"{k}:{'paper' if paper else 'defaults'}"] = v
+            for k, v in figs.items():
+                samples[side].setdefault(k, []).append(v)
+        print(f"run {r + 1}/{args.runs} done", file=sys.stderr)
+
+    med = {side: {k: statistics.median(v) for k, v in d.items()} for side, d in samples.items()}
+    if args.json:
+        print(json.dumps({"base": args.base, "runs": args.runs, "seeds": args.seeds, "median": med}))
+        return 0
+
+    def row(label: str, key: str, unit: str, old_key: str | None = None) -> None:
+        o, n = med["old"][old_key or key], med["new"][key]
+        print(f"{label:<52} {o:>10.2f} {n:>10.2f} {unit:<4} {o / n:>7.2f}x")
+
+    print(f"old = {args.base}, new = working tree; medians of {args.runs} alternating runs "
+          f"(fitness: 10,000 xi x 5 passes, median of 5 repeats; plans: seeds 0..{args.seeds - 1})")
+    print(f"{'':<52} {'old':>10} {'new':>10} {'':<4} {'old/new':>8}")
+    for dist in ("uniform", "near-line"):
+        row(f"Problem::fitness, scenario 4, {dist} xi", f"fitness_us:{dist}", "us")
+        row(f"  batch of 30 (new fitness_batch) vs old fitness", f"batch_us:{dist}", "us", f"fitness_us:{dist}")
+        row(f"full strict evaluation, {dist} xi", f"strict_us:{dist}", "us")
+    for cfg in ("paper", "defaults"):
+        row(f"plan, scenario 4, hhpso {'--paper' if cfg == 'paper' else 'defaults'} (median)", f"plan_ms:{cfg}", "ms")
+    print("plans (no worse):   SR %  strict %  fitness")
+    for cfg in ("paper", "defaults"):
+        for side in ("old", "new"):
+            m = med[side]
+            print(f"  {cfg:<9} {side}: {m[f'sr:{cfg}']:6.1f} {m[f'strict:{cfg}']:8.1f} {m[f'fitness:{cfg}']:8.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
