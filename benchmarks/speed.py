@@ -16,8 +16,10 @@ ratios old / new:
     python3 benchmarks/speed.py                 # base c0a3cbd, 5 runs
     python3 benchmarks/speed.py --base main --runs 3
 
-The machine is shared, so wall times swing with the load; alternating the two builds and
-taking medians keeps the ratios fair. Builds go to build/speed-{base,new} (ccache helps).
+Times are CPU time of the benchmark process (--cpu-time of both programs): on a shared
+machine the wall clock also counts the time other jobs hold the core. Alternating the two
+builds and taking medians keeps the ratios fair when the load changes (a busy sibling
+hyperthread still slows both). Builds go to build/speed-{base,new} (ccache helps).
 """
 from __future__ import annotations
 

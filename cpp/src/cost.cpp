@@ -102,9 +102,20 @@ void CostModel::build_grid() {
   gy1_ = y1;
   const std::size_t n_cells = static_cast<std::size_t>(gnx_) * gny_;
   std::vector<std::vector<int>> radars(n_cells), missiles(n_cells), zones(n_cells);
+  // The cells of the bounding box [lx, hx] × [ly, hy] (one cell of slack each side).
+  auto cell_range = [&](double lx, double hx, double ly, double hy, int& i0, int& i1, int& j0, int& j1) {
+    auto index = [&](double v, double origin, int n) {
+      const double c = std::floor((v - origin) * inv_cell_size_);
+      return c < 0 ? 0 : c >= n ? n - 1 : static_cast<int>(c);
+    };
+    i0 = std::max(0, index(lx, gx0_, gnx_) - 1), i1 = std::min(gnx_ - 1, index(hx, gx0_, gnx_) + 1);
+    j0 = std::max(0, index(ly, gy0_, gny_) - 1), j1 = std::min(gny_ - 1, index(hy, gy0_, gny_) + 1);
+  };
   auto add_disc = [&](std::vector<std::vector<int>>& lists, int index, double cx, double cy, double r) {
-    for (int cyi = 0; cyi < gny_; ++cyi)
-      for (int cxi = 0; cxi < gnx_; ++cxi) {
+    int i0, i1, j0, j1;
+    cell_range(cx - r, cx + r, cy - r, cy + r, i0, i1, j0, j1);
+    for (int cyi = j0; cyi <= j1; ++cyi)
+      for (int cxi = i0; cxi <= i1; ++cxi) {
         const double rx0 = gx0_ + cxi * cell_size_, ry0 = gy0_ + cyi * cell_size_;
         if (circle_meets_rect(cx, cy, r, rx0, ry0, rx0 + cell_size_, ry0 + cell_size_))
           lists[cyi * gnx_ + cxi].push_back(index);
@@ -118,8 +129,10 @@ void CostModel::build_grid() {
              scenario_.missiles[i].range);
   for (std::size_t i = 0; i < scenario_.no_fly_zones.size(); ++i) {
     const NoFlyZone& z = scenario_.no_fly_zones[i];
-    for (int cyi = 0; cyi < gny_; ++cyi)
-      for (int cxi = 0; cxi < gnx_; ++cxi) {
+    int i0, i1, j0, j1;
+    cell_range(z.lower().x(), z.upper().x(), z.lower().y(), z.upper().y(), i0, i1, j0, j1);
+    for (int cyi = j0; cyi <= j1; ++cyi)
+      for (int cxi = i0; cxi <= i1; ++cxi) {
         const double rx0 = gx0_ + cxi * cell_size_, ry0 = gy0_ + cyi * cell_size_;
         if (z.lower().x() <= rx0 + cell_size_ && z.upper().x() >= rx0 && z.lower().y() <= ry0 + cell_size_ &&
             z.upper().y() >= ry0)

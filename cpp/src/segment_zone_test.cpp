@@ -114,9 +114,10 @@ bool SegmentZoneTest::segment_hits(const double* a, const double* b) const {
   const double lx = std::min(a[0], b[0]), hx = std::max(a[0], b[0]);
   const double ly = std::min(a[1], b[1]), hy = std::max(a[1], b[1]);
   if (hx < gx0_ || lx > gx1_ || hy < gy0_ || ly > gy1_) return false;
-  const int i0 = std::max(0, static_cast<int>((lx - gx0_) / cell_));
+  // Clamped both ways: a segment on the grid's far edge (x = gx1_) lies in the last cell.
+  const int i0 = std::min(gnx_ - 1, std::max(0, static_cast<int>((lx - gx0_) / cell_)));
   const int i1 = std::min(gnx_ - 1, static_cast<int>((hx - gx0_) / cell_));
-  const int j0 = std::max(0, static_cast<int>((ly - gy0_) / cell_));
+  const int j0 = std::min(gny_ - 1, std::max(0, static_cast<int>((ly - gy0_) / cell_)));
   const int j1 = std::min(gny_ - 1, static_cast<int>((hy - gy0_) / cell_));
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {

@@ -248,3 +248,25 @@ TEST(BSpline, BasisFunctionOutOfRangeThrows) {
   EXPECT_THROW(hhpso::BSpline(1000000, 35), hhpso::InvalidInput);
   EXPECT_THROW(hhpso::BSpline(6, 1000000), hhpso::InvalidInput);
 }
+
+TEST(BSpline, BatchEqualsSingleToTheLastBit) {
+  const BSpline spline(7, 35);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-50, 150);
+  const int count = 13, stride = 16;
+  std::vector<Points> polygons;
+  std::vector<double> soa(static_cast<std::size_t>(7 * 3 * stride), 0.0), out(35 * 3 * stride, 0.0);
+  for (int p = 0; p < count; ++p) {
+    Points c(7, 3);
+    for (int j = 0; j < 7; ++j)
+      for (int d = 0; d < 3; ++d) soa[(3 * j + d) * stride + p] = c(j, d) = u(rng);
+    polygons.push_back(c);
+  }
+  spline.evaluate_batch(soa.data(), stride, count, out.data());
+  for (int p = 0; p < count; ++p) {
+    const Points w = spline.evaluate(polygons[p]);
+    for (int i = 0; i < 35; ++i)
+      for (int d = 0; d < 3; ++d) ASSERT_EQ(out[(3 * i + d) * stride + p], w(i, d)) << p << " " << i << " " << d;
+  }
+  EXPECT_THROW(spline.evaluate_batch(soa.data(), 4, 5, out.data()), InvalidInput);
+}

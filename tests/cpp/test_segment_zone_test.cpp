@@ -1,5 +1,7 @@
 // SegmentZoneTest: the exact analytic segment-vs-zone test used inside the search, checked
 // against FCL on random segments and on hand-made cuts.
+#include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -52,7 +54,7 @@ TEST(SegmentZoneTest, AgreesWithFclOnRandomAndGrazingSegments) {
   for (const NoFlyZone& z : zones) worlds.emplace_back(std::vector<NoFlyZone>{z});
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u01(0, 1), sym(-1, 1);
-  int hits = 0, grazing = 0, disagreements = 0;
+  int hits = 0, grazing = 0, disagreements = 0, random_disagreements = 0, clear_disagreements = 0;
   const int total = 100000;
   for (int t = 0; t < total; ++t) {
     const int k = t % static_cast<int>(zones.size());
@@ -119,6 +121,8 @@ TEST(SegmentZoneTest, AgreesWithFclOnRandomAndGrazingSegments) {
     hits += analytic;
     if (analytic != fcl) {
       ++disagreements;
+      random_disagreements += kind == 0;
+      clear_disagreements += kind != 0 && std::abs(off) >= 1e-3;
       EXPECT_TRUE(near_touching(test, k, a, b, 1e-6))
           << "zone " << k << " kind " << kind << " offset " << off << ": segment " << a.transpose() << " -> "
           << b.transpose() << " analytic " << analytic << " fcl " << fcl;
@@ -127,13 +131,19 @@ TEST(SegmentZoneTest, AgreesWithFclOnRandomAndGrazingSegments) {
   EXPECT_GT(hits, total / 5);       // the sample does exercise hits ...
   EXPECT_LT(hits, total * 4 / 5);   // ... and misses
   EXPECT_GT(grazing, total / 2);
-  EXPECT_LT(disagreements, total / 100);  // rare, and only at rounding distance (above)
+  // Only at rounding distance (above): never for random segments or offsets of 1e-3 m.
+  EXPECT_EQ(random_disagreements, 0);
+  EXPECT_EQ(clear_disagreements, 0);
+  std::printf("%d of %d grazing segments within rounding of touching judged differently by FCL\n",
+              disagreements, grazing);
 }
 
 TEST(SegmentZoneTest, TouchingCountsAsAHitExactly) {
   // Axis-aligned faces with exactly representable coordinates: a segment lying in a face,
   // one through a corner, one tangent to the cylinder and one on the top cap all touch;
-  // the same moved 1e-9 m away do not. FCL (a capsule of radius 1e-9) agrees on each.
+  // the same moved 1e-8 m away do not. FCL (a capsule of radius 1e-9) agrees on each but
+  // the exact tangent to the cylinder, which its GJK tolerance misses. (The face case is on
+  // the grid's far edge: the broad phase once missed it.)
   const std::vector<NoFlyZone> zones = {NoFlyZone::box(50, 50, 4, 4, 0.0, 0.0, 10.0),
                                         NoFlyZone::cylinder(20, 20, 2, 0.0, 10.0)};
   const SegmentZoneTest test(zones);
@@ -141,6 +151,7 @@ TEST(SegmentZoneTest, TouchingCountsAsAHitExactly) {
   struct Case {
     Vector3 a, b;
     bool hit;
+    bool fcl_exact = true;
   };
   const double e = 1e-8;
   const std::vector<Case> cases = {
@@ -148,7 +159,7 @@ TEST(SegmentZoneTest, TouchingCountsAsAHitExactly) {
       {{52 + e, 40, 5}, {52 + e, 60, 5}, false},
       {{50, 54, 5}, {54, 50, 5}, true},          // through the corner (52, 52) diagonally
       {{50 + e, 54, 5}, {54 + e, 50, 5}, false},
-      {{10, 22, 5}, {30, 22, 5}, true},          // tangent to the cylinder at (20, 22)
+      {{10, 22, 5}, {30, 22, 5}, true, false},   // tangent to the cylinder at (20, 22)
       {{10, 22 + e, 5}, {30, 22 + e, 5}, false},
       {{40, 50, 10}, {60, 50, 10}, true},        // on the top cap
       {{40, 50, 10 + e}, {60, 50, 10 + e}, false},
@@ -159,7 +170,7 @@ TEST(SegmentZoneTest, TouchingCountsAsAHitExactly) {
     EXPECT_EQ(test.first_segment_hit(points({{c.a.x(), c.a.y(), c.a.z()}, {c.b.x(), c.b.y(), c.b.z()}}).data(), 2) == 0,
               c.hit)
         << c.a.transpose() << " -> " << c.b.transpose();
-    EXPECT_EQ(world.zone_hit_by_segment(c.a, c.b) >= 0, c.hit) << "FCL: " << c.a.transpose() << " -> " << c.b.transpose();
+    if (c.fcl_exact) EXPECT_EQ(world.zone_hit_by_segment(c.a, c.b) >= 0, c.hit) << "FCL: " << c.a.transpose() << " -> " << c.b.transpose();
   }
 }
 

@@ -15,7 +15,7 @@ struct Evaluation {
   double objective = 0;
   /// The paper's criterion: CV <= 0.1 and at least 3 of the 5 conditions hold.
   bool success = false;
-  /// All five conditions hold and the whole polyline is clear of every no-fly zone (FCL)
+  /// All five conditions hold and the whole polyline is clear of every no-fly zone (exact)
   /// and at least H_safe above the terrain along every segment. Only set by full evaluations.
   bool strict_success = false;
   /// Strict details: first polyline segment touching a zone (−1: none), and the lowest

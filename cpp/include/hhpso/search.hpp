@@ -96,7 +96,7 @@ class Search {
   const Eigen::VectorXd* feasible_point() const { return have_feasible_ ? &feasible_x_ : nullptr; }
   /// The strict archive: the best strictly successful best point (null if none yet).
   const Eigen::VectorXd* strict_point() const { return have_strict_ ? &strict_x_ : nullptr; }
-  /// Check the optimizer's best for the strict archive if it changed (FCL; one evaluation).
+  /// Check the optimizer's best for the strict archive if it changed (a full evaluation).
   void check_strict_candidate(const BestPoint& best);
   /// Append the best's fitness at r = 10 and CV on the report problem to the history.
   void record_history(const BestPoint& best);

@@ -55,9 +55,12 @@ class Terrain {
     const double a = u - static_cast<double>(l), b = v - static_cast<double>(k);
     const double* col = grid_.data() + l * rows + k;  // column-major: (k, l), then (k + 1, l)
     const double h00 = col[0], h01 = col[1], h10 = col[rows], h11 = col[rows + 1];
-    // The diagonal runs from (x_l, y_k) to (x_{l+1}, y_{k+1}): a >= b is the lower-right triangle.
-    if (a >= b) return h00 + a * (h10 - h00) + b * (h11 - h10);
-    return h00 + b * (h01 - h00) + a * (h11 - h01);
+    // The diagonal runs from (x_l, y_k) to (x_{l+1}, y_{k+1}): a >= b is the lower-right
+    // triangle. Both planes, then a select: which triangle is a coin toss along a path, and a
+    // mispredicted branch costs more than the three extra operations.
+    const double lower_right = h00 + a * (h10 - h00) + b * (h11 - h10);
+    const double upper_left = h00 + b * (h01 - h00) + a * (h11 - h01);
+    return a >= b ? lower_right : upper_left;
   }
   /// Heights of many points (only x and y are read).
   Eigen::VectorXd heights(const Points& points) const;
