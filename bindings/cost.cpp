@@ -131,19 +131,28 @@ per scenario (broad phase, FCL world). Thread-safe; evaluation releases the GIL.
                              py::return_value_policy::reference_internal)
       .def(
           "evaluate",
-          [](const CostModel& c, const py::handle& waypoints, const py::handle& strict_obj) {
+          [](const CostModel& c, const py::handle& waypoints, const py::handle& strict_obj,
+             const py::handle& lead_in_obj) {
             const bool strict = to_flag(strict_obj, "strict");
             hhpso::Points w = to_points(waypoints, "waypoints", 2);
             c.check_waypoints(w);
+            const hhpso::Points lead_in =
+                lead_in_obj.is_none() ? hhpso::Points(0, 3) : to_points(lead_in_obj, "lead_in", 0);
+            c.check_lead_in(lead_in);
             py::gil_scoped_release release;
-            if (strict) return c.evaluate(w);
+            if (strict) return c.evaluate(w, lead_in);
             Evaluation e;
             c.evaluate(w.data(), static_cast<int>(w.rows()), e);
+            if (lead_in.rows() > 0)
+              c.add_lead_in_turn(w.data(), static_cast<int>(w.rows()),
+                                 CostModel::lead_in_heading(lead_in, w.row(0).transpose()), e);
             return e;
           },
-          py::arg("waypoints"), py::arg("strict") = true,
+          py::arg("waypoints"), py::arg("strict") = true, py::arg("lead_in") = py::none(),
           "Breakdown of an (n, 3) waypoint array, n >= 2. strict=False skips the "
-          "segment-level checks (strict_success stays False), as the optimizer does.")
+          "segment-level checks (strict_success stays False), as the optimizer does. "
+          "lead_in: (k, 3) points flown before the first waypoint; the turn at the first "
+          "waypoint after them joins f5 and g3.")
       .def(
           "polyline_clear",
           [](const CostModel& c, const py::handle& waypoints, Evaluation& out) {

@@ -33,6 +33,7 @@ void bind_limits(py::module_& m) {
   d["max_iterations"] = Limits::kMaxIterations;
   d["max_plan_waypoints"] = Limits::kMaxPlanWaypoints;
   d["max_control_points"] = Limits::kMaxControlPoints;
+  d["max_lead_in"] = Limits::kMaxLeadIn;
   d["max_restarts"] = Limits::kMaxRestarts;
   d["max_threads"] = Limits::kMaxThreads;
   d["max_time_budget_ms"] = Limits::kMaxTimeBudgetMs;

@@ -68,19 +68,25 @@ ones are VehicleProfile.builtin("generic") and VehicleProfile.builtin("crazyflie
   py::class_<Trajectory>(m, "Trajectory", R"doc(
 A plan's cubic B-spline (control points in scenario metres) scaled to the vehicle's metres
 and re-timed as fast as the vehicle's limits allow: speed <= v_max, tangential and normal
-acceleration <= a_max each, yaw rate <= yaw_rate_max, from rest to rest. Sample it at any
+acceleration <= a_max each, yaw rate <= yaw_rate_max, from rest (or from initial_speed) to
+rest. Sample it at any
 time (sample) or at a rate (sample_at_rate); both return dicts of numpy arrays t (n,),
 position, velocity, acceleration, jerk (n, 3), yaw, yaw_rate (n,).
 )doc")
-      .def(py::init([](const py::handle& control, const VehicleProfile& vehicle, py::object scale, int grid) {
+      .def(py::init([](const py::handle& control, const VehicleProfile& vehicle, py::object scale, int grid,
+                       double initial_speed) {
              hhpso::Points c = to_points(control, "control_points", 4);
              const double s = scale.is_none() ? vehicle.scale : scale.cast<double>();
              py::gil_scoped_release release;
-             return Trajectory(c, vehicle, s, grid);
+             return Trajectory(c, vehicle, s, grid, initial_speed);
            }),
            py::arg("control_points"), py::arg("vehicle"), py::arg("scale") = py::none(),
-           py::arg("grid_intervals") = Trajectory::kDefaultGridIntervals,
-           "control_points (m + 1, 3) in scenario metres; scale defaults to the vehicle's.")
+           py::arg("grid_intervals") = Trajectory::kDefaultGridIntervals, py::arg("initial_speed") = 0.0,
+           "control_points (m + 1, 3) in scenario metres; scale defaults to the vehicle's; "
+           "initial_speed: the path speed at the start (vehicle m/s, clamped to what the "
+           "limits allow; 0 = from rest).")
+      .def_property_readonly("initial_speed", &Trajectory::initial_speed,
+                             "the path speed at t = 0 after the clamping, m/s")
       .def_property_readonly("duration", &Trajectory::duration, "s")
       .def_property_readonly("length", &Trajectory::length, "arc length of the scaled curve, m")
       .def_property_readonly("scale", &Trajectory::scale)

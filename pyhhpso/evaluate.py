@@ -67,18 +67,34 @@ def as_points(values, name: str = "waypoints", min_rows: int = 2) -> np.ndarray:
     return np.ascontiguousarray(array)
 
 
-def evaluate(scenario: ScenarioLike | CostModel, waypoints, strict: bool = True) -> Evaluation:
+def evaluate(scenario: ScenarioLike | CostModel, waypoints, strict: bool = True,
+             lead_in=None) -> Evaluation:
     """The paper's full breakdown of a path given as an (n, 3) waypoint array (n >= 2).
 
     ``scenario`` is a Scenario, a built-in name or file path, or a prepared CostModel (reuse
     one to evaluate many paths). With ``strict=False`` the segment-level checks of strict
-    success are skipped. Raises ValueError for bad waypoints.
+    success are skipped. ``lead_in`` ((k, 3), k <= LIMITS["max_lead_in"]) are points flown
+    before the first waypoint: the turn there joins f5 and g3 (as in a replanned leg).
+    Raises ValueError for bad waypoints.
     """
     if not isinstance(strict, bool):
         raise ValueError(f"strict must be True or False, got {strict!r}")
     points = as_points(waypoints)
+    lead = as_lead_in(lead_in)
     model = scenario if isinstance(scenario, CostModel) else CostModel(load_scenario(scenario))
-    return model.evaluate(points, strict)
+    return model.evaluate(points, strict, lead if len(lead) else None)
+
+
+def as_lead_in(values) -> np.ndarray:
+    """A lead-in as a float64 (k, 3) array: None or an empty list give (0, 3). Raises
+    ValueError naming ``lead_in`` for a bad shape or value (the count limit and the world
+    box are checked by the core)."""
+    if values is None:
+        return np.zeros((0, 3))
+    array = real_array(values, "lead_in", "a (k, 3) array")
+    if array.size == 0:
+        return np.zeros((0, 3))
+    return as_points(array, "lead_in", min_rows=1)
 
 
 def waypoints_from_control_points(control_points, n_waypoints: int = 35) -> np.ndarray:
@@ -95,5 +111,5 @@ def waypoints_from_control_points(control_points, n_waypoints: int = 35) -> np.n
     return BSpline(control.shape[0], int(n_waypoints)).evaluate(control)
 
 
-__all__ = ["EVALUATION_KEYS", "MAX_WAYPOINTS", "as_points", "real_array", "evaluate", "waypoints_from_control_points",
+__all__ = ["EVALUATION_KEYS", "MAX_WAYPOINTS", "as_lead_in", "as_points", "real_array", "evaluate", "waypoints_from_control_points",
            "Scenario"]

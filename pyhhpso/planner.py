@@ -17,6 +17,7 @@ from ._core import (CancelToken, Cancelled, CipdeOptions, CipsoOptions, Constrai
                     GaOptions, JadeOptions, MwpsOptions, PlannerOptions, PsoOptions, Result,
                     algorithm_names)
 from ._core import plan as _core_plan
+from .evaluate import as_lead_in
 from .scenarios import ScenarioLike, load_scenario
 
 #: The algorithm names plan() accepts.
@@ -48,7 +49,7 @@ _BASELINE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
 _BOUNDS = ("clamp", "reflect", "random")
 
 OPTION_NAMES = tuple(sorted(_INT_OPTIONS + _SIZE_OPTIONS + _BOOL_OPTIONS + _PSO_OPTIONS +
-                            ("bounds", "margins") + tuple(_BASELINE_FIELDS)))
+                            ("bounds", "margins", "lead_in") + tuple(_BASELINE_FIELDS)))
 
 
 _INT_MIN, _INT_MAX = -(2**31), 2**31 - 1
@@ -156,6 +157,8 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
             o.margins = _margins(value)
         elif name in _BASELINE_FIELDS:
             _baseline(o, name, value)
+        elif name == "lead_in":
+            o.problem.lead_in = as_lead_in(value)
         else:
             raise ValueError(f"unknown option {name!r}; valid options: algorithm, seed, paper, "
                              f"time_budget_ms, {', '.join(OPTION_NAMES)}")
@@ -178,7 +181,9 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     fields. Shared by every algorithm: particles (the population size), iterations,
     waypoints, control_points (set on ``options.problem``), restarts, threads, bounds,
     margins (dict or ConstraintMargins), feasibility_first, segment_checks, strict_archive,
-    feasible_archive, repair. The PSO loop's (set on ``options.pso``): w, c1, c2,
+    feasible_archive, repair, lead_in (a (k, 3) array of points flown before the start,
+    k <= LIMITS["max_lead_in"]: the turn at the start after them joins f5 and g3, as in the
+    paper's replanning). The PSO loop's (set on ``options.pso``): w, c1, c2,
     velocity_clamp, cauchy_scale, injection_decay, first_injection (None: N/2),
     mission_margin, init_clearance_floor, init_lateral_band ("clamp" or "truncate"),
     heuristic_init, penalty_schedule, mutation,

@@ -58,10 +58,12 @@ def control_points_of(plan: PlanLike) -> np.ndarray:
 
 
 def make_trajectory(plan: PlanLike, vehicle: VehicleLike = "generic",
-                    scale: float | None = None) -> Trajectory:
+                    scale: float | None = None, initial_speed: float = 0.0) -> Trajectory:
     """The time-optimal :class:`Trajectory` of a plan for a vehicle, its control points
-    scaled by ``scale`` (default: the vehicle's scale)."""
-    return Trajectory(control_points_of(plan), load_vehicle(vehicle), scale)
+    scaled by ``scale`` (default: the vehicle's scale), starting at rest or at the path
+    speed ``initial_speed`` (vehicle m/s, clamped to what the limits allow there)."""
+    return Trajectory(control_points_of(plan), load_vehicle(vehicle), scale,
+                      initial_speed=initial_speed)
 
 
 def speed_and_accelerations(samples: dict) -> dict:

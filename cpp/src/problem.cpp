@@ -20,6 +20,11 @@ void ProblemOptions::validate() const {
   if (control_points > Limits::kMaxControlPoints)
     throw InvalidInput("control_points must be <= " + std::to_string(Limits::kMaxControlPoints) +
                        ", got " + std::to_string(control_points));
+  if (lead_in.rows() > Limits::kMaxLeadIn)
+    throw InvalidInput("lead_in must hold at most " + std::to_string(Limits::kMaxLeadIn) + " points, got " +
+                       std::to_string(lead_in.rows()));
+  for (Eigen::Index i = 0; i < lead_in.rows(); ++i)
+    if (!lead_in.row(i).allFinite()) throw InvalidInput("lead_in[" + std::to_string(i) + "] must be finite numbers");
 }
 
 namespace {
@@ -39,6 +44,9 @@ Problem::Problem(const Scenario& scenario, const ProblemOptions& options)
     lower_.segment<3>(3 * j) << b.x_min, b.y_min, scenario.terrain.min_height();
     upper_.segment<3>(3 * j) << b.x_max, b.y_max, b.z_max;
   }
+  cost_.check_lead_in(options_.lead_in);
+  has_lead_in_ = options_.lead_in.rows() > 0;
+  lead_in_heading_ = CostModel::lead_in_heading(options_.lead_in, scenario.start);
 }
 
 void Problem::fill_control(const double* xi, Points& control) const {
@@ -52,7 +60,9 @@ void Problem::fill_control(const double* xi, Points& control) const {
 void Problem::evaluate(const double* xi, Workspace& ws, Evaluation& out) const {
   fill_control(xi, ws.control);
   spline_.evaluate(ws.control.data(), ws.waypoints.data());
-  cost_.evaluate(ws.waypoints.data(), static_cast<int>(ws.waypoints.rows()), out);
+  const int n = static_cast<int>(ws.waypoints.rows());
+  cost_.evaluate(ws.waypoints.data(), n, out);
+  if (has_lead_in_) cost_.add_lead_in_turn(ws.waypoints.data(), n, lead_in_heading_, out);
 }
 
 double Problem::fitness(const double* xi, double r, Workspace& ws) const {
@@ -62,7 +72,7 @@ double Problem::fitness(const double* xi, double r, Workspace& ws) const {
 }
 
 Evaluation Problem::evaluate(const Eigen::VectorXd& xi) const {
-  return cost_.evaluate(waypoints(xi));
+  return cost_.evaluate(waypoints(xi), options_.lead_in);
 }
 
 Points Problem::control_polygon(const Eigen::VectorXd& xi) const {

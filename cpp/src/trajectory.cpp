@@ -47,7 +47,7 @@ Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehic
     : Trajectory(control_points, vehicle, vehicle.scale) {}
 
 Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehicle, double scale,
-                       int grid_intervals)
+                       int grid_intervals, double initial_speed)
     : vehicle_(vehicle),
       scale_(scale),
       control_(control_points * scale),
@@ -58,6 +58,8 @@ Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehic
     throw InvalidInput("control_points must hold at least 4 points, got " + std::to_string(control_points.rows()));
   if (!control_points.allFinite()) throw InvalidInput("control_points must be finite");
   if (grid_intervals < 16) throw InvalidInput("grid_intervals must be >= 16, got " + std::to_string(grid_intervals));
+  if (!(initial_speed >= 0) || !std::isfinite(initial_speed))
+    throw InvalidInput("initial_speed must be >= 0 and finite (m/s), got " + num(initial_speed));
 
   const int n = grid_intervals;
   const double du = 1.0 / n;
@@ -117,8 +119,9 @@ Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehic
     }
   for (int k = 0; k <= n && std::isnan(node_yaw_[k]); ++k) node_yaw_[k] = first_yaw;
 
-  // Forward pass (accelerate at a_max from rest), backward pass (brake at a_max to rest).
-  speed_sq_[0] = 0.0;
+  // Forward pass (accelerate at a_max from the initial speed, at most the limit there),
+  // backward pass (brake at a_max to rest; it lowers an initial speed too high to stop in time).
+  speed_sq_[0] = std::min(speed_sq_[0], initial_speed * initial_speed);
   speed_sq_[n] = 0.0;
   for (int k = 0; k < n; ++k)
     speed_sq_[k + 1] = std::min(speed_sq_[k + 1], speed_sq_[k] + 2.0 * a_max * (arc_[k + 1] - arc_[k]));

@@ -260,3 +260,24 @@ TEST(Planner, OptionsHaveUpperLimits) {
   o.time_budget_ms = 1e300;
   EXPECT_THROW(o.validate(), InvalidInput);
 }
+
+TEST(Planner, ALeadInTurnsThePlanAtTheStart) {
+  // Arriving at the start heading south-east while the goal lies north-east: a plan made
+  // without the lead-in leaves straight for the goal, a 90° turn at the junction; with it the
+  // plan bends so that the turn stays within θ_max.
+  const Scenario s = flat_world();
+  const Points lead_in = points({{s.start.x() - 6, s.start.y() + 6, s.start.z()},
+                                 {s.start.x() - 3, s.start.y() + 3, s.start.z()}});
+  PlannerOptions o;
+  o.seed = 4;
+  const Result plain = plan(s, o);
+  const CostModel model(s);
+  EXPECT_GT(model.evaluate(plain.waypoints, lead_in).g3_turn, deg(30));
+  o.problem.lead_in = lead_in;
+  const Result led = plan(s, o);
+  EXPECT_TRUE(led.evaluation.strict_success);
+  EXPECT_LE(led.evaluation.g3_turn, 0.0);
+  const Evaluation again = model.evaluate(led.waypoints, lead_in);
+  EXPECT_EQ(again.g3_turn, led.evaluation.g3_turn);
+  EXPECT_TRUE(again.strict_success);
+}

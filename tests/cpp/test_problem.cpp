@@ -164,3 +164,62 @@ TEST(Problem, RejectsAnInvalidScenario) {
   s.goal = s.start;
   EXPECT_THROW(Problem{s}, InvalidInput);
 }
+
+TEST(Problem, LeadInEntersTheTurningTermsOnly) {
+  const Scenario& s = paper(3);
+  ProblemOptions with;
+  // Arriving at the start heading south-east, across the way to the goal (north-east).
+  with.lead_in = points({{s.start.x() - 6, s.start.y() + 6, s.start.z()}, {s.start.x() - 3, s.start.y() + 3, s.start.z()}});
+  const Problem plain(s), led(s, with);
+  Problem::Workspace wp(plain), wl(led);
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::VectorXd xi = random_xi(plain, rng);
+    Evaluation a, b;
+    plain.evaluate(xi.data(), wp, a);
+    led.evaluate(xi.data(), wl, b);
+    EXPECT_EQ(a.f1_length, b.f1_length);
+    EXPECT_EQ(a.f3_radar, b.f3_radar);
+    EXPECT_EQ(a.h1_nfz, b.h1_nfz);
+    EXPECT_GE(b.g3_turn, a.g3_turn);
+    // The hot path and the full evaluation agree, with the lead-in too.
+    const Evaluation full = led.evaluate(xi);
+    EXPECT_EQ(full.g3_turn, b.g3_turn);
+    EXPECT_EQ(full.objective, b.objective);
+    EXPECT_EQ(full.constraint_value, b.constraint_value);
+    EXPECT_EQ(led.fitness(xi.data(), kFinalPenalty, wl), b.fitness(kFinalPenalty));
+  }
+  // A path leaving the start towards the goal turns by 90° after this lead-in.
+  Eigen::VectorXd straight(plain.dimension());
+  for (int j = 0; j < plain.decision_points(); ++j)
+    straight.segment<3>(3 * j) = s.start + (j + 1.0) / (plain.decision_points() + 1) * (s.goal - s.start);
+  EXPECT_LE(plain.evaluate(straight).g3_turn, 0.0);
+  EXPECT_NEAR(led.evaluate(straight).g3_turn, deg(90) - s.limits.theta_max, 1e-9);
+}
+
+TEST(Problem, EmptyLeadInIsBitIdentical) {
+  ProblemOptions empty;
+  empty.lead_in = Points(0, 3);
+  const Problem a(paper(4)), b(paper(4), empty);
+  Problem::Workspace wa(a), wb(b);
+  std::mt19937_64 rng(2);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::VectorXd xi = random_xi(a, rng);
+    EXPECT_EQ(a.fitness(xi.data(), 3.7, wa), b.fitness(xi.data(), 3.7, wb));
+  }
+}
+
+TEST(Problem, RejectsBadLeadIns) {
+  const Scenario s = flat_world();
+  ProblemOptions nan;
+  nan.lead_in = points({{1, 2, std::nan("")}});
+  EXPECT_THROW(nan.validate(), InvalidInput);
+  EXPECT_THROW(Problem(s, nan), InvalidInput);
+  ProblemOptions many;
+  many.lead_in = Points::Constant(Limits::kMaxLeadIn + 1, 3, 5.0);
+  EXPECT_THROW(many.validate(), InvalidInput);
+  ProblemOptions far;
+  far.lead_in = points({{1e5, 2, 3}});
+  far.validate();  // the world box needs the scenario
+  EXPECT_THROW(Problem(s, far), InvalidInput);
+}

@@ -156,3 +156,28 @@ TEST(Trajectory, BadInputIsRejected) {
   nan(2, 1) = std::nan("");
   EXPECT_THROW(Trajectory(nan, limits(1, 1, 1)), InvalidInput);
 }
+
+TEST(Trajectory, StartsAtAnInitialSpeed) {
+  // A straight line of 100 m taken on at 3 m/s: accelerate from 3 to 4, cruise, brake.
+  Points P(6, 3);
+  for (int j = 0; j < 6; ++j) P.row(j) = Eigen::RowVector3d(0, 0, 5) + j / 5.0 * Eigen::RowVector3d(60, 80, 0);
+  const Trajectory rest(P, limits(4, 2, 1));
+  const Trajectory moving(P, limits(4, 2, 1), 1.0, Trajectory::kDefaultGridIntervals, 3.0);
+  EXPECT_NEAR(moving.initial_speed(), 3.0, 1e-12);
+  EXPECT_NEAR(moving.sample(0).velocity.norm(), 3.0, 1e-9);
+  EXPECT_NEAR(moving.sample(0).velocity.normalized().dot(Vector3(0.6, 0.8, 0)), 1.0, 1e-12);
+  // T = (4 − 3)/2 accelerating over (16 − 9)/4 m, braking 4 m in 2 s, cruising the rest
+  // (to 1e-4 s: the switch to cruising falls inside a grid interval, ~5 cm long).
+  EXPECT_NEAR(moving.duration(), 0.5 + 2.0 + (100.0 - 1.75 - 4.0) / 4, 1e-4);
+  EXPECT_LT(moving.duration(), rest.duration() - 0.5);
+  EXPECT_EQ(moving.sample(moving.duration()).velocity.norm(), 0.0);
+  // Too fast for the limits: clamped to v_max; too fast to stop within 1 m: to sqrt(2 a L).
+  EXPECT_NEAR(Trajectory(P, limits(4, 2, 1), 1.0, 2000, 9.0).initial_speed(), 4.0, 1e-9);
+  EXPECT_NEAR(Trajectory(P, limits(4, 2, 1), 0.01, 2000, 4.0).initial_speed(), 2.0, 1e-9);
+  // 0 is the trajectory from rest, node for node.
+  const Trajectory zero(P, limits(4, 2, 1), 1.0, Trajectory::kDefaultGridIntervals, 0.0);
+  EXPECT_EQ(zero.node_times(), rest.node_times());
+  EXPECT_EQ(rest.initial_speed(), 0.0);
+  EXPECT_THROW(Trajectory(P, limits(4, 2, 1), 1.0, 2000, -1.0), InvalidInput);
+  EXPECT_THROW(Trajectory(P, limits(4, 2, 1), 1.0, 2000, std::nan("")), InvalidInput);
+}

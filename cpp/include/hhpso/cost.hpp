@@ -35,6 +35,29 @@ class CostModel {
   /// the world box.
   void check_waypoints(const Points& waypoints) const;
 
+  // A lead-in: fixed points flown before the path's first waypoint (the paper's replanning,
+  // section 4.3: "we add the last three points of the previous plan to the next plan, and
+  // calculate the turning angle according to (12)"). Only the turning terms see it: the
+  // turn at the first waypoint, between the heading the vehicle arrives with and the first
+  // segment, joins the turns at the interior waypoints. The lead-in's own turns are the past
+  // and count for nothing; length, altitude, threats, slopes and zones stay those of the path.
+
+  /// The horizontal heading (x, y) a lead-in gives at `first`: the direction of the last
+  /// segment of the polyline lead_in + [first] that has a horizontal length, or (0, 0) when
+  /// none has (no lead-in, or a vertical one).
+  static Eigen::Vector2d lead_in_heading(const Points& lead_in, const Vector3& first);
+  /// Add the turn at the first waypoint after `heading` to a hot-path evaluation `e` of the n
+  /// waypoints: θ_0 by eq. 12 (0 when the heading or the first segment has no horizontal
+  /// length), f5 the mean over the n − 1 turns θ_0..θ_{n−2}, g3 their largest minus θ_max;
+  /// CV, F, success (and a strict_success already set) follow. Allocation-free.
+  void add_lead_in_turn(const double* waypoints, int n, const Eigen::Vector2d& heading, Evaluation& e) const;
+  /// Full evaluation of `waypoints` flown after `lead_in` (0..Limits::kMaxLeadIn finite points
+  /// in the world box, else InvalidInput); an empty lead-in gives evaluate(waypoints).
+  Evaluation evaluate(const Points& waypoints, const Points& lead_in) const;
+  /// Throws InvalidInput unless `lead_in` holds at most Limits::kMaxLeadIn finite points
+  /// inside the world box.
+  void check_lead_in(const Points& lead_in) const;
+
  private:
   struct Cell {
     int begin = 0, end = 0;  // range in items_

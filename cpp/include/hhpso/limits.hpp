@@ -61,6 +61,9 @@ struct Limits {
   static constexpr int kMaxIterations = 1000000;
   static constexpr int kMaxPlanWaypoints = 10000;
   static constexpr int kMaxControlPoints = 100;
+  /// Fixed points in front of a plan's waypoints (ProblemOptions::lead_in): the paper puts
+  /// the previous plan's last three there.
+  static constexpr int kMaxLeadIn = 8;
   static constexpr int kMaxRestarts = 100000;
   static constexpr int kMaxThreads = 256;
   /// 24 hours.

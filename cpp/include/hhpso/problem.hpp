@@ -14,9 +14,15 @@ struct ProblemOptions {
   /// Decision control points m − 1 (>= 2: a cubic needs 4 with S and T). 4 is the planner's
   /// measured default (benchmarks/RESULTS-planner.md).
   int control_points = 4;
+  /// Fixed points flown before the start (k × 3, k <= Limits::kMaxLeadIn; none by default):
+  /// the paper's replanning puts the previous plan's last points here so that the turning
+  /// terms (f5, g3) see the turn at the new start (CostModel::add_lead_in_turn). They must be
+  /// finite and inside the world box.
+  Points lead_in = Points(0, 3);
 
-  /// Throws InvalidInput naming the first bad size and its value. The one place the sizes
-  /// are checked: Problem's constructor and PlannerOptions::validate() call it.
+  /// Throws InvalidInput naming the first bad size and its value (and a lead-in too long or
+  /// not finite). The one place the sizes are checked: Problem's constructor and
+  /// PlannerOptions::validate() call it; Problem's also checks the lead-in against the world box.
   void validate() const;
 };
 
@@ -60,6 +66,8 @@ class Problem {
 
   ProblemOptions options_;
   CostModel cost_;
+  bool has_lead_in_ = false;
+  Eigen::Vector2d lead_in_heading_ = Eigen::Vector2d::Zero();  // CostModel::lead_in_heading
   BSpline spline_;
   Eigen::VectorXd lower_, upper_;
 };

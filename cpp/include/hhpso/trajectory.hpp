@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "hhpso/bspline.hpp"
@@ -28,7 +30,9 @@ struct TrajectorySamples {
 /// A plan's cubic B-spline, scaled to the vehicle's metres and re-timed to fly as fast as
 /// the vehicle's limits allow: speed ≤ v_max, tangential acceleration ≤ a_max, normal
 /// acceleration v²κ ≤ a_max, yaw rate ≤ yaw_rate_max (the heading follows the horizontal
-/// direction of travel), starting and ending at rest.
+/// direction of travel), ending at rest and starting at rest or, for a leg taken on in
+/// flight (a replanned leg), at a given initial path speed, clamped to what the limits allow
+/// there (the limit curve at the start, and braking to rest within the path).
 ///
 /// The timing is the classic forward–backward pass over arc length (Bobrow; Shin and
 /// McKay): on a grid of nodes along the curve, the speed limit curve from v_max, κ and the
@@ -43,14 +47,17 @@ class Trajectory {
 
   /// `control_points` (≥ 4 rows, in scenario metres) scaled by the vehicle's scale.
   Trajectory(const Points& control_points, const VehicleProfile& vehicle);
-  /// As above with an explicit scale (> 0) and grid (≥ 16 intervals in the parameter).
+  /// As above with an explicit scale (> 0), grid (≥ 16 intervals in the parameter) and
+  /// initial path speed (m/s in the vehicle's metres, ≥ 0; 0 starts at rest).
   Trajectory(const Points& control_points, const VehicleProfile& vehicle, double scale,
-             int grid_intervals = kDefaultGridIntervals);
+             int grid_intervals = kDefaultGridIntervals, double initial_speed = 0.0);
 
   double duration() const { return times_[times_.size() - 1]; }
   /// Arc length of the scaled curve (m).
   double length() const { return arc_[arc_.size() - 1]; }
   double scale() const { return scale_; }
+  /// The path speed at t = 0 (m/s): the initial speed asked for, after the clamping.
+  double initial_speed() const { return std::sqrt(speed_sq_[0]); }
   const VehicleProfile& vehicle() const { return vehicle_; }
   /// The scaled control points (vehicle metres), the knots and the degree of the B-spline.
   const Points& control_points() const { return control_; }
