@@ -21,6 +21,7 @@ COMMANDS = [
     "bench",
     "simulate",
     "fly",
+    "mission",
 ]
 
 

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
+__all__: list[str] = ['BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -846,9 +846,9 @@ class CostModel:
         """
         Validates the scenario (ValueError naming the bad field), then builds the model.
         """
-    def evaluate(self, waypoints: typing.Any, strict: typing.Any = True) -> Evaluation:
+    def evaluate(self, waypoints: typing.Any, strict: typing.Any = True, lead_in: typing.Any = None) -> Evaluation:
         """
-        Breakdown of an (n, 3) waypoint array, n >= 2. strict=False skips the segment-level checks (strict_success stays False), as the optimizer does.
+        Breakdown of an (n, 3) waypoint array, n >= 2. strict=False skips the segment-level checks (strict_success stays False), as the optimizer does. lead_in: (k, 3) points flown before the first waypoint; the turn at the first waypoint after them joins f5 and g3.
         """
     def polyline_clear(self, waypoints: typing.Any, out: Evaluation) -> bool:
         """
@@ -864,9 +864,9 @@ class CostModel:
         """
 class ProblemOptions:
     """
-    Sizes of the decision problem.
+    Sizes of the decision problem and its lead-in.
     """
-    def __init__(self, waypoints: typing.Any = 35, control_points: typing.Any = 4) -> None:
+    def __init__(self, waypoints: typing.Any = 35, control_points: typing.Any = 4, lead_in: typing.Any = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -877,6 +877,14 @@ class ProblemOptions:
         """
     @control_points.setter
     def control_points(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def lead_in(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        (k, 3) fixed points flown before the start (k <= LIMITS['max_lead_in']; None or [] for none): the turn at the start after them joins f5 and g3
+        """
+    @lead_in.setter
+    def lead_in(self, arg1: typing.Any) -> None:
         ...
     @property
     def waypoints(self) -> int:
@@ -1497,14 +1505,15 @@ class Trajectory:
     """
     A plan's cubic B-spline (control points in scenario metres) scaled to the vehicle's metres
     and re-timed as fast as the vehicle's limits allow: speed <= v_max, tangential and normal
-    acceleration <= a_max each, yaw rate <= yaw_rate_max, from rest to rest. Sample it at any
+    acceleration <= a_max each, yaw rate <= yaw_rate_max, from rest (or from initial_speed) to
+    rest. Sample it at any
     time (sample) or at a rate (sample_at_rate); both return dicts of numpy arrays t (n,),
     position, velocity, acceleration, jerk (n, 3), yaw, yaw_rate (n,).
     """
     DEGREE: typing.ClassVar[int] = 3
-    def __init__(self, control_points: typing.Any, vehicle: VehicleProfile, scale: typing.Any = None, grid_intervals: typing.SupportsInt | typing.SupportsIndex = 2000) -> None:
+    def __init__(self, control_points: typing.Any, vehicle: VehicleProfile, scale: typing.Any = None, grid_intervals: typing.SupportsInt | typing.SupportsIndex = 2000, initial_speed: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         """
-        control_points (m + 1, 3) in scenario metres; scale defaults to the vehicle's.
+        control_points (m + 1, 3) in scenario metres; scale defaults to the vehicle's; initial_speed: the path speed at the start (vehicle m/s, clamped to what the limits allow; 0 = from rest).
         """
     def __repr__(self) -> str:
         ...
@@ -1529,6 +1538,11 @@ class Trajectory:
     def duration(self) -> float:
         """
         s
+        """
+    @property
+    def initial_speed(self) -> float:
+        """
+        the path speed at t = 0 after the clamping, m/s
         """
     @property
     def knots(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
@@ -1557,6 +1571,36 @@ class Trajectory:
         ...
     @property
     def vehicle(self) -> VehicleProfile:
+        ...
+class Simulator:
+    """
+    A quadrotor in an ODE world over the scenario scaled by `scale` (the trajectory's metres),
+    kept between flights: fly() places the vehicle at the trajectory's start, fly_on() flies a
+    new trajectory on from wherever the vehicle is, the way a vehicle in the air takes a
+    replanned leg or a trajectory received over LCM. Both return (report, history) like
+    simulate_flight. `callback(t, state)` is called at `callback_rate` Hz of simulated time
+    with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
+    returning True ends the flight there (report["stopped"]).
+    """
+    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def fly(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> tuple:
+        """
+        Fly the trajectory from its start, at rest. Returns (report, history).
+        """
+    def fly_on(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> tuple:
+        """
+        Fly the trajectory on from the current state (no reset). Returns (report, history).
+        """
+    def state(self) -> dict:
+        """
+        The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.
+        """
+    @property
+    def hover_rotor_speed(self) -> float:
+        ...
+    @property
+    def scale(self) -> float:
         ...
 def algorithm_names() -> list[str]:
     """
@@ -1600,7 +1644,7 @@ def restart_seed(seed: typing.SupportsInt | typing.SupportsIndex, restart: typin
     """
     Seed of restart k of a plan seeded `seed`.
     """
-def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[dict, dict]:
+def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
     """
     Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
     controller section) over the scenario scaled by the trajectory's scale. Returns (report,
@@ -1621,6 +1665,6 @@ def write_file_atomically(path: str, text: str) -> None:
 FINAL_PENALTY: float = 10.0
 HAVE_LCM: bool = True
 HAVE_SIM: bool = True
-LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
+LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_lead_in': 8, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
 SUCCESS_MAX_CONSTRAINT_VALUE: float = 0.1
 SUCCESS_MIN_CONDITIONS: int = 3

@@ -1,0 +1,553 @@
+"""The replanning mission of the paper (section 4.3): checkpoints flown in closed loop.
+
+The simulated quadrotor flies start -> A -> B -> ... (``loops`` times through the
+checkpoints). When it comes within ``capture_radius`` of the checkpoint it is flying to, it
+plans from where it is, at the speed it has, to the next checkpoint and flies on without
+hovering. Two things make the new leg continue the flight:
+
+* the lead-in: the last waypoints of the previous plan that the vehicle has passed (three,
+  as in the paper) are put in front of the new plan, so that the turning-angle objective f5
+  and constraint g3 see the turn at the new start after the heading the vehicle arrives
+  with (``pyhhpso.plan(..., lead_in=...)``);
+* the moving start: the leg's trajectory starts at the vehicle's position, at its speed
+  along the new path (``make_trajectory(..., initial_speed=...)``, clamped to what the
+  vehicle's limits allow there), not at rest.
+
+The simulated time stands still while a leg is planned (the planning time is measured and
+reported, in wall-clock milliseconds, beside the flight).
+
+>>> from pyhhpso import mission
+>>> m = mission.fly_mission("scenario1", "30,70,10; 75,85,10", vehicle="generic")
+>>> m.report["visited_in_order"], len(m.legs)
+(True, 2)
+"""
+
+from __future__ import annotations
+
+import io as _io
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .io import PathLike, write_text_atomic
+from .planner import plan
+from .scenarios import ScenarioLike, load_scenario
+from .sim import HAVE_SIM
+from .trajectory import VehicleLike, load_vehicle, make_trajectory
+
+#: Waypoints of the previous plan put in front of the next one (the paper's three).
+LEAD_IN_POINTS = 3
+#: Capture radius (scenario metres) when none is given.
+DEFAULT_CAPTURE_RADIUS = 3.0
+#: Radians taken off θ_max while a leg is planned (a search margin: the reported g3 is on
+#: the scenario as given). The paper's model allows a 45° kink where the new plan joins the
+#: flight; a vehicle at speed cannot follow one, and a 25° margin cuts the tracking error
+#: after a replanning about four times (README, "The replanning mission").
+DEFAULT_TURN_MARGIN = math.radians(25.0)
+#: Capture checks a second of simulated time (the callback's rate).
+CAPTURE_RATE_HZ = 100.0
+#: Longest mission: checkpoints × loops.
+MAX_LEGS = 1000
+
+
+def checkpoint_label(index: int) -> str:
+    """A, B, ..., Z, then P27, P28, ... (the paper names its checkpoints A to D)."""
+    return chr(ord("A") + index) if index < 26 else f"P{index + 1}"
+
+
+def parse_checkpoints(text: str) -> np.ndarray:
+    """``"x,y,z; x,y,z; ..."`` as a (k, 3) float array; ValueError naming the bad item."""
+    items = [item.strip() for item in str(text).split(";")]
+    items = [item for item in items if item]
+    if not items:
+        raise ValueError(f"checkpoints must be x,y,z;x,y,z;... (at least one), got {text!r}")
+    points = []
+    for k, item in enumerate(items):
+        parts = [p.strip() for p in item.split(",")]
+        try:
+            values = [float(p) for p in parts]
+        except ValueError:
+            values = []
+        if len(values) != 3 or not all(math.isfinite(v) for v in values):
+            raise ValueError(f"checkpoint {checkpoint_label(k)} must be x,y,z (three finite "
+                             f"numbers), got {item!r}")
+        points.append(values)
+    return np.asarray(points, dtype=np.float64)
+
+
+def _as_checkpoints(checkpoints) -> np.ndarray:
+    if isinstance(checkpoints, str):
+        return parse_checkpoints(checkpoints)
+    try:
+        array = np.asarray(checkpoints, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError("checkpoints must be a (k, 3) array of numbers or the text "
+                         "x,y,z;x,y,z;...") from None
+    if array.ndim != 2 or array.shape[1] != 3 or array.shape[0] < 1:
+        raise ValueError(f"checkpoints must be a (k, 3) array with k >= 1, got shape "
+                         f"{array.shape}")
+    for k, p in enumerate(array):
+        if not np.all(np.isfinite(p)):
+            raise ValueError(f"checkpoint {checkpoint_label(k)} must be finite, got {list(p)}")
+    return array
+
+
+def vehicle_clearance(vehicle: _core.VehicleProfile) -> float:
+    """The vehicle's collision radius in scenario metres (radius / scale), 0 without a body."""
+    body = json.loads(vehicle.to_json()).get("body") or {}
+    return float(body.get("collision_radius", 0.0)) / vehicle.scale
+
+
+def check_checkpoints(scenario: _core.Scenario, checkpoints: np.ndarray,
+                      capture_radius: float, clearance: float = 0.0,
+                      loops: int = 1) -> None:
+    """Raise ValueError naming the first checkpoint that cannot be flown to: outside the map
+    or above its ceiling, below the terrain plus H_safe, inside a no-fly zone or within
+    ``clearance`` (scenario metres) of one, or within two capture radii of the point flown
+    from (the start, the previous checkpoint, the last one when looping), where it would be
+    captured as soon as the leg begins."""
+    b = scenario.bounds
+    zones = scenario.no_fly_zones
+    grown = zones
+    if clearance > 0 and zones:
+        grown = _core.tightened_scenario(
+            scenario, _core.ConstraintMargins(nfz=clearance)).no_fly_zones
+    h_safe = scenario.limits.h_safe
+    for k, p in enumerate(checkpoints):
+        name = f"checkpoint {checkpoint_label(k)} ({p[0]:g}, {p[1]:g}, {p[2]:g})"
+        if not (b.x_min <= p[0] <= b.x_max and b.y_min <= p[1] <= b.y_max):
+            raise ValueError(f"{name} is outside the map [{b.x_min:g}, {b.x_max:g}] x "
+                             f"[{b.y_min:g}, {b.y_max:g}]")
+        if p[2] > b.z_max:
+            raise ValueError(f"{name} is above the map's ceiling z_max {b.z_max:g}")
+        ground = scenario.terrain.height(float(p[0]), float(p[1]))
+        if p[2] < ground + h_safe:
+            raise ValueError(f"{name} is below the terrain plus H_safe ({ground:g} + "
+                             f"{h_safe:g} m there)")
+        for i, (zone, big) in enumerate(zip(zones, grown)):
+            if zone.contains(p):
+                raise ValueError(f"{name} is inside no_fly_zones[{i}]")
+            if big.contains(p):
+                raise ValueError(f"{name} is within {clearance:g} m (the vehicle's clearance) "
+                                 f"of no_fly_zones[{i}]")
+    if loops > 1 and len(checkpoints) == 1:
+        raise ValueError("one checkpoint cannot be looped through: give at least two")
+    # Each point flown to against the one flown from: the start, then the previous
+    # checkpoint; when looping, A is flown to from the last checkpoint too.
+    pairs = [(0, np.asarray(scenario.start), "the start")]
+    pairs += [(k, checkpoints[k - 1], f"checkpoint {checkpoint_label(k - 1)}")
+              for k in range(1, len(checkpoints))]
+    if loops > 1:
+        last = len(checkpoints) - 1
+        pairs.append((0, checkpoints[last], f"checkpoint {checkpoint_label(last)}"))
+    for k, q, qname in pairs:
+        d = float(np.linalg.norm(checkpoints[k] - q))
+        if d <= 2 * capture_radius:
+            raise ValueError(
+                f"checkpoint {checkpoint_label(k)} is {d:g} m from {qname}: points flown in "
+                f"a row must be more than 2 x capture radius ({2 * capture_radius:g} m) apart")
+
+
+def lead_in_from(waypoints: np.ndarray, position: np.ndarray,
+                 points: int = LEAD_IN_POINTS) -> np.ndarray:
+    """The last ``points`` waypoints of a plan that a vehicle at ``position`` has passed:
+    those at least one mean waypoint spacing before the vehicle's closest point on the
+    plan's polyline, so that the step from the last of them to the vehicle keeps the
+    direction of travel whatever the tracking error. (0, 3) when none is."""
+    w = np.asarray(waypoints, dtype=np.float64)
+    seg = np.diff(w, axis=0)
+    lengths = np.linalg.norm(seg, axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(lengths)])
+    # The vehicle's arc position: its projection on the closest segment.
+    rel = position[None, :] - w[:-1]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.clip(np.einsum("ij,ij->i", rel, seg) / (lengths ** 2), 0.0, 1.0)
+    t = np.where(lengths > 0, t, 0.0)
+    foot = w[:-1] + t[:, None] * seg
+    j = int(np.argmin(np.linalg.norm(foot - position[None, :], axis=1)))
+    s_vehicle = arc[j] + t[j] * lengths[j]
+    spacing = arc[-1] / max(1, len(w) - 1)
+    passed = np.flatnonzero(arc <= s_vehicle - spacing)
+    return w[passed[-points:]] if len(passed) else np.zeros((0, 3))
+
+
+def junction_turn(lead_in: np.ndarray, waypoints: np.ndarray) -> float | None:
+    """The turn (rad) at the first waypoint after the lead-in (eq. 12), None without one."""
+    if len(lead_in) == 0:
+        return None
+    heading = None
+    nxt = waypoints[0, :2]
+    for p in lead_in[::-1, :2]:
+        if np.any(nxt != p):
+            heading = nxt - p
+            break
+        nxt = p
+    first = waypoints[1, :2] - waypoints[0, :2]
+    if heading is None or not np.any(first):
+        return 0.0
+    return float(math.atan2(abs(heading[0] * first[1] - heading[1] * first[0]),
+                            heading @ first))
+
+
+@dataclass
+class Leg:
+    """One planned and flown leg of a mission."""
+
+    index: int
+    target: int                 #: index of the checkpoint flown to
+    start: np.ndarray           #: where the leg began (scenario m)
+    goal: np.ndarray            #: the checkpoint (scenario m)
+    lead_in: np.ndarray         #: the previous plan's points in front of this one
+    result: _core.Result        #: the plan
+    planning_ms: float          #: wall-clock planning time
+    trajectory: _core.Trajectory
+    report: dict                #: the flight report of the leg (pyhhpso.sim)
+    history: dict               #: the leg's states, t from the mission's start
+    captured: bool              #: came within the capture radius of its checkpoint
+    closest_m: float            #: closest approach to the checkpoint (scenario m)
+    nfz_margin_m: float         #: the no-fly-zone margin the leg was planned with
+
+    def summary(self, labels: list[str]) -> dict:
+        r, e = self.report, self.result.evaluation
+        turn = junction_turn(self.lead_in, np.asarray(self.result.waypoints))
+        return {
+            "leg": self.index,
+            "from": labels[self.index],
+            "to": checkpoint_label(self.target),
+            "start": [float(v) for v in self.start],
+            "goal": [float(v) for v in self.goal],
+            "planning_ms": self.planning_ms,
+            "plan_success": bool(self.result.success),
+            "plan_strict_success": bool(self.result.strict_success),
+            "fitness": float(self.result.fitness),
+            "g3_turn_deg": math.degrees(e.g3_turn),
+            "lead_in_points": int(len(self.lead_in)),
+            "junction_turn_deg": None if turn is None else math.degrees(turn),
+            "nfz_margin_m": self.nfz_margin_m,
+            "initial_speed_m_s": float(self.trajectory.initial_speed),
+            "outcome": r["outcome"],
+            "captured": self.captured,
+            "closest_approach_m": self.closest_m,
+            "flight_time_s": r["flight_time_s"],
+            "rms_tracking_error_m": r["rms_tracking_error_m"],
+            "max_tracking_error_m": r["max_tracking_error_m"],
+            "min_clearance_scenario_m": r["min_clearance_scenario_m"],
+            "zone_intrusions": r["zone_intrusions"],
+            "saturation_time_s": r["saturation_time_s"],
+            **({k: r[k] for k in ("event", "event_time_s", "event_position_m") if k in r}
+               if r["outcome"] != "completed" else {}),
+        }
+
+
+@dataclass
+class Mission:
+    """A flown mission: the report (a dict, see :func:`fly_mission`), the legs, the whole
+    state history (dict of numpy arrays, t from the mission's start, ``leg`` per row), the
+    scenario and the checkpoints."""
+
+    report: dict
+    legs: list[Leg]
+    history: dict
+    scenario: _core.Scenario
+    checkpoints: np.ndarray
+    vehicle: _core.VehicleProfile
+    capture_radius: float
+    labels: list[str] = field(default_factory=list)
+
+
+def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
+                vehicle: VehicleLike = "generic", capture_radius: float = DEFAULT_CAPTURE_RADIUS,
+                seed: int = 0, nfz_margin: float | None = None,
+                turn_margin: float = DEFAULT_TURN_MARGIN, lead_in_points: int = LEAD_IN_POINTS,
+                moving_start: bool = True,
+                wind=None, step: float = 0.001, history_rate: float = 100.0,
+                settle_time: float = 1.0, progress=None, **plan_options: Any) -> Mission:
+    """Fly start -> checkpoints (``loops`` times) on the simulated quadrotor, replanning at
+    each checkpoint from the vehicle's position and speed (module docstring).
+
+    ``checkpoints``: (k, 3) scenario metres or the text ``"x,y,z;x,y,z;..."``. Leg i is
+    planned with seed ``seed + i`` and the keyword ``plan_options`` of :func:`pyhhpso.plan`;
+    by default with a no-fly-zone margin of the vehicle's collision radius (``nfz_margin``,
+    scenario metres; a leg whose start lies within it of a zone is planned without) and
+    ``turn_margin`` radians off θ_max (:data:`DEFAULT_TURN_MARGIN`; 0 plans with the paper's
+    θ_max). ``lead_in_points`` (0..LIMITS["max_lead_in"], default 3) previous waypoints go in
+    front of each new plan; 0 plans every leg without a lead-in. ``moving_start=False`` times
+    every leg from rest (the vehicle still flies on: the controller takes the velocity
+    error). The flight stops on a crash or a divergence. ``progress(leg_summary)`` (optional)
+    is called after each leg.
+
+    The report: ``visited_in_order`` (every checkpoint captured in order and the mission
+    completed), ``checkpoints_visited`` of ``legs_planned``, ``outcome`` (completed, crashed,
+    diverged), ``total_flight_time_s``, ``total_planning_ms`` and ``max_planning_ms``,
+    ``plans_successful`` and ``plans_strictly_successful``, the RMS and maximum tracking error
+    over the whole flight (vehicle metres), ``zone_intrusions``, ``min_clearance_scenario_m``,
+    ``final_distance_m`` (to the last checkpoint at the end, vehicle metres) and ``legs``, one
+    summary per leg (planning time, success, the turn at the junction, initial speed,
+    capture, tracking).
+    """
+    if not HAVE_SIM:
+        raise ValueError("pyhhpso was built without the simulator (hhpso::sim needs ODE)")
+    world = load_scenario(scenario)
+    profile = load_vehicle(vehicle)
+    points = _as_checkpoints(checkpoints)
+    if isinstance(loops, bool) or not isinstance(loops, int) or loops < 1:
+        raise ValueError(f"loops must be an integer >= 1, got {loops!r}")
+    if not (isinstance(capture_radius, (int, float)) and math.isfinite(capture_radius)
+            and capture_radius > 0):
+        raise ValueError(f"capture_radius must be > 0 (scenario m), got {capture_radius!r}")
+    if isinstance(lead_in_points, bool) or not isinstance(lead_in_points, int) or \
+            not 0 <= lead_in_points <= _core.LIMITS["max_lead_in"]:
+        raise ValueError(f"lead_in_points must be an integer in [0, "
+                         f"{_core.LIMITS['max_lead_in']}], got {lead_in_points!r}")
+    if len(points) * loops > MAX_LEGS:
+        raise ValueError(f"checkpoints x loops must be at most {MAX_LEGS}, got "
+                         f"{len(points) * loops}")
+    clearance = vehicle_clearance(profile)
+    margin = clearance if nfz_margin is None else float(nfz_margin)
+    if not (math.isfinite(margin) and margin >= 0):
+        raise ValueError(f"nfz_margin must be >= 0 (scenario m), got {nfz_margin!r}")
+    check_checkpoints(world, points, float(capture_radius), max(margin, clearance), loops)
+    if "margins" in plan_options:
+        raise ValueError("give nfz_margin and turn_margin, not margins (the mission sets the "
+                         "margins)")
+    if not (isinstance(turn_margin, (int, float)) and not isinstance(turn_margin, bool)
+            and 0 <= turn_margin < world.limits.theta_max):
+        raise ValueError(f"turn_margin must be in [0, theta_max = "
+                         f"{world.limits.theta_max:.6g}) radians, got {turn_margin!r}")
+    if not isinstance(moving_start, bool):
+        raise ValueError(f"moving_start must be True or False, got {moving_start!r}")
+
+    scale = profile.scale
+    sim = _core.Simulator(world, profile, scale, step=step, history_rate=history_rate,
+                          wind=wind, settle_time=settle_time)
+    targets = [k for _ in range(loops) for k in range(len(points))]
+    labels = ["start"] + [checkpoint_label(k) for k in targets]
+    position = np.asarray(world.start, dtype=np.float64)
+    velocity = np.zeros(3)
+    previous: np.ndarray | None = None
+    legs: list[Leg] = []
+    mission_time = 0.0
+    for i, target in enumerate(targets):
+        goal = points[target]
+        final = i == len(targets) - 1
+        leg_world = world.copy()
+        leg_world.start = position
+        leg_world.goal = goal
+        lead = (lead_in_from(previous, position, lead_in_points)
+                if previous is not None and lead_in_points > 0 else np.zeros((0, 3)))
+        result, used_margin, planning_ms = _plan_leg(leg_world, lead, seed + i, margin,
+                                                     turn_margin, plan_options)
+        control = np.asarray(result.control_points)
+        tangent = control[1] - control[0]
+        speed = float(velocity @ tangent / np.linalg.norm(tangent)) if np.any(tangent) else 0.0
+        trajectory = make_trajectory(result, profile,
+                                     initial_speed=max(0.0, speed) if moving_start else 0.0)
+        closest = [math.inf]
+
+        def capture(t, state, goal=goal, final=final, closest=closest):
+            d = float(np.linalg.norm(np.asarray(state["position"]) / scale - goal))
+            closest[0] = min(closest[0], d)
+            return (not final) and d <= capture_radius
+
+        fly = sim.fly if i == 0 else sim.fly_on
+        report, history = fly(trajectory, capture, CAPTURE_RATE_HZ)
+        history = dict(history)
+        history["t"] = np.asarray(history["t"]) + mission_time
+        history["leg"] = np.full(len(history["t"]), i, dtype=np.int64)
+        end = np.asarray(sim.state()["position"]) / scale
+        closest[0] = min(closest[0], float(np.linalg.norm(end - goal)))
+        captured = closest[0] <= capture_radius
+        leg = Leg(i, target, position.copy(), goal.copy(), lead, result, planning_ms,
+                  trajectory, report, history, captured, closest[0], used_margin)
+        legs.append(leg)
+        if progress is not None:
+            progress(leg.summary(labels))
+        mission_time += report["flight_time_s"]
+        if report["outcome"] != "completed":
+            break
+        state = sim.state()
+        position = np.asarray(state["position"], dtype=np.float64) / scale
+        velocity = np.asarray(state["velocity"], dtype=np.float64)
+        previous = np.asarray(result.waypoints)
+    mission = Mission(_mission_report(legs, targets, labels, world, profile, capture_radius,
+                                      loops, points, seed, turn_margin, lead_in_points,
+                                      moving_start), legs, _joined_history(legs),
+                      world, points, profile, float(capture_radius), labels)
+    return mission
+
+
+def _plan_leg(leg_world, lead, seed, margin, turn_margin, plan_options):
+    """Plan one leg; with the no-fly-zone margin unless the leg's start lies within it of a
+    zone (then without: the vehicle is already there)."""
+    used = margin
+    start = np.asarray(leg_world.start)
+    if margin > 0 and leg_world.no_fly_zones:
+        grown = _core.tightened_scenario(leg_world, _core.ConstraintMargins(nfz=margin))
+        if any(z.contains(start) for z in grown.no_fly_zones):
+            used = 0.0
+    margins = {"altitude": 0.1, "nfz": used, "turn": turn_margin}  # 0.1: the planner's default
+    t0 = time.perf_counter()
+    result = plan(leg_world, seed=seed, lead_in=lead, margins=margins, **plan_options)
+    return result, used, (time.perf_counter() - t0) * 1e3
+
+
+def _joined_history(legs: list[Leg]) -> dict:
+    """The legs' histories end to end. A leg's first row is the state the previous one ended
+    in, at the same mission time: it is kept once."""
+    if not legs:
+        return {}
+    keys = legs[0].history.keys()
+    parts = []
+    for k, leg in enumerate(legs):
+        first = 0
+        if k > 0 and len(leg.history["t"]) and \
+                abs(leg.history["t"][0] - legs[k - 1].history["t"][-1]) < 1e-9:
+            first = 1
+        parts.append({key: np.asarray(leg.history[key])[first:] for key in keys})
+    return {key: np.concatenate([p[key] for p in parts]) for key in keys}
+
+
+def _mission_report(legs, targets, labels, world, profile, capture_radius, loops, points,
+                    seed, turn_margin, lead_in_points, moving_start) -> dict:
+    steps = np.array([leg.report["steps"] for leg in legs], dtype=np.float64)
+    rms = np.array([leg.report["rms_tracking_error_m"] for leg in legs])
+    outcome = next((leg.report["outcome"] for leg in legs
+                    if leg.report["outcome"] != "completed"), "completed")
+    visited = 0
+    for leg in legs:  # in order: the count stops at the first checkpoint missed
+        if not leg.captured:
+            break
+        visited += 1
+    planning = [leg.planning_ms for leg in legs]
+    last = legs[-1]
+    crashes = sum(leg.report["outcome"] == "crashed" for leg in legs)
+    return {
+        "scenario": world.name,
+        "vehicle": profile.name,
+        "scale": profile.scale,
+        "seed": seed,
+        "checkpoints": [[float(v) for v in p] for p in points],
+        "loops": loops,
+        "capture_radius_m": float(capture_radius),
+        "turn_margin_deg": math.degrees(turn_margin),
+        "lead_in_points": lead_in_points,
+        "moving_start": moving_start,
+        "outcome": outcome,
+        "visited_in_order": visited == len(targets) and outcome == "completed",
+        "checkpoints_visited": visited,
+        "legs_planned": len(targets),
+        "legs_flown": len(legs),
+        "crashes": int(crashes),
+        "total_flight_time_s": float(sum(leg.report["flight_time_s"] for leg in legs)),
+        "total_planning_ms": float(sum(planning)),
+        "max_planning_ms": float(max(planning)),
+        "plans_successful": int(sum(bool(leg.result.success) for leg in legs)),
+        "plans_strictly_successful": int(sum(bool(leg.result.strict_success) for leg in legs)),
+        "rms_tracking_error_m": float(math.sqrt((rms ** 2 * steps).sum() / max(steps.sum(), 1))),
+        "max_tracking_error_m": float(max(leg.report["max_tracking_error_m"] for leg in legs)),
+        "zone_intrusions": int(sum(leg.report["zone_intrusions"] for leg in legs)),
+        "min_clearance_scenario_m": float(min(leg.report["min_clearance_scenario_m"]
+                                              for leg in legs)),
+        "final_distance_m": float(last.report["final_distance_m"]),
+        "legs": [leg.summary(labels) for leg in legs],
+    }
+
+
+def write_mission_csv(path: PathLike, mission: Mission) -> None:
+    """The whole flight's state history as CSV (whole or not at all): t (from the mission's
+    start), leg, position, velocity, quaternion (w x y z), body rates, motor speeds, the
+    reference position and the tracking error (vehicle metres)."""
+    h = mission.history
+    buf = _io.StringIO()
+    buf.write("t,leg,x,y,z,vx,vy,vz,qw,qx,qy,qz,p,q,r,w1,w2,w3,w4,x_ref,y_ref,z_ref,error\n")
+    table = np.column_stack([h["t"], h["position"], h["velocity"], h["quaternion"],
+                             h["body_rates"], h["motor_speeds"], h["reference"],
+                             h["tracking_error"]])
+    for leg, row in zip(h["leg"], table):
+        buf.write(f"{repr(float(row[0]))},{int(leg)},"
+                  + ",".join(repr(float(v)) for v in row[1:]) + "\n")
+    write_text_atomic(path, buf.getvalue())
+
+
+def plot_mission(mission: Mission, *, title: str | None = None):
+    """The whole flight: top view with the checkpoints, their capture circles, each leg's
+    plan (dashed) and the flown path; altitude against time; the tracking error over time
+    with the replanning instants."""
+    from matplotlib.patches import Circle
+
+    from .plots import draw_scenario, new_figure
+
+    scale = mission.vehicle.scale
+    h = mission.history
+    fig = new_figure((12.0, 7.5))
+    grid = fig.add_gridspec(2, 2, width_ratios=(1.15, 1.0))
+    top = fig.add_subplot(grid[:, 0])
+    draw_scenario(top, mission.scenario, contours=False)
+    colors = [f"C{k % 10}" for k in range(len(mission.legs))]
+    for leg, color in zip(mission.legs, colors):
+        w = np.asarray(leg.result.waypoints)
+        top.plot(w[:, 0], w[:, 1], "--", color=color, lw=2.4, alpha=0.75,
+                 label="plans (dashed, one colour a leg)" if leg.index == 0 else None)
+        if len(leg.lead_in):
+            top.plot(leg.lead_in[:, 0], leg.lead_in[:, 1], "o", color=color, ms=3)
+    flown = np.asarray(h["position"]) / scale
+    top.plot(flown[:, 0], flown[:, 1], color="k", lw=0.9, label="flown")
+    for k, p in enumerate(mission.checkpoints):
+        top.add_patch(Circle((p[0], p[1]), mission.capture_radius, facecolor="none",
+                             edgecolor="tab:green", lw=1.0))
+        top.plot(p[0], p[1], "*", color="tab:green", ms=11, mec="k", mew=0.5,
+                 label="checkpoints (capture radius)" if k == 0 else None)
+        top.annotate(checkpoint_label(k), (p[0], p[1]), textcoords="offset points",
+                     xytext=(6, 6), fontsize=10, fontweight="bold")
+    for leg in mission.legs[1:]:
+        top.plot(leg.start[0], leg.start[1], "|", color="k", ms=9, mew=1.5)
+    crash = next((leg for leg in mission.legs if leg.report["outcome"] != "completed"), None)
+    if crash is not None:
+        p = np.asarray(crash.report["event_position_m"]) / scale
+        top.plot(p[0], p[1], "x", color="tab:red", ms=12, mew=2.5,
+                 label=f"{crash.report['outcome']}: {crash.report['event']}")
+    top.legend(loc="upper left", fontsize=7)
+    top.set_title("top view (scenario m); | = replanned there, dots = lead-in")
+    alt = fig.add_subplot(grid[0, 1])
+    ref = np.asarray(h["reference"]) / scale
+    alt.plot(h["t"], ref[:, 2], "--", color="0.4", lw=1.0, label="planned")
+    alt.plot(h["t"], flown[:, 2], color="k", lw=1.1, label="flown")
+    ground = [mission.scenario.terrain.height(x, y) for x, y in flown[:, :2]]
+    alt.fill_between(h["t"], 0, ground, color="tab:brown", alpha=0.3, label="terrain below")
+    alt.set_ylabel("altitude (scenario m)")
+    alt.legend(fontsize=7)
+    err = fig.add_subplot(grid[1, 1], sharex=alt)
+    err.plot(h["t"], np.asarray(h["tracking_error"]), color="tab:blue", lw=1.0)
+    for leg in mission.legs[1:]:
+        t0 = float(leg.history["t"][0])
+        for ax in (alt, err):
+            ax.axvline(t0, color="tab:green", lw=0.8, ls=":")
+    err.set_xlabel("mission time (s); dotted = replanned")
+    err.set_ylabel("tracking error (vehicle m)")
+    r = mission.report
+    err.set_title(f"RMS {r['rms_tracking_error_m']:.4g} m, max {r['max_tracking_error_m']:.4g} m",
+                  fontsize=9)
+    fig.suptitle(title or (
+        f"{r['scenario']}: {r['vehicle']} mission, {r['checkpoints_visited']}/"
+        f"{r['legs_planned']} checkpoints in order, {r['outcome']}, "
+        f"{r['total_flight_time_s']:.1f} s"))
+    return fig
+
+
+def save_mission_plot(mission: Mission, out: PathLike, *, outputs=None, **kwargs) -> None:
+    """:func:`plot_mission`, saved atomically (png, pdf, svg), or staged in ``outputs``
+    (a :class:`pyhhpso.io.Outputs`)."""
+    from .plots import save_figure
+
+    save_figure(plot_mission(mission, **kwargs), out, outputs=outputs)
+
+
+__all__ = ["CAPTURE_RATE_HZ", "DEFAULT_CAPTURE_RADIUS", "DEFAULT_TURN_MARGIN", "LEAD_IN_POINTS", "Leg", "Mission",
+           "check_checkpoints", "checkpoint_label", "fly_mission", "junction_turn",
+           "lead_in_from", "parse_checkpoints", "plot_mission", "save_mission_plot",
+           "vehicle_clearance", "write_mission_csv"]
