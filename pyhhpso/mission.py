@@ -214,7 +214,15 @@ class Leg:
 
     def summary(self, labels: list[str]) -> dict:
         r, e = self.report, self.result.evaluation
-        turn = junction_turn(self.lead_in, np.asarray(self.result.waypoints))
+        w = np.asarray(self.result.waypoints)
+        turn = junction_turn(self.lead_in, w)
+        # The turn the vehicle is asked to make: its horizontal velocity at the leg's start
+        # against the new plan's first segment (None when it starts at rest).
+        v = np.asarray(self.history["velocity"])[0, :2]
+        first = w[1, :2] - w[0, :2]
+        arrival = None
+        if np.linalg.norm(v) > 1e-6 and np.any(first):
+            arrival = math.degrees(math.atan2(abs(v[0] * first[1] - v[1] * first[0]), v @ first))
         return {
             "leg": self.index,
             "from": labels[self.index],
@@ -228,6 +236,7 @@ class Leg:
             "g3_turn_deg": math.degrees(e.g3_turn),
             "lead_in_points": int(len(self.lead_in)),
             "junction_turn_deg": None if turn is None else math.degrees(turn),
+            "arrival_turn_deg": arrival,
             "nfz_margin_m": self.nfz_margin_m,
             "initial_speed_m_s": float(self.trajectory.initial_speed),
             "outcome": r["outcome"],
