@@ -22,6 +22,7 @@ COMMANDS = [
     "simulate",
     "fly",
     "sim",
+    "mission",
 ]
 
 
