@@ -4,6 +4,9 @@
 #include "common.hpp"
 
 #ifdef HHPSO_PY_WITH_SIM
+#include <Eigen/Geometry>
+
+#include "hhpso/error.hpp"
 #include "hhpso/simulator.hpp"
 #endif
 
