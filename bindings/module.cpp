@@ -24,6 +24,7 @@ PYBIND11_MODULE(_core, m) {
   bind_collision(m);
   bind_cost(m);
   bind_problem(m);
+  bind_auto_size(m);
   bind_planner(m);
   bind_trajectory(m);
   bind_lcm(m);

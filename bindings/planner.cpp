@@ -173,6 +173,14 @@ budget.
       .def_readwrite("time_budget_ms", &PlannerOptions::time_budget_ms)
       .def_readwrite("restarts", &PlannerOptions::restarts)
       .def_readwrite("threads", &PlannerOptions::threads)
+      .def_readwrite("auto_size", &PlannerOptions::auto_size,
+                     "fit the waypoint count to the world (AutoSize); off: problem.waypoints "
+                     "as given")
+      .def_readwrite("until_strict", &PlannerOptions::until_strict,
+                     "with a time budget: short runs until one is strictly successful, then "
+                     "the rest of the budget on one long run; restarts is ignored")
+      .def("sized_problem", &PlannerOptions::sized_problem, py::arg("scenario"),
+           "problem with its waypoints fitted to scenario when auto_size is on")
       .def_property(
           "cancel",
           [](const PlannerOptions& o) { return std::const_pointer_cast<hhpso::CancelToken>(o.cancel); },

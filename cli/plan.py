@@ -20,12 +20,18 @@ from pyhhpso.report import evaluation_report
               help="Random seed (>= 0); the same seed gives the same plan.")
 @click.option("--particles", type=int, default=30, show_default=True, metavar="N")
 @click.option("--iterations", type=int, default=25, show_default=True, metavar="N")
-@click.option("--waypoints", type=int, default=35, show_default=True, metavar="N")
+@click.option("--waypoints", type=int, default=None, metavar="N",
+              help="Waypoints sampled along the path [default: fitted to the world, at "
+                   "least 35: no segment longer than the narrow zones and terrain "
+                   "features allow].")
 @click.option("--control-points", "control_points", type=int, default=None, metavar="N",
               help="Decision control points between start and goal [default: 4].")
 @click.option("--time-budget-ms", "time_budget_ms", type=float, default=None, metavar="T",
               help="Iterate until T ms of wall time are spent, the penalty schedule "
                    "stretched over the budget (instead of a fixed iteration count).")
+@click.option("--until-strict", "until_strict", is_flag=True,
+              help="With --time-budget-ms: short runs with new seeds and sizes until one is "
+                   "strictly successful, then the rest of the budget on one long run.")
 @click.option("--restarts", type=int, default=1, show_default=True, metavar="K",
               help="Independent runs; the best plan wins.")
 @click.option("--threads", type=int, default=1, show_default=True, metavar="T",
@@ -45,8 +51,8 @@ from pyhhpso.report import evaluation_report
 @click.option("--lcm-channel", "lcm_channel", default="HHPSO_TRAJECTORY", show_default=True,
               metavar="NAME", help="Base LCM channel (NAME, NAME_SUMMARY, NAME_BSPLINE).")
 def command(scenario: str, algorithm: str, seed: int, particles: int, iterations: int,
-            waypoints: int, control_points: int | None, time_budget_ms: float | None,
-            restarts: int, threads: int, paper: bool, output: str | None, plot: str | None,
+            waypoints: int | None, control_points: int | None, time_budget_ms: float | None,
+            until_strict: bool, restarts: int, threads: int, paper: bool, output: str | None, plot: str | None,
             as_json: bool, lcm_url: str | None = None,
             lcm_channel: str = "HHPSO_TRAJECTORY") -> None:
     """Plan a path from start to goal in a scenario.
@@ -63,16 +69,23 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
       hhpso plan --scenario 4 --plot plan.png
       hhpso plan --scenario 3 --algorithm heuristic-pso --seed 7 --json
       hhpso plan --scenario world.json --time-budget-ms 50 -o plan.json
+      hhpso plan --scenario climb.json --time-budget-ms 200 --until-strict
     """
     s = pyhhpso.load_scenario(scenario)
     if plot is not None:  # a bad image name fails before the plan, not after it
         from pyhhpso.plots import image_format
 
         image_format(plot)
-    extra = {} if control_points is None else {"control_points": control_points}
+    if until_strict and time_budget_ms is None:
+        raise click.UsageError("--until-strict needs --time-budget-ms")
+    extra = {name: value for name, value in (("waypoints", waypoints),
+                                             ("control_points", control_points))
+             if value is not None}
+    if until_strict:
+        extra["until_strict"] = True
     result = pyhhpso.plan(s, algorithm, seed, paper=paper, time_budget_ms=time_budget_ms,
-                          particles=particles, iterations=iterations, waypoints=waypoints,
-                          restarts=restarts, threads=threads, **extra)
+                          particles=particles, iterations=iterations, restarts=restarts,
+                          threads=threads, **extra)
     text = result.to_json()
     if lcm_url is not None:
         from pyhhpso.lcm_export import publish_plan_of
@@ -103,6 +116,8 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
                 if restarts > 1 else ""))
     click.echo(f"search        {result.iterations} iterations, {result.evaluations} fitness "
                f"evaluations, {result.time_s * 1e3:.1f} ms")
+    click.echo(f"size          {len(result.waypoints)} waypoints, "
+               f"{len(result.control_points) - 2} control points")
     click.echo(evaluation_report(result.evaluation, s, result.waypoints))
     if reasons:
         click.echo("not strict because:")

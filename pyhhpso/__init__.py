@@ -50,6 +50,7 @@ from .planner import (ALGORITHMS, CancelToken, Cancelled, ConstraintMargins, Pla
 from .trajectory import Trajectory, VehicleProfile, load_vehicle, make_trajectory, read_plan
 from .planner import CipdeOptions, CipsoOptions, GaOptions, JadeOptions, MwpsOptions
 from .explain import Reason, explain
+from ._core import AutoSize, AutoSizeScale
 from . import hard_worlds
 
 try:

@@ -70,8 +70,8 @@ def _world_reasons(s: Scenario) -> list[Reason]:
                 "climb_too_steep",
                 f"goal is {dz:.1f} m above start but only {distance:.0f} m away: the climb "
                 f"limit {slope:.2f} needs at least {need:.0f} m of horizontal path (the "
-                f"path must detour; try more --control-points or a --time-budget-ms with "
-                f"--restarts)", None, need - distance))
+                f"path must detour; try --time-budget-ms 200 --until-strict, or more "
+                f"--control-points)", None, need - distance))
     elif dz < 0:
         slope = min(-lim.min_glide(z_low), -lim.min_glide(z_high))
         need = -dz / slope
@@ -80,8 +80,8 @@ def _world_reasons(s: Scenario) -> list[Reason]:
                 "descent_too_steep",
                 f"goal is {-dz:.1f} m below start but only {distance:.0f} m away: the glide "
                 f"limit {slope:.2f} needs at least {need:.0f} m of horizontal path (the "
-                f"path must detour; try more --control-points or a --time-budget-ms with "
-                f"--restarts)", None, need - distance))
+                f"path must detour; try --time-budget-ms 200 --until-strict, or more "
+                f"--control-points)", None, need - distance))
     return reasons
 
 
@@ -184,19 +184,52 @@ def _path_reasons(s: Scenario, w: np.ndarray) -> list[Reason]:
     return reasons + zone_reasons
 
 
+#: The path reason that locates each constraint of the evaluation (eq. 13–20).
+_CONSTRAINT_KINDS = (("g1_climb", "climb"), ("g2_glide", "glide"), ("g3_turn", "turn"),
+                     ("g4_altitude", "terrain"), ("h1_nfz", "zone_waypoint"))
+
+
+def _worst(evaluation, path_reasons: list[Reason]) -> Reason | None:
+    """The worst constraint: the largest term of CV (max(0, g)² for g1..g4, h1), located
+    by its path reason; when CV is 0 the strict segment checks (a zone cut between
+    waypoints, terrain between waypoints) are what fails."""
+    by_kind = {r.kind: r for r in path_reasons}
+    terms = []
+    for name, kind in _CONSTRAINT_KINDS:
+        g = float(getattr(evaluation, name))
+        term = g if name == "h1_nfz" else max(0.0, g) ** 2
+        if term > 0 and kind in by_kind:
+            terms.append((term, name, g, by_kind[kind]))
+    if terms:
+        _, name, g, r = max(terms, key=lambda t: t[0])
+        return Reason("worst", f"worst constraint: {name} = {g:.3g}, where {r.message}",
+                      r.where, g)
+    for kind, what in (("zone_cut", "a zone cut between waypoints"),
+                       ("terrain", "terrain between waypoints")):
+        if kind in by_kind:
+            r = by_kind[kind]
+            return Reason("worst", f"worst constraint: {what} (the strict check), where "
+                                   f"{r.message}", r.where, r.value)
+    return None
+
+
 def explain(scenario: ScenarioLike, result) -> list[Reason]:
     """The blocking reasons of ``result`` (a planner Result or an (n, 3) waypoint array)
     in ``scenario``; empty when the path is strictly successful.
 
     World-level reasons (a start or goal below H_safe, a climb or descent steeper than the
-    limits over the straight distance) come first, then the path's, each kind with its
-    worst instance and where it is.
+    limits over the straight distance) come first, then the worst constraint (kind
+    ``worst``: the largest term of CV, or the strict segment check that fails) and where it
+    is, then the path's reasons, each kind with its worst instance and where it is.
     """
     s = load_scenario(scenario)
     waypoints = as_points(getattr(result, "waypoints", result))
-    if evaluate(s, waypoints).strict_success:
+    evaluation = evaluate(s, waypoints)
+    if evaluation.strict_success:
         return []
-    reasons = _world_reasons(s) + _path_reasons(s, waypoints)
+    path = _path_reasons(s, waypoints)
+    worst = _worst(evaluation, path)
+    reasons = _world_reasons(s) + ([worst] if worst else []) + path
     if not reasons:
         reasons.append(Reason("unknown", "the path is not strictly successful but no single "
                                          "constraint stands out; try a --time-budget-ms"))

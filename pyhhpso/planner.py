@@ -26,7 +26,7 @@ _INT_OPTIONS = ("particles", "iterations", "restarts", "threads")
 #: The problem sizes, set on PlannerOptions.problem.
 _SIZE_OPTIONS = ("waypoints", "control_points")
 _BOOL_OPTIONS = ("feasibility_first", "segment_checks", "strict_archive", "feasible_archive",
-                 "repair")
+                 "repair", "until_strict")
 #: Settings of the PSO loop (hhpso, heuristic-pso, hybrid-pso), set on PlannerOptions.pso.
 _PSO_FLOATS = ("w", "c1", "c2", "velocity_clamp", "cauchy_scale", "injection_decay",
                "mission_margin")
@@ -48,7 +48,7 @@ _BASELINE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
 _BOUNDS = ("clamp", "reflect", "random")
 
 OPTION_NAMES = tuple(sorted(_INT_OPTIONS + _SIZE_OPTIONS + _BOOL_OPTIONS + _PSO_OPTIONS +
-                            ("bounds", "margins") + tuple(_BASELINE_FIELDS)))
+                            ("auto_size", "bounds", "margins") + tuple(_BASELINE_FIELDS)))
 
 
 _INT_MIN, _INT_MAX = -(2**31), 2**31 - 1
@@ -132,8 +132,12 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
     for name, value in options.items():
         if name in _INT_OPTIONS:
             setattr(o, name, _integer(name, value))
-        elif name in _SIZE_OPTIONS:
+        elif name in _SIZE_OPTIONS:  # a size given is used as given: no auto-sizing of it
             setattr(o.problem, name, _integer(name, value))
+            if name == "waypoints":
+                o.auto_size = False
+        elif name == "auto_size":
+            o.auto_size = _flag(name, value) and o.auto_size
         elif name in _BOOL_OPTIONS:
             setattr(o, name, _flag(name, value))
         elif name in _PSO_FLOATS:
@@ -176,9 +180,12 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     ``paper=True`` starts from the paper-exact configuration (no margins, pure penalty,
     no segment checks, no archives, no repair). Other keywords set :class:`PlannerOptions`
     fields. Shared by every algorithm: particles (the population size), iterations,
-    waypoints, control_points (set on ``options.problem``), restarts, threads, bounds,
-    margins (dict or ConstraintMargins), feasibility_first, segment_checks, strict_archive,
-    feasible_archive, repair. The PSO loop's (set on ``options.pso``): w, c1, c2,
+    waypoints, control_points (set on ``options.problem``; waypoints given are used as
+    given, else their count is fitted to the world: :class:`AutoSize`), auto_size (False:
+    the default 35 waypoints), until_strict (with ``time_budget_ms``: short runs
+    until one is strictly successful, then the rest of the budget on a long run), restarts,
+    threads, bounds, margins (dict or ConstraintMargins), feasibility_first, segment_checks,
+    strict_archive, feasible_archive, repair. The PSO loop's (set on ``options.pso``): w, c1, c2,
     velocity_clamp, cauchy_scale, injection_decay, first_injection (None: N/2),
     mission_margin, init_clearance_floor, init_lateral_band ("clamp" or "truncate"),
     heuristic_init, penalty_schedule, mutation,

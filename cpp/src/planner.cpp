@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -29,6 +30,10 @@ std::uint64_t splitmix64(std::uint64_t z) {
 }
 
 double seconds(Search::Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+/// until_strict: the short runs' share of the budget (8 restarts in 200 ms find the strict
+/// climb that one long run misses; README, "Sizing and budgets").
+constexpr int kUntilStrictSlices = 8;
 
 }  // namespace
 
@@ -102,41 +107,93 @@ Result run_restarts(int restarts, int threads,
   return out;
 }
 
-Result plan(const Scenario& scenario, const PlannerOptions& options) {
-  using Clock = Search::Clock;
-  const Clock::time_point t0 = Clock::now();
-  options.validate();
-  const SearchProblems problems(scenario, options);
+namespace {
 
+using Clock = Search::Clock;
+
+/// One run of `options.algorithm` on `problems` from `seed`, until `deadline`
+/// (Clock::time_point::max(): the iteration count).
+Result single_run(const SearchProblems& problems, const PlannerOptions& options,
+                  std::uint64_t seed, Clock::time_point deadline) {
+  if (options.cancelled()) throw Cancelled();
+  Search search(problems.search(), problems.report(), options);
+  const std::unique_ptr<Optimizer> optimizer = make_optimizer(problems.search(), options);
+  return search.run(*optimizer, seed, Clock::now(), deadline);
+}
+
+/// The budget left after `setup`, less a small reserve for the final evaluation.
+Clock::time_point end_of(const PlannerOptions& options, Clock::time_point t0) {
+  const double budget = options.time_budget_ms / 1000.0;
+  const double usable = std::max(budget - std::min(0.05 * budget, 1e-3), 0.0);
+  return t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(usable));
+}
+
+/// restarts split the budget (or run their iterations) as given.
+Result plan_restarts(const Scenario& scenario, const PlannerOptions& options,
+                     Clock::time_point t0) {
+  const SearchProblems problems(scenario, options);
   const bool timed = options.time_budget_ms > 0;
   const int workers = std::min(options.threads, options.restarts);
   const Clock::time_point t_setup = Clock::now();
+  const int waves = (options.restarts + workers - 1) / workers;
   Clock::duration slot{};
   if (timed) {
-    // The budget left after the setup, less a small reserve for the final evaluation, is
-    // split into waves of `workers` restarts each.
-    const double budget = options.time_budget_ms / 1000.0;
-    const double left = budget - seconds(t_setup - t0);
-    const double usable = std::max(left - std::min(0.05 * budget, 1e-3), 0.0);
-    const int waves = (options.restarts + workers - 1) / workers;
-    slot = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(usable / waves));
+    // The budget left after the setup is split into waves of `workers` restarts each.
+    slot = std::max(end_of(options, t0) - t_setup, Clock::duration::zero()) / waves;
   }
   const Clock::time_point end_of_budget =
-      timed ? t_setup + slot * ((options.restarts + workers - 1) / workers)
-            : Clock::time_point::max();
-  Result best = run_restarts(options.restarts, options.threads, [&](int k) -> std::optional<Result> {
+      timed ? t_setup + slot * waves : Clock::time_point::max();
+  return run_restarts(options.restarts, options.threads, [&](int k) -> std::optional<Result> {
     if (options.cancelled()) throw Cancelled();
-    const Clock::time_point start = Clock::now();
     // A restart whose share of the budget is already spent is not run (restart 0 always is).
-    if (timed && k > 0 && start >= end_of_budget) return std::nullopt;
-    Search search(problems.search(), problems.report(), options);
-    const std::unique_ptr<Optimizer> optimizer = make_optimizer(problems.search(), options);
-    const std::uint64_t s = restart_seed(options.seed, k);
+    if (timed && k > 0 && Clock::now() >= end_of_budget) return std::nullopt;
     const Clock::time_point deadline =
         timed ? t_setup + slot * (k / workers + 1) : Clock::time_point::max();
-    return search.run(*optimizer, s, start, deadline);
+    return single_run(problems, options, restart_seed(options.seed, k), deadline);
   });
+}
+
+/// until_strict: short runs of 1/kUntilStrictSlices of the budget each until one is
+/// strictly successful, then the rest of the budget on long runs at the size that found it.
+Result plan_until_strict(const Scenario& scenario, const PlannerOptions& options,
+                         Clock::time_point t0) {
+  const SearchProblems problems(scenario, options);
+  const Clock::time_point end = end_of(options, t0);
+  const Clock::duration slice = (end - t0) / kUntilStrictSlices;
+  const int workers = options.threads;
+  std::optional<Result> best;
+  long evaluations = 0;
+  int k = 0;  // runs so far: run k is seeded restart_seed(seed, k)
+  // A wave of `workers` runs until `deadline`; the best of all waves is kept.
+  auto wave = [&](Clock::time_point deadline) {
+    const int first = k;
+    Result r = run_restarts(workers, workers, [&](int i) -> std::optional<Result> {
+      return single_run(problems, options, restart_seed(options.seed, first + i), deadline);
+    });
+    k += workers;
+    evaluations += r.evaluations;
+    r.restart += first;
+    if (!best || better_result(r, *best)) best = std::move(r);
+  };
+  // Short runs until one is strictly successful (the first always runs).
+  do {
+    wave(std::min(Clock::now() + slice, end));
+  } while (!best->strict_success() && Clock::now() < end);
+  // Polish: the rest of the budget on one long run a worker.
+  if (best->strict_success() && end - Clock::now() > slice / 2) wave(end);
+  best->evaluations = evaluations;
+  return std::move(*best);
+}
+
+}  // namespace
+
+Result plan(const Scenario& scenario, const PlannerOptions& given) {
+  const Clock::time_point t0 = Clock::now();
+  given.validate();
+  PlannerOptions options = given;
+  options.problem = given.sized_problem(scenario);
+  Result best = options.until_strict ? plan_until_strict(scenario, options, t0)
+                                     : plan_restarts(scenario, options, t0);
   best.algorithm = to_string(options.algorithm);
   best.seed = options.seed;
   best.scenario = scenario.name;

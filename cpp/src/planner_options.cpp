@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "hhpso/auto_size.hpp"
 #include "hhpso/error.hpp"
 
 namespace hhpso {
@@ -117,7 +118,12 @@ PlannerOptions PlannerOptions::paper(Algorithm algorithm) {
   o.repair = false;
   o.pso.init_clearance_floor = false;
   o.pso.velocity_clamp = 0.0;
+  o.auto_size = false;
   return o;
+}
+
+ProblemOptions PlannerOptions::sized_problem(const Scenario& scenario) const {
+  return auto_size ? AutoSize::sized(scenario, problem) : problem;
 }
 
 PlannerOptions::Pieces PlannerOptions::pieces() const {
@@ -146,6 +152,8 @@ void PlannerOptions::validate() const {
   require_at_least("time_budget_ms", time_budget_ms, 0.0);
   require_at_most("time_budget_ms", time_budget_ms, Limits::kMaxTimeBudgetMs);
   in_range("restarts", restarts, 1, Limits::kMaxRestarts);
+  if (until_strict && !(time_budget_ms > 0))
+    bad("time_budget_ms", "> 0 with until_strict", num(time_budget_ms));
   in_range("threads", threads, 1, Limits::kMaxThreads);
   require_at_least("margins.altitude", margins.altitude, 0.0);
   require_at_least("margins.slope", margins.slope, 0.0);

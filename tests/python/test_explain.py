@@ -45,9 +45,12 @@ def test_infeasible_climb_names_the_needed_length():
     assert f"goal is 60.0 m above start but only 127 m away: the climb limit {alpha:.2f}" \
         in climb[0].message
     assert f"at least {60.0 / alpha:.0f} m of horizontal path" in climb[0].message
-    # The straight path's own steepest segment is named too.
+    # The straight path's own steepest segment is named too, and it is the worst constraint.
     straight = pyhhpso.explain(s, np.linspace(s.start, s.goal, 35))
     assert "climb" in kinds(straight)
+    worst = next(r for r in straight if r.kind == "worst")
+    assert worst.message.startswith("worst constraint: g1_climb = ")
+    assert "segment" in worst.message and worst.where is not None
 
 
 def test_zone_cut_between_waypoints():
@@ -59,6 +62,8 @@ def test_zone_cut_between_waypoints():
     cut = [r for r in reasons if r.kind == "zone_cut"]
     assert len(cut) == 1 and cut[0].where == 1
     assert "cuts zone 0" in cut[0].message and "try --waypoints" in cut[0].message
+    worst = next(r for r in reasons if r.kind == "worst")
+    assert "zone cut between waypoints" in worst.message and worst.where == 1
     suggested = int(cut[0].message.rsplit(" ", 1)[1])
     finer = np.linspace(s.start, s.goal, suggested)
     assert any(s.no_fly_zones[0].contains(p) for p in finer)  # the finer path sees the zone

@@ -316,3 +316,54 @@ def test_cli_plans_with_a_baseline(tmp_path):
     doc = json.loads(out)
     assert doc["algorithm"] == "jade" and doc["seed"] == 3
     assert len(doc["waypoints"]) == 35
+
+
+def test_auto_size_follows_the_world_and_keeps_35_on_the_papers(scenarios):
+    for k in range(1, 5):
+        assert pyhhpso.PlannerOptions().sized_problem(scenarios[k]).waypoints == 35
+    small = pyhhpso.hard_worlds.generate_world("large", 0.0, 1).scenario
+    big = pyhhpso.hard_worlds.generate_world("large", 0.3, 1).scenario
+    n_small = pyhhpso.AutoSize.sized(small).waypoints
+    n_big = pyhhpso.AutoSize.sized(big).waypoints
+    assert 35 <= n_small < n_big <= pyhhpso.AutoSize.MAX_WAYPOINTS
+    assert pyhhpso.AutoSize.scale(big).path_length > pyhhpso.AutoSize.scale(small).path_length
+    r = pyhhpso.plan(big, iterations=2, particles=6)
+    assert len(r.waypoints) == n_big
+    # Waypoints given (or auto_size=False) are used as given.
+    assert len(pyhhpso.plan(big, iterations=2, particles=6, waypoints=40).waypoints) == 40
+    assert len(pyhhpso.plan(big, iterations=2, particles=6, auto_size=False).waypoints) == 35
+    o = pyhhpso.planner_options(waypoints=50)
+    assert o.auto_size is False and o.problem.waypoints == 50
+
+
+def test_until_strict_needs_a_budget_and_the_cli_says_so(tmp_path):
+    with pytest.raises(ValueError, match="time_budget_ms must be > 0 with until_strict"):
+        pyhhpso.plan("1", until_strict=True)
+    code, out, err = hhpso_cli("plan", "--scenario", 1, "--until-strict", cwd=tmp_path)
+    assert code == 2 and "--until-strict needs --time-budget-ms" in err
+    assert len(err.strip().splitlines()) == 1
+
+
+# One small world of each hard-world class, and the budget the test gives it (ms).
+_UNTIL_STRICT_WORLDS = [("large", 0.0, 0), ("climb", 0.3, 2), ("descent", 0.3, 1),
+                        ("ridge", 0.0, 0), ("wall", 0.0, 0), ("gap", 0.0, 3),
+                        ("dense", 0.0, 0), ("edge", 0.5, 0), ("paper", 0.0, 0)]
+
+
+@pytest.mark.parametrize("family,difficulty,seed", _UNTIL_STRICT_WORLDS)
+def test_until_strict_returns_a_strict_plan_within_the_budget(family, difficulty, seed):
+    world = pyhhpso.hard_worlds.generate_world(family, difficulty, seed)
+    budget = 400.0
+    r = pyhhpso.plan(world.scenario, seed=0, time_budget_ms=budget, until_strict=True)
+    assert r.strict_success, (family, difficulty, seed)
+    assert pyhhpso.evaluate(world.scenario, r.waypoints).strict_success
+    # Within the budget plus about one run's last iteration and final choice (a loaded
+    # machine can stretch that; the bound only catches a plan that ignores its budget).
+    assert r.time_s < 3 * budget / 1000.0
+
+
+def test_cli_until_strict_prints_the_size(tmp_path):
+    code, out, err = hhpso_cli("plan", "--scenario", 2, "--time-budget-ms", 60,
+                               "--until-strict", cwd=tmp_path)
+    assert code == 0, err
+    assert "strict" in out and "size          35 waypoints, 4 control points" in out

@@ -6,6 +6,7 @@
 //   const hhpso::Result result = hhpso::plan(scenario, options);
 
 #include "hhpso/algorithm.hpp"
+#include "hhpso/auto_size.hpp"
 #include "hhpso/cipde.hpp"
 #include "hhpso/cipso.hpp"
 #include "hhpso/ga.hpp"

@@ -17,13 +17,15 @@ class Problem;
 /// The optimizer of options.algorithm on the searched problem `problem`.
 std::unique_ptr<Optimizer> make_optimizer(const Problem& problem, const PlannerOptions& options);
 
-/// Plan a path on `scenario`: validates the options, builds the problems once, runs
+/// Plan a path on `scenario`: validates the options, fits the problem sizes to the world
+/// (options.sized_problem; options.auto_size), builds the problems once, runs
 /// `restarts` independent runs of the algorithm on `threads` threads and returns the best
 /// (strict success, then success, then fitness). The result for a seed does not depend on
 /// the thread count (without a time budget). With a time budget the whole plan, restarts
 /// included, ends within the budget plus about one run's last iteration and final choice:
 /// restarts that would start after the budget is spent are not run. Throws Cancelled when
-/// options.cancel is raised.
+/// options.cancel is raised. With options.until_strict the budget is spent as that option
+/// says instead.
 Result plan(const Scenario& scenario, const PlannerOptions& options = {});
 
 /// Seed of restart k of a plan seeded `seed` (splitmix64 of both), so that a restart's run

@@ -11,6 +11,7 @@
 #include "hhpso/heuristic_init.hpp"
 #include "hhpso/limits.hpp"
 #include "hhpso/problem.hpp"
+#include "hhpso/scenario.hpp"
 
 namespace hhpso {
 
@@ -115,6 +116,14 @@ struct PlannerOptions {
   /// the budget, and returns the best plan found.
   double time_budget_ms = 0.0;
   int restarts = 1;  ///< independent runs (seeds derived from seed and restart index)
+  /// Fit the waypoint count to the world (AutoSize, auto_size.hpp): problem.waypoints is
+  /// raised to what the world needs, never lowered; off: problem.waypoints as given.
+  /// plan() uses sized_problem().
+  bool auto_size = true;
+  /// Needs a time budget. Short runs (1/8 of the budget each, new seeds) until one is
+  /// strictly successful, then the rest of the budget on one long run (a polish: the best
+  /// plan of all wins). `restarts` is ignored; the runs are spread over `threads`.
+  bool until_strict = false;
   int threads = 1;   ///< threads the restarts run on (never changes the result)
   /// Raise it from another thread to stop the plan: plan() then throws Cancelled.
   std::shared_ptr<const CancelToken> cancel;
@@ -156,6 +165,9 @@ struct PlannerOptions {
   /// coordinate that leaves the box and zeroes that velocity component; the first injection
   /// is half the swarm; Δd = 5 m; the scenario's own constants (H_safe, θ_max, ζ1, ζ2, σ).
   static PlannerOptions paper(Algorithm algorithm = Algorithm::Hhpso);
+
+  /// `problem` with its waypoints fitted to `scenario` when auto_size is on.
+  ProblemOptions sized_problem(const Scenario& scenario) const;
 
   struct Pieces {
     bool heuristic_init, penalty_schedule, mutation, injection;
