@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -950,6 +950,53 @@ class Problem:
         """
         upper box bound of xi
         """
+class AutoSizeScale:
+    """
+    What the auto-sizing reads from a world: path_length (a lower bound on a feasible path's
+    length, lengthened when the slope limits forbid the straight line), required_horizontal
+    (the horizontal length the slope limits need, 0 if none), straight_horizontal, zone_width
+    (the narrowest no-fly zone footprint; inf without zones) and terrain_feature (2 pi
+    rms(h - mean) / rms(|grad h|); inf for flat ground).
+    """
+    @property
+    def path_length(self) -> float:
+        ...
+    @property
+    def required_horizontal(self) -> float:
+        ...
+    @property
+    def straight_horizontal(self) -> float:
+        ...
+    @property
+    def terrain_feature(self) -> float:
+        ...
+    @property
+    def zone_width(self) -> float:
+        ...
+class AutoSize:
+    """
+    The waypoint count that follows the world: enough waypoints that no segment of a plausible
+    path is longer than ZONE_FRACTION x the narrowest zone nor TERRAIN_FRACTION x the terrain's
+    feature size (at most MAX_WAYPOINTS). The paper's scenarios get the paper's 35.
+    """
+    MAX_WAYPOINTS: typing.ClassVar[int] = 70
+    TERRAIN_FRACTION: typing.ClassVar[float] = 0.1
+    ZONE_FRACTION: typing.ClassVar[float] = 4.0
+    @staticmethod
+    def scale(scenario: Scenario) -> AutoSizeScale:
+        """
+        The world's scale as the sizing reads it.
+        """
+    @staticmethod
+    def sized(scenario: Scenario, base: ProblemOptions = ...) -> ProblemOptions:
+        """
+        base with its waypoints raised to what scenario needs.
+        """
+    @staticmethod
+    def waypoints(scale: AutoSizeScale, floor: typing.SupportsInt | typing.SupportsIndex = 35) -> int:
+        """
+        Waypoints for scale, never fewer than floor.
+        """
 class ConstraintMargins:
     """
     Constraint margins used during the search only (results are always evaluated on the
@@ -1303,10 +1350,22 @@ class PlannerOptions:
         """
         The PSO pieces after applying the algorithm's defaults, as a dict of bools.
         """
+    def sized_problem(self, scenario: Scenario) -> ProblemOptions:
+        """
+        problem with its waypoints fitted to scenario when auto_size is on
+        """
     def validate(self) -> None:
         """
         Raise ValueError naming the first bad option and its value.
         """
+    @property
+    def auto_size(self) -> bool:
+        """
+        fit the waypoint count to the world (AutoSize); off: problem.waypoints as given
+        """
+    @auto_size.setter
+    def auto_size(self, arg0: bool) -> None:
+        ...
     @property
     def cancel(self) -> CancelToken:
         """
@@ -1358,6 +1417,14 @@ class PlannerOptions:
         ...
     @time_budget_ms.setter
     def time_budget_ms(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def until_strict(self) -> bool:
+        """
+        with a time budget: short runs until one is strictly successful, then the rest of the budget on one long run; restarts is ignored
+        """
+    @until_strict.setter
+    def until_strict(self, arg0: bool) -> None:
         ...
 class Result:
     """
@@ -1558,6 +1625,36 @@ class Trajectory:
     @property
     def vehicle(self) -> VehicleProfile:
         ...
+class Simulator:
+    """
+    A quadrotor in an ODE world over the scenario scaled by `scale` (the trajectory's metres),
+    kept between flights: fly() places the vehicle at the trajectory's start, fly_on() flies a
+    new trajectory on from wherever the vehicle is, the way a vehicle in the air takes a
+    replanned leg or a trajectory received over LCM. Both return (report, history) like
+    simulate_flight. `callback(t, state)` is called at `callback_rate` Hz of simulated time
+    with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
+    returning True ends the flight there (report["stopped"]).
+    """
+    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def fly(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> tuple:
+        """
+        Fly the trajectory from its start, at rest. Returns (report, history).
+        """
+    def fly_on(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> tuple:
+        """
+        Fly the trajectory on from the current state (no reset). Returns (report, history).
+        """
+    def state(self) -> dict:
+        """
+        The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.
+        """
+    @property
+    def hover_rotor_speed(self) -> float:
+        ...
+    @property
+    def scale(self) -> float:
+        ...
 def algorithm_names() -> list[str]:
     """
     The algorithms plan() knows.
@@ -1600,7 +1697,7 @@ def restart_seed(seed: typing.SupportsInt | typing.SupportsIndex, restart: typin
     """
     Seed of restart k of a plan seeded `seed`.
     """
-def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[dict, dict]:
+def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
     """
     Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
     controller section) over the scenario scaled by the trajectory's scale. Returns (report,

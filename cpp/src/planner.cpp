@@ -153,13 +153,14 @@ Result plan_restarts(const Scenario& scenario, const PlannerOptions& options,
   });
 }
 
-/// until_strict: short runs of 1/kUntilStrictSlices of the budget each until one is
-/// strictly successful, then the rest of the budget on long runs at the size that found it.
+/// until_strict: short runs of 1/kUntilStrictSlices of the budget each (stretched to at
+/// least options.iterations iterations) until one is strictly successful, then the rest of
+/// the budget on one long run a worker (the polish); the best plan of all wins.
 Result plan_until_strict(const Scenario& scenario, const PlannerOptions& options,
                          Clock::time_point t0) {
   const SearchProblems problems(scenario, options);
   const Clock::time_point end = end_of(options, t0);
-  const Clock::duration slice = (end - t0) / kUntilStrictSlices;
+  Clock::duration slice = (end - t0) / kUntilStrictSlices;
   const int workers = options.threads;
   std::optional<Result> best;
   long evaluations = 0;
@@ -167,9 +168,15 @@ Result plan_until_strict(const Scenario& scenario, const PlannerOptions& options
   // A wave of `workers` runs until `deadline`; the best of all waves is kept.
   auto wave = [&](Clock::time_point deadline) {
     const int first = k;
+    const Clock::time_point began = Clock::now();
     Result r = run_restarts(workers, workers, [&](int i) -> std::optional<Result> {
       return single_run(problems, options, restart_seed(options.seed, first + i), deadline);
     });
+    // A slice too short for options.iterations iterations (a slow world, a loaded
+    // machine) is stretched so that the next short run gets them.
+    if (r.iterations < options.iterations)
+      slice = std::max(slice, (Clock::now() - began) * options.iterations /
+                                  std::max(r.iterations, 1));
     k += workers;
     evaluations += r.evaluations;
     r.restart += first;

@@ -40,14 +40,14 @@ TEST(AutoSize, PaperScenariosKeepThePapers35) {
 
 TEST(AutoSize, LargerMapsGetMoreWaypoints) {
   const int small = AutoSize::sized(world_of_side(100), ProblemOptions{}).waypoints;
-  const int medium = AutoSize::sized(world_of_side(300), ProblemOptions{}).waypoints;
-  const int large = AutoSize::sized(world_of_side(1000), ProblemOptions{}).waypoints;
+  const int medium = AutoSize::sized(world_of_side(600), ProblemOptions{}).waypoints;
+  const int large = AutoSize::sized(world_of_side(2000), ProblemOptions{}).waypoints;
   EXPECT_EQ(small, 35);
   EXPECT_GT(medium, small);
   EXPECT_GT(large, medium);
   EXPECT_LE(large, AutoSize::kMaxWaypoints);
   // No segment of the straight path longer than the zone rule allows (below the cap).
-  const AutoSize::Scale s = AutoSize::scale(world_of_side(300));
+  const AutoSize::Scale s = AutoSize::scale(world_of_side(600));
   EXPECT_DOUBLE_EQ(s.zone_width, 4.0);
   EXPECT_LE(s.path_length / (medium - 1), AutoSize::kZoneFraction * s.zone_width + 1e-9);
 }
@@ -87,7 +87,7 @@ TEST(AutoSize, NeverBelowTheFloorAndNoZonesNeedNothing) {
 }
 
 TEST(AutoSize, PlanUsesItUnlessSwitchedOff) {
-  const Scenario s = world_of_side(300);
+  const Scenario s = world_of_side(600);
   PlannerOptions o;
   o.iterations = 2;
   o.particles = 6;

@@ -353,7 +353,7 @@ _UNTIL_STRICT_WORLDS = [("large", 0.0, 0), ("climb", 0.3, 2), ("descent", 0.3, 1
 @pytest.mark.parametrize("family,difficulty,seed", _UNTIL_STRICT_WORLDS)
 def test_until_strict_returns_a_strict_plan_within_the_budget(family, difficulty, seed):
     world = pyhhpso.hard_worlds.generate_world(family, difficulty, seed)
-    budget = 400.0
+    budget = 300.0
     r = pyhhpso.plan(world.scenario, seed=0, time_budget_ms=budget, until_strict=True)
     assert r.strict_success, (family, difficulty, seed)
     assert pyhhpso.evaluate(world.scenario, r.waypoints).strict_success

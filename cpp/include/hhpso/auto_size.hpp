@@ -30,7 +30,11 @@ class AutoSize {
   };
 
   /// Longest segment allowed: kZoneFraction × zone width and kTerrainFraction × feature.
-  static constexpr double kZoneFraction = 1.5;
+  /// Finer sampling (1.5 × zone width) measured worse on the dense, gap and climb families
+  /// at the defaults (fewer strict plans for the same iterations), so the rule only
+  /// lengthens the sampling of long paths, where segments would otherwise be many zone
+  /// widths long.
+  static constexpr double kZoneFraction = 4.0;
   static constexpr double kTerrainFraction = 0.1;
   /// Auto-sizing never asks for more waypoints than this (evaluation cost grows with n).
   static constexpr int kMaxWaypoints = 70;

@@ -120,7 +120,8 @@ struct PlannerOptions {
   /// raised to what the world needs, never lowered; off: problem.waypoints as given.
   /// plan() uses sized_problem().
   bool auto_size = true;
-  /// Needs a time budget. Short runs (1/8 of the budget each, new seeds) until one is
+  /// Needs a time budget. Short runs (1/8 of the budget each, at least `iterations`
+  /// iterations, new seeds) until one is
   /// strictly successful, then the rest of the budget on one long run (a polish: the best
   /// plan of all wins). `restarts` is ignored; the runs are spread over `threads`.
   bool until_strict = false;
