@@ -133,6 +133,8 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
         if name in _INT_OPTIONS:
             setattr(o, name, _integer(name, value))
         elif name in _SIZE_OPTIONS:  # a size given is used as given: no auto-sizing of it
+            if value is None:  # not given: the default (waypoints fitted to the world)
+                continue
             setattr(o.problem, name, _integer(name, value))
             if name == "waypoints":
                 o.auto_size = False
