@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -846,9 +846,9 @@ class CostModel:
         """
         Validates the scenario (ValueError naming the bad field), then builds the model.
         """
-    def evaluate(self, waypoints: typing.Any, strict: typing.Any = True, lead_in: typing.Any = None) -> Evaluation:
+    def evaluate(self, waypoints: typing.Any, strict: typing.Any = True) -> Evaluation:
         """
-        Breakdown of an (n, 3) waypoint array, n >= 2. strict=False skips the segment-level checks (strict_success stays False), as the optimizer does. lead_in: (k, 3) points flown before the first waypoint; the turn at the first waypoint after them joins f5 and g3.
+        Breakdown of an (n, 3) waypoint array, n >= 2. strict=False skips the segment-level checks (strict_success stays False), as the optimizer does.
         """
     def polyline_clear(self, waypoints: typing.Any, out: Evaluation) -> bool:
         """
@@ -864,9 +864,9 @@ class CostModel:
         """
 class ProblemOptions:
     """
-    Sizes of the decision problem and its lead-in.
+    Sizes of the decision problem.
     """
-    def __init__(self, waypoints: typing.Any = 35, control_points: typing.Any = 4, lead_in: typing.Any = None) -> None:
+    def __init__(self, waypoints: typing.Any = 35, control_points: typing.Any = 4) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -877,14 +877,6 @@ class ProblemOptions:
         """
     @control_points.setter
     def control_points(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def lead_in(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
-        """
-        (k, 3) fixed points flown before the start (k <= LIMITS['max_lead_in']; None or [] for none): the turn at the start after them joins f5 and g3
-        """
-    @lead_in.setter
-    def lead_in(self, arg1: typing.Any) -> None:
         ...
     @property
     def waypoints(self) -> int:
@@ -957,6 +949,53 @@ class Problem:
     def upper(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         upper box bound of xi
+        """
+class AutoSizeScale:
+    """
+    What the auto-sizing reads from a world: path_length (a lower bound on a feasible path's
+    length, lengthened when the slope limits forbid the straight line), required_horizontal
+    (the horizontal length the slope limits need, 0 if none), straight_horizontal, zone_width
+    (the narrowest no-fly zone footprint; inf without zones) and terrain_feature (2 pi
+    rms(h - mean) / rms(|grad h|); inf for flat ground).
+    """
+    @property
+    def path_length(self) -> float:
+        ...
+    @property
+    def required_horizontal(self) -> float:
+        ...
+    @property
+    def straight_horizontal(self) -> float:
+        ...
+    @property
+    def terrain_feature(self) -> float:
+        ...
+    @property
+    def zone_width(self) -> float:
+        ...
+class AutoSize:
+    """
+    The waypoint count that follows the world: enough waypoints that no segment of a plausible
+    path is longer than ZONE_FRACTION x the narrowest zone nor TERRAIN_FRACTION x the terrain's
+    feature size (at most MAX_WAYPOINTS). The paper's scenarios get the paper's 35.
+    """
+    MAX_WAYPOINTS: typing.ClassVar[int] = 70
+    TERRAIN_FRACTION: typing.ClassVar[float] = 0.1
+    ZONE_FRACTION: typing.ClassVar[float] = 4.0
+    @staticmethod
+    def scale(scenario: Scenario) -> AutoSizeScale:
+        """
+        The world's scale as the sizing reads it.
+        """
+    @staticmethod
+    def sized(scenario: Scenario, base: ProblemOptions = ...) -> ProblemOptions:
+        """
+        base with its waypoints raised to what scenario needs.
+        """
+    @staticmethod
+    def waypoints(scale: AutoSizeScale, floor: typing.SupportsInt | typing.SupportsIndex = 35) -> int:
+        """
+        Waypoints for scale, never fewer than floor.
         """
 class ConstraintMargins:
     """
@@ -1311,10 +1350,22 @@ class PlannerOptions:
         """
         The PSO pieces after applying the algorithm's defaults, as a dict of bools.
         """
+    def sized_problem(self, scenario: Scenario) -> ProblemOptions:
+        """
+        problem with its waypoints fitted to scenario when auto_size is on
+        """
     def validate(self) -> None:
         """
         Raise ValueError naming the first bad option and its value.
         """
+    @property
+    def auto_size(self) -> bool:
+        """
+        fit the waypoint count to the world (AutoSize); off: problem.waypoints as given
+        """
+    @auto_size.setter
+    def auto_size(self, arg0: bool) -> None:
+        ...
     @property
     def cancel(self) -> CancelToken:
         """
@@ -1366,6 +1417,14 @@ class PlannerOptions:
         ...
     @time_budget_ms.setter
     def time_budget_ms(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def until_strict(self) -> bool:
+        """
+        with a time budget: short runs until one is strictly successful, then the rest of the budget on one long run; restarts is ignored
+        """
+    @until_strict.setter
+    def until_strict(self, arg0: bool) -> None:
         ...
 class Result:
     """
@@ -1484,23 +1543,8 @@ class VehicleProfile:
     def a_max(self) -> float:
         ...
     @property
-    def collision_radius(self) -> float:
-        """
-        The radius of the sphere that collides in the simulator (m; 0 without a body).
-        """
-    @property
-    def controller_type(self) -> str:
-        """
-        The controller the profile flies with: se3 or mellinger.
-        """
-    @property
     def description(self) -> str:
         ...
-    @property
-    def has_body(self) -> bool:
-        """
-        Whether it has the body and controller sections a simulation needs.
-        """
     @property
     def name(self) -> str:
         ...
@@ -1520,15 +1564,14 @@ class Trajectory:
     """
     A plan's cubic B-spline (control points in scenario metres) scaled to the vehicle's metres
     and re-timed as fast as the vehicle's limits allow: speed <= v_max, tangential and normal
-    acceleration <= a_max each, yaw rate <= yaw_rate_max, from rest (or from initial_speed) to
-    rest. Sample it at any
+    acceleration <= a_max each, yaw rate <= yaw_rate_max, from rest to rest. Sample it at any
     time (sample) or at a rate (sample_at_rate); both return dicts of numpy arrays t (n,),
     position, velocity, acceleration, jerk (n, 3), yaw, yaw_rate (n,).
     """
     DEGREE: typing.ClassVar[int] = 3
-    def __init__(self, control_points: typing.Any, vehicle: VehicleProfile, scale: typing.Any = None, grid_intervals: typing.SupportsInt | typing.SupportsIndex = 2000, initial_speed: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, control_points: typing.Any, vehicle: VehicleProfile, scale: typing.Any = None, grid_intervals: typing.SupportsInt | typing.SupportsIndex = 2000) -> None:
         """
-        control_points (m + 1, 3) in scenario metres; scale defaults to the vehicle's; initial_speed: the path speed at the start (vehicle m/s, clamped to what the limits allow; 0 = from rest).
+        control_points (m + 1, 3) in scenario metres; scale defaults to the vehicle's.
         """
     def __repr__(self) -> str:
         ...
@@ -1553,11 +1596,6 @@ class Trajectory:
     def duration(self) -> float:
         """
         s
-        """
-    @property
-    def initial_speed(self) -> float:
-        """
-        the path speed at t = 0 after the clamping, m/s
         """
     @property
     def knots(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
@@ -1597,11 +1635,7 @@ class Simulator:
     with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
     returning True ends the flight there (report["stopped"]).
     """
-<<<<<<< HEAD
-    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '') -> None:
-=======
     def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
->>>>>>> mission
         ...
     def fly(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> tuple:
         """
@@ -1616,14 +1650,6 @@ class Simulator:
         The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.
         """
     @property
-<<<<<<< HEAD
-    def controller(self) -> str:
-        """
-        se3 or mellinger: the controller that flies
-        """
-    @property
-=======
->>>>>>> mission
     def hover_rotor_speed(self) -> float:
         ...
     @property
@@ -1671,21 +1697,15 @@ def restart_seed(seed: typing.SupportsInt | typing.SupportsIndex, restart: typin
     """
     Seed of restart k of a plan seeded `seed`.
     """
-<<<<<<< HEAD
-def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '') -> tuple:
-=======
 def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
->>>>>>> mission
     """
     Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
     controller section) over the scenario scaled by the trajectory's scale. Returns (report,
     history): the report a dict (outcome completed/crashed/diverged, tracking errors in vehicle
     metres, min_clearance_scenario_m, zone_intrusions, saturation_time_s, event ...), the
     history a dict of numpy arrays at history_rate (t, position, velocity, quaternion w x y z,
-    body_rates, motor_speeds, reference, tracking_error, wind). goal_tolerance 0: half a scenario
-    metre. gust_intensity (m/s, 0: none), gust_time_constant (s) and gust_seed: seeded
-    first-order Gauss-Markov gusts on top of wind (the same seed, the same flight). controller:
-    "se3", "mellinger" or "" for the profile's.
+    body_rates, motor_speeds, reference, tracking_error). goal_tolerance 0: half a scenario
+    metre.
     """
 def tightened_scenario(scenario: Scenario, margins: ConstraintMargins) -> Scenario:
     """
@@ -1698,6 +1718,6 @@ def write_file_atomically(path: str, text: str) -> None:
 FINAL_PENALTY: float = 10.0
 HAVE_LCM: bool = True
 HAVE_SIM: bool = True
-LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_lead_in': 8, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
+LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
 SUCCESS_MAX_CONSTRAINT_VALUE: float = 0.1
 SUCCESS_MIN_CONDITIONS: int = 3
