@@ -846,9 +846,9 @@ class CostModel:
         """
         Validates the scenario (ValueError naming the bad field), then builds the model.
         """
-    def evaluate(self, waypoints: typing.Any, strict: typing.Any = True) -> Evaluation:
+    def evaluate(self, waypoints: typing.Any, strict: typing.Any = True, lead_in: typing.Any = None) -> Evaluation:
         """
-        Breakdown of an (n, 3) waypoint array, n >= 2. strict=False skips the segment-level checks (strict_success stays False), as the optimizer does.
+        Breakdown of an (n, 3) waypoint array, n >= 2. strict=False skips the segment-level checks (strict_success stays False), as the optimizer does. lead_in: (k, 3) points flown before the first waypoint; the turn at the first waypoint after them joins f5 and g3.
         """
     def polyline_clear(self, waypoints: typing.Any, out: Evaluation) -> bool:
         """
@@ -864,9 +864,9 @@ class CostModel:
         """
 class ProblemOptions:
     """
-    Sizes of the decision problem.
+    Sizes of the decision problem and its lead-in.
     """
-    def __init__(self, waypoints: typing.Any = 35, control_points: typing.Any = 4) -> None:
+    def __init__(self, waypoints: typing.Any = 35, control_points: typing.Any = 4, lead_in: typing.Any = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -877,6 +877,14 @@ class ProblemOptions:
         """
     @control_points.setter
     def control_points(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def lead_in(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        (k, 3) fixed points flown before the start (k <= LIMITS['max_lead_in']; None or [] for none): the turn at the start after them joins f5 and g3
+        """
+    @lead_in.setter
+    def lead_in(self, arg1: typing.Any) -> None:
         ...
     @property
     def waypoints(self) -> int:
@@ -1543,8 +1551,23 @@ class VehicleProfile:
     def a_max(self) -> float:
         ...
     @property
+    def collision_radius(self) -> float:
+        """
+        The radius of the sphere that collides in the simulator (m; 0 without a body).
+        """
+    @property
+    def controller_type(self) -> str:
+        """
+        The controller the profile flies with: se3 or mellinger.
+        """
+    @property
     def description(self) -> str:
         ...
+    @property
+    def has_body(self) -> bool:
+        """
+        Whether it has the body and controller sections a simulation needs.
+        """
     @property
     def name(self) -> str:
         ...
@@ -1564,14 +1587,15 @@ class Trajectory:
     """
     A plan's cubic B-spline (control points in scenario metres) scaled to the vehicle's metres
     and re-timed as fast as the vehicle's limits allow: speed <= v_max, tangential and normal
-    acceleration <= a_max each, yaw rate <= yaw_rate_max, from rest to rest. Sample it at any
+    acceleration <= a_max each, yaw rate <= yaw_rate_max, from rest (or from initial_speed) to
+    rest. Sample it at any
     time (sample) or at a rate (sample_at_rate); both return dicts of numpy arrays t (n,),
     position, velocity, acceleration, jerk (n, 3), yaw, yaw_rate (n,).
     """
     DEGREE: typing.ClassVar[int] = 3
-    def __init__(self, control_points: typing.Any, vehicle: VehicleProfile, scale: typing.Any = None, grid_intervals: typing.SupportsInt | typing.SupportsIndex = 2000) -> None:
+    def __init__(self, control_points: typing.Any, vehicle: VehicleProfile, scale: typing.Any = None, grid_intervals: typing.SupportsInt | typing.SupportsIndex = 2000, initial_speed: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         """
-        control_points (m + 1, 3) in scenario metres; scale defaults to the vehicle's.
+        control_points (m + 1, 3) in scenario metres; scale defaults to the vehicle's; initial_speed: the path speed at the start (vehicle m/s, clamped to what the limits allow; 0 = from rest).
         """
     def __repr__(self) -> str:
         ...
@@ -1596,6 +1620,11 @@ class Trajectory:
     def duration(self) -> float:
         """
         s
+        """
+    @property
+    def initial_speed(self) -> float:
+        """
+        the path speed at t = 0 after the clamping, m/s
         """
     @property
     def knots(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
@@ -1635,7 +1664,7 @@ class Simulator:
     with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
     returning True ends the flight there (report["stopped"]).
     """
-    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '') -> None:
         ...
     def fly(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> tuple:
         """
@@ -1648,6 +1677,11 @@ class Simulator:
     def state(self) -> dict:
         """
         The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.
+        """
+    @property
+    def controller(self) -> str:
+        """
+        se3 or mellinger: the controller that flies
         """
     @property
     def hover_rotor_speed(self) -> float:
@@ -1697,15 +1731,17 @@ def restart_seed(seed: typing.SupportsInt | typing.SupportsIndex, restart: typin
     """
     Seed of restart k of a plan seeded `seed`.
     """
-def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
+def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '') -> tuple:
     """
     Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
     controller section) over the scenario scaled by the trajectory's scale. Returns (report,
     history): the report a dict (outcome completed/crashed/diverged, tracking errors in vehicle
     metres, min_clearance_scenario_m, zone_intrusions, saturation_time_s, event ...), the
     history a dict of numpy arrays at history_rate (t, position, velocity, quaternion w x y z,
-    body_rates, motor_speeds, reference, tracking_error). goal_tolerance 0: half a scenario
-    metre.
+    body_rates, motor_speeds, reference, tracking_error, wind). goal_tolerance 0: half a scenario
+    metre. gust_intensity (m/s, 0: none), gust_time_constant (s) and gust_seed: seeded
+    first-order Gauss-Markov gusts on top of wind (the same seed, the same flight). controller:
+    "se3", "mellinger" or "" for the profile's.
     """
 def tightened_scenario(scenario: Scenario, margins: ConstraintMargins) -> Scenario:
     """
@@ -1718,6 +1754,6 @@ def write_file_atomically(path: str, text: str) -> None:
 FINAL_PENALTY: float = 10.0
 HAVE_LCM: bool = True
 HAVE_SIM: bool = True
-LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
+LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_lead_in': 8, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
 SUCCESS_MAX_CONSTRAINT_VALUE: float = 0.1
 SUCCESS_MIN_CONDITIONS: int = 3
