@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "hhpso/detail/format.hpp"
 #include "hhpso/auto_size.hpp"
 #include "hhpso/error.hpp"
 
@@ -11,12 +12,8 @@ namespace hhpso {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+/// Option values quoted in full precision: the value given, not a rounding of it.
+std::string num(double v) { return detail::num(v, 17); }
 
 [[noreturn]] void bad(const std::string& field, const std::string& rule, const std::string& got) {
   throw InvalidInput(field + " must be " + rule + ", got " + got);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
 
 namespace hhpso {
@@ -35,11 +36,7 @@ Derivs derivs(const BSpline& spline, const Points& control, double u, int order)
   return d;
 }
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+using detail::num;
 
 }  // namespace
 

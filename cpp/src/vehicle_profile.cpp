@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
 #include "json_document.hpp"
 
@@ -22,12 +23,7 @@ namespace {
 using Json = nlohmann::json;
 constexpr double kDeg = M_PI / 180.0;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+using detail::num;
 
 double read_number(const Json& j, const std::string& path) {
   if (!j.is_number()) throw InvalidInput(path + " must be a number, got " + std::string(j.type_name()));

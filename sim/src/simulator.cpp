@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <ode/ode.h>
 
+#include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/random.hpp"
 #include "hhpso/segment_zone_test.hpp"
@@ -17,12 +18,7 @@ namespace hhpso {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+using detail::num;
 
 // The body of a vehicle that has one (InvalidInput otherwise, before anything is built on it).
 const VehicleBody& body_of(const VehicleProfile& vehicle) {

@@ -319,9 +319,23 @@ def test_cli_signal_gives_one_line_and_exit_code(tmp_path, sig, code, name):
     os.mkfifo(fifo)  # opening it blocks: the command is busy when the signal comes
     p = subprocess.Popen([hhpso_executable(), "evaluate", "1", str(fifo)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(2.0)
-    p.send_signal(sig)
-    out, err = p.communicate(timeout=TIMEOUT)
+    # Wait until the command opens the FIFO (its signal handlers are in place by then: a
+    # fixed sleep raced the interpreter's start on a loaded machine): a non-blocking writer
+    # can open it only once a reader has. Holding it open, the command blocks reading.
+    deadline = time.monotonic() + TIMEOUT
+    writer = None
+    while writer is None:
+        try:
+            writer = os.open(fifo, os.O_WRONLY | os.O_NONBLOCK)
+        except OSError:
+            assert p.poll() is None and time.monotonic() < deadline, "the command never opened the FIFO"
+            time.sleep(0.02)
+    try:
+        time.sleep(0.2)
+        p.send_signal(sig)
+        out, err = p.communicate(timeout=TIMEOUT)
+    finally:
+        os.close(writer)
     assert p.returncode == code, (p.returncode, err)
     assert err.strip().splitlines() == [f"Error: interrupted by {name}"]
 
