@@ -25,7 +25,6 @@ reported, in wall-clock milliseconds, beside the flight).
 from __future__ import annotations
 
 import io as _io
-import json
 import math
 import time
 from dataclasses import dataclass, field
@@ -37,7 +36,7 @@ from . import _core
 from .io import PathLike, write_text_atomic
 from .planner import plan
 from .scenarios import ScenarioLike, load_scenario
-from .sim import HAVE_SIM
+from .sim import HAVE_SIM, nfz_margin as vehicle_nfz_margin
 from .trajectory import VehicleLike, load_vehicle, make_trajectory
 
 #: Waypoints of the previous plan put in front of the next one (the paper's three).
@@ -95,12 +94,6 @@ def _as_checkpoints(checkpoints) -> np.ndarray:
         if not np.all(np.isfinite(p)):
             raise ValueError(f"checkpoint {checkpoint_label(k)} must be finite, got {list(p)}")
     return array
-
-
-def vehicle_clearance(vehicle: _core.VehicleProfile) -> float:
-    """The vehicle's collision radius in scenario metres (radius / scale), 0 without a body."""
-    body = json.loads(vehicle.to_json()).get("body") or {}
-    return float(body.get("collision_radius", 0.0)) / vehicle.scale
 
 
 def check_checkpoints(scenario: _core.Scenario, checkpoints: np.ndarray,
@@ -316,7 +309,7 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
     if len(points) * loops > MAX_LEGS:
         raise ValueError(f"checkpoints x loops must be at most {MAX_LEGS}, got "
                          f"{len(points) * loops}")
-    clearance = vehicle_clearance(profile)
+    clearance = vehicle_nfz_margin(profile)
     margin = clearance if nfz_margin is None else float(nfz_margin)
     if not (math.isfinite(margin) and margin >= 0):
         raise ValueError(f"nfz_margin must be >= 0 (scenario m), got {nfz_margin!r}")
@@ -559,4 +552,4 @@ def save_mission_plot(mission: Mission, out: PathLike, *, outputs=None, **kwargs
 __all__ = ["CAPTURE_RATE_HZ", "DEFAULT_CAPTURE_RADIUS", "DEFAULT_TURN_MARGIN", "LEAD_IN_POINTS", "Leg", "Mission",
            "check_checkpoints", "checkpoint_label", "fly_mission", "junction_turn",
            "lead_in_from", "parse_checkpoints", "plot_mission", "save_mission_plot",
-           "vehicle_clearance", "write_mission_csv"]
+           "write_mission_csv"]
