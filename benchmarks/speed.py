@@ -63,6 +63,9 @@ def base_sources(ref: str, dest: Path) -> Path:
     stamp = dest / "commit"
     if not (stamp.exists() and stamp.read_text() == commit and src.exists()):
         shutil.rmtree(src, ignore_errors=True)
+        # A new ref's files carry its commit time, older than the last build's objects:
+        # start its build afresh (ccache keeps that cheap) or ninja would keep stale ones.
+        shutil.rmtree(dest / "build", ignore_errors=True)
         src.mkdir(parents=True)
         with tempfile.TemporaryFile() as tar:
             subprocess.run(["git", "-C", str(ROOT), "archive", commit], stdout=tar, check=True)

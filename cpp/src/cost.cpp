@@ -14,6 +14,11 @@ namespace {
 /// Slope of a segment with (almost) no horizontal extent: Δz divided by this floor, which
 /// keeps it finite, steep, and of the sign of Δz (docs/model.md, eq. 17).
 constexpr double kMinHorizontal = 1e-6;
+#if defined(__GNUC__)
+#define HHPSO_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define HHPSO_ALWAYS_INLINE
+#endif
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The turning angle atan2(c, d) for c >= 0 (so in [0, π]), branch-free so that the batch
@@ -163,14 +168,15 @@ void CostModel::build_grid() {
   }
 }
 
-int CostModel::cell_of(double x, double y) const {
+HHPSO_ALWAYS_INLINE inline int CostModel::cell_of(double x, double y) const {
   if (outside_ || !(x >= gx0_ && x <= gx1_ && y >= gy0_ && y <= gy1_)) return -1;
   const int cx = std::min(gnx_ - 1, static_cast<int>((x - gx0_) * inv_cell_size_));
   const int cy = std::min(gny_ - 1, static_cast<int>((y - gy0_) * inv_cell_size_));
   return cy * gnx_ + cx;
 }
 
-void CostModel::add_hazards(double x, double y, double z, double& radar, double& missile, int& in_zones) const {
+HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(double x, double y, double z, double& radar, double& missile,
+                                                     int& in_zones) const {
   const int c = cell_of(x, y);
   if (c < 0) return;
   const Cell& cell = cells_[c];
@@ -268,7 +274,11 @@ void CostModel::evaluate_lanes(const double* w, int n, int stride_arg, int lanes
       const double clearance = z - terrain.height(x, y);
       altitude[p] += std::max(0.0, clearance);
       min_clearance[p] = std::min(min_clearance[p], clearance);
-      add_hazards(x, y, z, radar[p], missile[p], in_zones[p]);
+      // Through locals, so that the inlined sums stay in registers.
+      double r = radar[p], m = missile[p];
+      int zones = in_zones[p];
+      add_hazards(x, y, z, r, m, zones);
+      radar[p] = r, missile[p] = m, in_zones[p] = zones;
     }
   }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,10 +46,11 @@ class Terrain {
     // Grid units; a power-of-two spacing (the usual 1 m) divides exactly as a product.
     double u = exact_inverse_ ? (x - x0_) * inv_spacing_ : (x - x0_) / spacing_;
     double v = exact_inverse_ ? (y - y0_) * inv_spacing_ : (y - y0_) / spacing_;
-    // Clamp to the grid: outside points take the border's height.
-    // Written so that NaN lands on 0 (a border height), never in an out-of-range index.
-    u = u > 0.0 ? (u < umax_ ? u : umax_) : 0.0;
-    v = v > 0.0 ? (v < vmax_ ? v : vmax_) : 0.0;
+    // Clamp to the grid: outside points take the border's height. std::max(0.0, u) is
+    // (0 < u ? u : 0), so NaN lands on 0 (a border height), never in an out-of-range index;
+    // min and max compile to minsd/maxsd, not to branches.
+    u = std::min(std::max(0.0, u), umax_);
+    v = std::min(std::max(0.0, v), vmax_);
     const Eigen::Index cols = grid_.cols(), rows = grid_.rows();
     const Eigen::Index l = std::min<Eigen::Index>(static_cast<Eigen::Index>(u), cols - 2);
     const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(v), rows - 2);
@@ -56,11 +58,23 @@ class Terrain {
     const double* col = grid_.data() + l * rows + k;  // column-major: (k, l), then (k + 1, l)
     const double h00 = col[0], h01 = col[1], h10 = col[rows], h11 = col[rows + 1];
     // The diagonal runs from (x_l, y_k) to (x_{l+1}, y_{k+1}): a >= b is the lower-right
-    // triangle. Both planes, then a select: which triangle is a coin toss along a path, and a
-    // mispredicted branch costs more than the three extra operations.
+    // triangle. Both planes, then a select by bit mask: which triangle is a coin toss along a
+    // path, and a mispredicted branch (what the compiler makes of `?:` here) costs more than
+    // the three extra operations.
     const double lower_right = h00 + a * (h10 - h00) + b * (h11 - h10);
     const double upper_left = h00 + b * (h01 - h00) + a * (h11 - h01);
-    return a >= b ? lower_right : upper_left;
+    return select(a >= b, lower_right, upper_left);
+  }
+  /// `pick ? x : y` without a branch.
+  static double select(bool pick, double x, double y) {
+    std::uint64_t bx, by;
+    std::memcpy(&bx, &x, sizeof bx);
+    std::memcpy(&by, &y, sizeof by);
+    const std::uint64_t mask = 0 - static_cast<std::uint64_t>(pick);
+    const std::uint64_t bits = (bx & mask) | (by & ~mask);
+    double out;
+    std::memcpy(&out, &bits, sizeof out);
+    return out;
   }
   /// Heights of many points (only x and y are read).
   Eigen::VectorXd heights(const Points& points) const;
