@@ -59,6 +59,13 @@ target_compile_options(hhpso PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextr
 # a*b+c into an FMA on its own (-ffp-contract=off; also keeps -march builds exact).
 target_compile_options(hhpso PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math -ffp-contract=off>)
+# The batch kernel is also built for AVX2 and chosen at run time (hhpso/isa.hpp); both give
+# the same numbers to the last bit. Off: the baseline kernel only.
+option(HHPSO_ISA_DISPATCH "Build the batch kernel for AVX2 too (x86-64, GCC/Clang)" ON)
+if(HHPSO_ISA_DISPATCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$"
+   AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_definitions(hhpso PRIVATE HHPSO_X86_DISPATCH)
+endif()
 
 install(TARGETS hhpso EXPORT hhpso-targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hhpso/error.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/limits.hpp"
 
 namespace hhpso {
@@ -220,9 +221,14 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(double x, double y, doubl
 }
 
 template <bool kOnePath>
-void CostModel::evaluate_lanes(const double* w, int n, int stride_arg, int lanes_arg, Evaluation* out) const {
+HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n, int stride_arg, int lanes_arg,
+                                                         int readable_arg, Evaluation* out) const {
   const int stride = kOnePath ? 1 : stride_arg;
   const int lanes = kOnePath ? 1 : lanes_arg;
+  // The loops that vectorize run over whole vectors where the layout has the room (`readable`
+  // lanes from w): a lane beyond `lanes` is computed and dropped, which is cheaper than the
+  // scalar remainder loop the compiler would add (with a branch per turn).
+  const int vlanes = kOnePath ? 1 : std::min(readable_arg, (lanes_arg + kLaneBlock - 1) / kLaneBlock * kLaneBlock);
   const Terrain& terrain = scenario_.terrain;
   const VehicleLimits& limits = scenario_.limits;
   const double c0 = limits.climb[0], c1 = limits.climb[1], c2 = limits.climb[2];
@@ -234,14 +240,14 @@ void CostModel::evaluate_lanes(const double* w, int n, int stride_arg, int lanes
   // pass over the segments, the paths innermost (contiguous: these loops vectorize).
   double length[kLanes], g1[kLanes], g2[kLanes], turn_sum[kLanes], turn_max[kLanes];
   double pdx[kLanes], pdy[kLanes], ph[kLanes];
-  for (int p = 0; p < lanes; ++p) {
+  for (int p = 0; p < vlanes; ++p) {
     length[p] = 0.0, g1[p] = -kInf, g2[p] = -kInf, turn_sum[p] = 0.0, turn_max[p] = 0.0;
     pdx[p] = 0.0, pdy[p] = 0.0, ph[p] = 0.0;
   }
   for (int i = 0; i + 1 < n; ++i) {
     const double *ax = at(i, 0), *ay = at(i, 1), *az = at(i, 2);
     const double *bx = at(i + 1, 0), *by = at(i + 1, 1), *bz = at(i + 1, 2);
-    for (int p = 0; p < lanes; ++p) {
+    for (int p = 0; p < vlanes; ++p) {
       const double dx = bx[p] - ax[p], dy = by[p] - ay[p], dz = bz[p] - az[p], z = az[p];
       const double h2 = dx * dx + dy * dy;
       const double h = std::sqrt(h2);
@@ -262,22 +268,24 @@ void CostModel::evaluate_lanes(const double* w, int n, int stride_arg, int lanes
     }
   }
 
-  // Interior waypoints 1..n-2: altitude, threats, zones (a terrain lookup and a broad-phase
-  // cell per point: scalar).
+  // Interior waypoints 1..n-2: altitude (a terrain lookup per point: the loop over the paths
+  // vectorizes, the heights gathered), then threats and zones (a broad-phase cell per point:
+  // scalar).
   double altitude[kLanes], radar[kLanes], missile[kLanes], min_clearance[kLanes];
   int in_zones[kLanes];
-  for (int p = 0; p < lanes; ++p) altitude[p] = radar[p] = missile[p] = 0.0, min_clearance[p] = kInf, in_zones[p] = 0;
+  for (int p = 0; p < vlanes; ++p) altitude[p] = radar[p] = missile[p] = 0.0, min_clearance[p] = kInf, in_zones[p] = 0;
   for (int i = 1; i + 1 < n; ++i) {
     const double *xs = at(i, 0), *ys = at(i, 1), *zs = at(i, 2);
-    for (int p = 0; p < lanes; ++p) {
-      const double x = xs[p], y = ys[p], z = zs[p];
-      const double clearance = z - terrain.height(x, y);
+    for (int p = 0; p < vlanes; ++p) {
+      const double clearance = zs[p] - terrain.height(xs[p], ys[p]);
       altitude[p] += std::max(0.0, clearance);
       min_clearance[p] = std::min(min_clearance[p], clearance);
+    }
+    for (int p = 0; p < lanes; ++p) {
       // Through locals, so that the inlined sums stay in registers.
       double r = radar[p], m = missile[p];
       int zones = in_zones[p];
-      add_hazards(x, y, z, r, m, zones);
+      add_hazards(xs[p], ys[p], zs[p], r, m, zones);
       radar[p] = r, missile[p] = m, in_zones[p] = zones;
     }
   }
@@ -314,15 +322,40 @@ void CostModel::evaluate_lanes(const double* w, int n, int stride_arg, int lanes
 
 void CostModel::evaluate(const double* w, int n, Evaluation& e) const {
   // One path is a batch of one: with stride 1 the structure of arrays is the n × 3 array.
-  evaluate_lanes<true>(w, n, 1, 1, &e);
+  evaluate_lanes<true>(w, n, 1, 1, 1, &e);
 }
+
+// The batch kernel once per instruction set: the same source inlined into functions built for
+// each target, so the loops over the paths vectorize 2 or 4 wide (AVX-512's 8 measured no
+// faster than AVX2 here). Same operations in the
+// same order, none fused: the same bits from each (tests/cpp/test_cost.cpp compares them).
+struct CostModel::Kernels {
+  static void baseline(const CostModel& m, const double* soa, int n, int stride, int count, Evaluation* out) {
+    for (int p0 = 0; p0 < count; p0 += kLanes)
+      m.evaluate_lanes<false>(soa + p0, n, stride, std::min(kLanes, count - p0), stride - p0, out + p0);
+  }
+#if defined(HHPSO_X86_DISPATCH)
+  __attribute__((target("avx2"))) static void avx2(const CostModel& m, const double* soa, int n, int stride,
+                                                    int count, Evaluation* out) {
+    for (int p0 = 0; p0 < count; p0 += kLanes)
+      m.evaluate_lanes<false>(soa + p0, n, stride, std::min(kLanes, count - p0), stride - p0, out + p0);
+  }
+#endif
+};
 
 void CostModel::evaluate_batch(const double* soa, int n, int stride, int count, Evaluation* out) const {
   if (count < 0 || stride < count)
     throw InvalidInput("evaluate_batch needs 0 <= count <= stride, got count " + std::to_string(count) +
                        ", stride " + std::to_string(stride));
-  for (int p0 = 0; p0 < count; p0 += kLanes)
-    evaluate_lanes<false>(soa + p0, n, stride, std::min(kLanes, count - p0), out + p0);
+#if defined(HHPSO_X86_DISPATCH)
+  switch (active_isa()) {
+    case Isa::Avx2:
+      return Kernels::avx2(*this, soa, n, stride, count, out);
+    case Isa::Baseline:
+      break;
+  }
+#endif
+  Kernels::baseline(*this, soa, n, stride, count, out);
 }
 
 void CostModel::check_waypoints(const Points& waypoints) const {

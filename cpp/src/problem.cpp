@@ -12,15 +12,20 @@ Problem::Workspace::Workspace(const Problem& problem)
     : control(problem.decision_points() + 2, 3), waypoints(problem.spline().waypoints(), 3) {}
 
 Problem::BatchWorkspace::BatchWorkspace(const Problem& problem, int capacity_)
-    : capacity(capacity_), waypoint_count(problem.spline().waypoints()) {
+    : capacity(capacity_), stride(0), waypoint_count(problem.spline().waypoints()) {
   if (capacity < 1) throw InvalidInput("batch capacity must be >= 1, got " + std::to_string(capacity));
-  control.assign(static_cast<std::size_t>(problem.decision_points() + 2) * 3 * capacity, 0.0);
-  waypoints.assign(static_cast<std::size_t>(waypoint_count) * 3 * capacity, 0.0);
+  if (capacity > Limits::kMaxParticles)
+    throw InvalidInput("batch capacity must be <= " + std::to_string(Limits::kMaxParticles) + ", got " +
+                       std::to_string(capacity));
+  stride = (capacity + 7) / 8 * 8;
+  // Zeros in the lanes no batch has used yet: the padding lanes compute on finite numbers.
+  control.assign(static_cast<std::size_t>(problem.decision_points() + 2) * 3 * stride, 0.0);
+  waypoints.assign(static_cast<std::size_t>(waypoint_count) * 3 * stride, 0.0);
   evaluations.resize(static_cast<std::size_t>(capacity));
 }
 
 void Problem::BatchWorkspace::copy_waypoints(int p, double* out) const {
-  for (int k = 0; k < 3 * waypoint_count; ++k) out[k] = waypoints[static_cast<std::size_t>(k) * capacity + p];
+  for (int k = 0; k < 3 * waypoint_count; ++k) out[k] = waypoints[static_cast<std::size_t>(k) * stride + p];
 }
 
 void ProblemOptions::validate() const {
@@ -88,7 +93,7 @@ void Problem::evaluate_batch(const double* xs, int count, BatchWorkspace& ws) co
   if (count < 0 || count > ws.capacity)
     throw InvalidInput("evaluate_batch: count must be in [0, " + std::to_string(ws.capacity) + "], got " +
                        std::to_string(count));
-  const int cap = ws.capacity, dim = dimension(), m = options_.control_points + 1;
+  const int cap = ws.stride, dim = dimension(), m = options_.control_points + 1;
   double* control = ws.control.data();
   for (int c = 0; c < 3; ++c) {
     const double s = scenario().start[c], t = scenario().goal[c];
@@ -100,7 +105,9 @@ void Problem::evaluate_batch(const double* xs, int count, BatchWorkspace& ws) co
     const double* xi = xs + static_cast<std::size_t>(p) * dim;
     for (int k = 0; k < dim; ++k) control[static_cast<std::size_t>(k + 3) * cap + p] = xi[k];
   }
-  spline_.evaluate_batch(control, cap, count, ws.waypoints.data());
+  // The spline over whole blocks of 8 too (the lanes past count hold an earlier batch's
+  // paths or zeros: finite, and dropped by the cost kernel).
+  spline_.evaluate_batch(control, cap, std::min(cap, (count + 7) / 8 * 8), ws.waypoints.data());
   cost_.evaluate_batch(ws.waypoints.data(), ws.waypoint_count, cap, count, ws.evaluations.data());
   if (has_lead_in_) {
     // The lead-in's turn needs only the first two waypoints: gather them per path.

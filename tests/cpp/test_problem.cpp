@@ -13,6 +13,7 @@
 
 #include "helpers.hpp"
 #include "hhpso/error.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/problem.hpp"
 #include "hhpso/scenario_generator.hpp"
 
@@ -191,8 +192,14 @@ void expect_same_bits(const Evaluation& a, const Evaluation& b, const std::strin
 
 TEST(Problem, BatchEvaluationEqualsTheSingleOneToTheLastBit) {
   // Random populations over the whole box and about the start–goal line (where the threats
-  // and zones are), of sizes around the kernel's 16 lanes, on every paper scenario.
+  // and zones are), of sizes around the kernel's 16 lanes, on every paper scenario, with the
+  // batch kernel of every instruction set this CPU has (hhpso/isa.hpp).
+  std::vector<Isa> levels{Isa::Baseline};
+  if (best_isa() == Isa::Avx2) levels.push_back(Isa::Avx2);
+  const Isa before = active_isa();
+  for (Isa isa : levels)
   for (int k = 1; k <= 4; ++k) {
+    set_active_isa(isa);
     for (int cp : {2, 4, 7}) {
       ProblemOptions o;
       o.control_points = cp;
@@ -225,8 +232,9 @@ TEST(Problem, BatchEvaluationEqualsTheSingleOneToTheLastBit) {
           Evaluation single;
           p.evaluate(xs.data() + static_cast<std::size_t>(q) * p.dimension(), ws, single);
           // evaluate_batch's results were overwritten by fitness_batch's identical chunks.
-          const std::string where = "scenario " + std::to_string(k) + " cp " + std::to_string(cp) + " count " +
-                                    std::to_string(count) + " path " + std::to_string(q);
+          const std::string where = std::string(isa_name(isa)) + " scenario " + std::to_string(k) + " cp " +
+                                    std::to_string(cp) + " count " + std::to_string(count) + " path " +
+                                    std::to_string(q);
           if (count <= batch.capacity) expect_same_bits(batch.evaluations[q], single, where);
           EXPECT_EQ(fit[q], p.fitness(xs.data() + static_cast<std::size_t>(q) * p.dimension(), 0.37, ws)) << where;
           // The batch's waypoints are the single evaluation's.
@@ -237,6 +245,7 @@ TEST(Problem, BatchEvaluationEqualsTheSingleOneToTheLastBit) {
       }
     }
   }
+  set_active_isa(before);
 }
 
 TEST(Problem, BatchFitnessTakesAnyCountInChunks) {

@@ -31,7 +31,9 @@ class CostModel {
   /// coordinate c of waypoint i of path p at soa[(3 i + c) · stride + p] (stride >= count),
   /// so that the loops over the paths vectorize. Gives out[p] equal, to the last bit, to
   /// evaluate() of path p: with stride 1 and one path the layout is the row-major n × 3
-  /// array, and both run the same code.
+  /// array, and both run the same code. The lanes count..stride−1 of each row may be read
+  /// (whole vectors are cheaper than remainders) but never change out[0, count): a stride
+  /// rounded up to a multiple of 8 with finite values there is fastest.
   void evaluate_batch(const double* soa, int n, int stride, int count, Evaluation* out) const;
   /// Full evaluation including the strict (segment-level) checks. Validates the array:
   /// it must be (n, 3) with n >= 2 and finite, else InvalidInput.
@@ -81,12 +83,17 @@ class CostModel {
   };
   /// Paths evaluated together by the batch kernel (its per-path sums live on the stack).
   static constexpr int kLanes = 16;
+  /// The kernel's vector loops run over whole blocks of this many paths where the layout has
+  /// room (8: one AVX-512 vector of doubles).
+  static constexpr int kLaneBlock = 8;
   void build_grid();
   int cell_of(double x, double y) const;
   /// The kernel behind both evaluate()s: `lanes` <= kLanes paths at soa (layout of
   /// evaluate_batch). kOnePath fixes stride and lanes to 1 for the single evaluation.
   template <bool kOnePath>
-  void evaluate_lanes(const double* soa, int n, int stride, int lanes, Evaluation* out) const;
+  void evaluate_lanes(const double* soa, int n, int stride, int lanes, int readable, Evaluation* out) const;
+  /// The batch kernel built for each instruction set (hhpso/isa.hpp), in cost.cpp.
+  struct Kernels;
   /// Radar and missile terms and the zone count of one interior waypoint.
   void add_hazards(double x, double y, double z, double& radar, double& missile, int& in_zones) const;
 

@@ -41,10 +41,12 @@ class Problem {
   };
   /// Per-thread scratch of the batch evaluation: up to `capacity` decision vectors at once,
   /// their control polygons and waypoints as structures of arrays (coordinate c of point j
-  /// of path p at [(3 j + c) · capacity + p]).
+  /// of path p at [(3 j + c) · stride + p], the stride `capacity` rounded up to a multiple of
+  /// 8 so that the kernels run over whole vectors).
   struct BatchWorkspace {
     BatchWorkspace(const Problem& problem, int capacity);
     int capacity;
+    int stride;
     int waypoint_count;  ///< n
     std::vector<double> control, waypoints;
     std::vector<Evaluation> evaluations;  ///< the last batch's breakdowns

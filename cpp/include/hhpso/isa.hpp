@@ -1,0 +1,30 @@
+#pragma once
+
+#include <string>
+
+namespace hhpso {
+
+/// The vector instruction sets the batch kernels (CostModel::evaluate_batch) are built for.
+///
+/// The library is compiled for the baseline of its target (SSE2 on x86-64) and carries the
+/// batch kernel once more, built for AVX2, chosen at run time when the CPU supports it
+/// (AVX-512 was measured no faster than AVX2 for these loops). Every level gives the same numbers to the last bit: the kernels use only
+/// operations IEEE 754 rounds exactly (+, −, ×, ÷, √, min, max, compare), in the same order,
+/// and never a fused multiply-add (the build has -ffp-contract=off). Only the speed differs.
+enum class Isa { Baseline, Avx2 };
+
+/// "baseline" or "avx2".
+const char* isa_name(Isa isa);
+/// The widest level this CPU (and this build) supports; Baseline off x86-64.
+Isa best_isa();
+/// The level the batch kernels use: best_isa() unless lowered by set_active_isa() or, at the
+/// first call, by the environment variable HHPSO_ISA (baseline or avx2; a level the CPU lacks
+/// falls back to the best it has, an unknown name is ignored).
+Isa active_isa();
+/// Choose the level (for benchmarks and for tests that compare the levels). Throws
+/// InvalidInput when the CPU or the build lacks it. Process-wide; safe from any thread.
+void set_active_isa(Isa isa);
+/// Parses "baseline" or "avx2"; throws InvalidInput naming the value otherwise.
+Isa parse_isa(const std::string& name);
+
+}  // namespace hhpso
