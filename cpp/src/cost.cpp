@@ -86,7 +86,7 @@ void CostModel::build_grid() {
     gx0_ = gy0_ = 0;
     cell_size_ = inv_cell_size_ = 1;
     cells_.assign(1, Cell{});
-    sites_.clear();
+    chunks_.clear();
     zone_items_.clear();
     outside_ = true;
     return;
@@ -146,23 +146,34 @@ void CostModel::build_grid() {
       }
   }
   // Each cell's sites copied in (radars, then missiles, in index order: the sums add up in
-  // the same order whatever the grid), its zones by index.
+  // the same order whatever the grid), four to a chunk; its zones by index.
   cells_.resize(n_cells);
-  sites_.clear();
+  chunks_.clear();
   zone_items_.clear();
-  auto site = [](const Vector3& p, double range) { return Site{p.x(), p.y(), p.z(), range * range}; };
+  // An unused slot: d² >= 0 > range², so its term is computed and then dropped (+0.0).
+  SiteChunk unused{};
+  for (int j = 0; j < kChunk; ++j) unused.range2[j] = -1.0;
+  auto add_sites = [&](const std::vector<int>& indices, auto site_of, double& top) {
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+      if (k % kChunk == 0) chunks_.push_back(unused);
+      const auto& site = site_of(indices[k]);
+      SiteChunk& chunk = chunks_.back();
+      const std::size_t j = k % kChunk;
+      chunk.x[j] = site.position.x(), chunk.y[j] = site.position.y(), chunk.z[j] = site.position.z();
+      chunk.range2[j] = site.range * site.range;
+      top = std::max(top, site.position.z() + std::sqrt(chunk.range2[j]));
+    }
+  };
   for (std::size_t c = 0; c < n_cells; ++c) {
     Cell& cell = cells_[c];
-    cell.radars = static_cast<int>(sites_.size());
-    for (int i : radars[c]) sites_.push_back(site(scenario_.radars[i].position, scenario_.radars[i].range));
-    cell.missiles = static_cast<int>(sites_.size());
-    for (int i : missiles[c]) sites_.push_back(site(scenario_.missiles[i].position, scenario_.missiles[i].range));
-    cell.sites_end = static_cast<int>(sites_.size());
     // Above every dome of the cell no site can reach a point (with room for rounding).
-    cell.sites_top = -kInf;
-    for (int k = cell.radars; k < cell.sites_end; ++k)
-      cell.sites_top = std::max(cell.sites_top, sites_[k].z + std::sqrt(sites_[k].range2));
-    if (cell.sites_end > cell.radars) cell.sites_top += 1e-6 * (1.0 + std::abs(cell.sites_top));
+    double top = -kInf;
+    cell.radars = static_cast<int>(chunks_.size());
+    add_sites(radars[c], [&](int i) -> const Radar& { return scenario_.radars[i]; }, top);
+    cell.missiles = static_cast<int>(chunks_.size());
+    add_sites(missiles[c], [&](int i) -> const Missile& { return scenario_.missiles[i]; }, top);
+    cell.sites_end = static_cast<int>(chunks_.size());
+    cell.sites_top = cell.sites_end > cell.radars ? top + 1e-6 * (1.0 + std::abs(top)) : -kInf;
     cell.zones = static_cast<int>(zone_items_.size());
     zone_items_.insert(zone_items_.end(), zones[c].begin(), zones[c].end());
     cell.zones_end = static_cast<int>(zone_items_.size());
@@ -182,36 +193,46 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(double x, double y, doubl
   if (c < 0) return;
   const Cell& cell = cells_[c];
   const RadarModel& model = scenario_.radar_model;
-  const Site* sites = sites_.data();
+  const SiteChunk* chunks = chunks_.data();
   const int sites_end = z > cell.sites_top ? cell.radars : cell.sites_end;  // above the domes: none
   const int missiles = std::min(cell.missiles, sites_end);
-  // A site out of range adds exactly +0.0 (no change), so the loops need no branch on the
-  // range test (it is taken or not at random, and a mispredicted branch costs more than the
-  // divisions); the sums are the same as those of the in-range sites alone.
+  // A site out of range adds exactly +0.0 (no change; so do the unused slots), so the loops
+  // need no branch on the range test (taken or not at random): a chunk's four terms are
+  // computed as one vector, then added in order, which gives the sums of the in-range sites
+  // alone, in index order.
+  double term[kChunk];
   if (model.zeta1 == 1.0) {
-    for (int k = cell.radars; k < missiles; ++k) {
-      const Site& s = sites[k];
-      const double sx = x - s.x, sy = y - s.y, sz = z - s.z;
-      const double d2 = sx * sx + sy * sy + sz * sz;
-      const double term = 1.0 / (1.0 + model.zeta2 * (d2 * d2 / model.sigma));
-      radar += d2 > s.range2 ? 0.0 : term;
+    for (int c = cell.radars; c < missiles; ++c) {
+      const SiteChunk& s = chunks[c];
+      for (int j = 0; j < kChunk; ++j) {
+        const double sx = x - s.x[j], sy = y - s.y[j], sz = z - s.z[j];
+        const double d2 = sx * sx + sy * sy + sz * sz;
+        const double t = 1.0 / (1.0 + model.zeta2 * (d2 * d2 / model.sigma));
+        term[j] = d2 > s.range2[j] ? 0.0 : t;
+      }
+      for (int j = 0; j < kChunk; ++j) radar += term[j];
     }
   } else {
-    for (int k = cell.radars; k < missiles; ++k) {
-      const Site& s = sites[k];
-      const double sx = x - s.x, sy = y - s.y, sz = z - s.z;
-      const double d2 = sx * sx + sy * sy + sz * sz;
-      if (d2 > s.range2) continue;
-      radar += 1.0 / (1.0 + model.zeta2 * std::pow(d2 * d2 / model.sigma, model.zeta1));
+    for (int c = cell.radars; c < missiles; ++c) {
+      const SiteChunk& s = chunks[c];
+      for (int j = 0; j < kChunk; ++j) {
+        const double sx = x - s.x[j], sy = y - s.y[j], sz = z - s.z[j];
+        const double d2 = sx * sx + sy * sy + sz * sz;
+        if (d2 > s.range2[j]) continue;
+        radar += 1.0 / (1.0 + model.zeta2 * std::pow(d2 * d2 / model.sigma, model.zeta1));
+      }
     }
   }
-  for (int k = missiles; k < sites_end; ++k) {
-    const Site& s = sites[k];
-    const double sx = x - s.x, sy = y - s.y, sz = z - s.z;
-    const double d2 = sx * sx + sy * sy + sz * sz;
-    const double r4 = s.range2 * s.range2;
-    const double term = r4 / (r4 + d2 * d2);
-    missile += d2 > s.range2 ? 0.0 : term;
+  for (int c = missiles; c < sites_end; ++c) {
+    const SiteChunk& s = chunks[c];
+    for (int j = 0; j < kChunk; ++j) {
+      const double sx = x - s.x[j], sy = y - s.y[j], sz = z - s.z[j];
+      const double d2 = sx * sx + sy * sy + sz * sz;
+      const double r4 = s.range2[j] * s.range2[j];
+      const double t = r4 / (r4 + d2 * d2);
+      term[j] = d2 > s.range2[j] ? 0.0 : t;
+    }
+    for (int j = 0; j < kChunk; ++j) missile += term[j];
   }
   for (int k = cell.zones; k < cell.zones_end; ++k)
     if (scenario_.no_fly_zones[zone_items_[k]].contains(Vector3(x, y, z))) {

@@ -72,14 +72,19 @@ class CostModel {
   void check_lead_in(const Points& lead_in) const;
 
  private:
-  // A cell's radar sites are sites_[radars, missiles), its missile sites
-  // sites_[missiles, sites_end), its zones zone_items_[zones, zones_end).
+  // The threat sites a cell's points can reach, four to a chunk in structure-of-arrays form
+  // (one chunk is one vector of four), radars in index order and then missiles, a chunk's
+  // unused slots filled with a site no point reaches: a cell's radar chunks are
+  // chunks_[radars, missiles), its missile chunks chunks_[missiles, sites_end), its zones
+  // zone_items_[zones, zones_end). Whole chunks keep the inner loops free of remainders
+  // (whose branches, on the number of sites a cell has, are mispredicted along a path).
+  static constexpr int kChunk = 4;
+  struct SiteChunk {
+    double x[kChunk], y[kChunk], z[kChunk], range2[kChunk];
+  };
   struct Cell {
     int radars = 0, missiles = 0, sites_end = 0, zones = 0, zones_end = 0;
     double sites_top = 0;  // no site reaches a point above this altitude
-  };
-  struct Site {
-    double x, y, z, range2;
   };
   /// Paths evaluated together by the batch kernel (its per-path sums live on the stack).
   static constexpr int kLanes = 16;
@@ -106,7 +111,7 @@ class CostModel {
   int gnx_ = 1, gny_ = 1;
   bool outside_ = true;  // no hazards: every point is outside the grid
   std::vector<Cell> cells_;
-  std::vector<Site> sites_;      // copied per cell, for the inner loops
+  std::vector<SiteChunk> chunks_;  // copied per cell, for the inner loops
   std::vector<int> zone_items_;
 };
 
