@@ -289,15 +289,15 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
     }
   }
 
-  // Interior waypoints 1..n-2: altitude (a terrain lookup per point: the loop over the paths
-  // vectorizes, the heights gathered), then threats and zones (a broad-phase cell per point:
-  // scalar).
+  // Interior waypoints 1..n-2: altitude (a terrain lookup per point), then threats and zones
+  // (a broad-phase cell per point). Scalar loops (gathers do not pay here), so over the
+  // paths there are, not whole vectors.
   double altitude[kLanes], radar[kLanes], missile[kLanes], min_clearance[kLanes];
   int in_zones[kLanes];
-  for (int p = 0; p < vlanes; ++p) altitude[p] = radar[p] = missile[p] = 0.0, min_clearance[p] = kInf, in_zones[p] = 0;
+  for (int p = 0; p < lanes; ++p) altitude[p] = radar[p] = missile[p] = 0.0, min_clearance[p] = kInf, in_zones[p] = 0;
   for (int i = 1; i + 1 < n; ++i) {
     const double *xs = at(i, 0), *ys = at(i, 1), *zs = at(i, 2);
-    for (int p = 0; p < vlanes; ++p) {
+    for (int p = 0; p < lanes; ++p) {
       const double clearance = zs[p] - terrain.height(xs[p], ys[p]);
       altitude[p] += std::max(0.0, clearance);
       min_clearance[p] = std::min(min_clearance[p], clearance);
