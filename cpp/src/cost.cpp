@@ -107,7 +107,6 @@ void CostModel::build_grid() {
   gx1_ = x1;
   gy1_ = y1;
   const std::size_t n_cells = static_cast<std::size_t>(gnx_) * gny_;
-  std::vector<std::vector<int>> radars(n_cells), missiles(n_cells), zones(n_cells);
   // The cells of the bounding box [lx, hx] × [ly, hy] (one cell of slack each side).
   auto cell_range = [&](double lx, double hx, double ly, double hy, int& i0, int& i1, int& j0, int& j1) {
     auto index = [&](double v, double origin, int n) {
@@ -117,24 +116,19 @@ void CostModel::build_grid() {
     i0 = std::max(0, index(lx, gx0_, gnx_) - 1), i1 = std::min(gnx_ - 1, index(hx, gx0_, gnx_) + 1);
     j0 = std::max(0, index(ly, gy0_, gny_) - 1), j1 = std::min(gny_ - 1, index(hy, gy0_, gny_) + 1);
   };
-  auto add_disc = [&](std::vector<std::vector<int>>& lists, int index, double cx, double cy, double r) {
+  // Calls visit(cell) for each cell a threat's disc meets.
+  auto disc_cells = [&](const Vector3& centre, double r, auto visit) {
     int i0, i1, j0, j1;
+    const double cx = centre.x(), cy = centre.y();
     cell_range(cx - r, cx + r, cy - r, cy + r, i0, i1, j0, j1);
     for (int cyi = j0; cyi <= j1; ++cyi)
       for (int cxi = i0; cxi <= i1; ++cxi) {
         const double rx0 = gx0_ + cxi * cell_size_, ry0 = gy0_ + cyi * cell_size_;
-        if (circle_meets_rect(cx, cy, r, rx0, ry0, rx0 + cell_size_, ry0 + cell_size_))
-          lists[cyi * gnx_ + cxi].push_back(index);
+        if (circle_meets_rect(cx, cy, r, rx0, ry0, rx0 + cell_size_, ry0 + cell_size_)) visit(cyi * gnx_ + cxi);
       }
   };
-  for (std::size_t i = 0; i < scenario_.radars.size(); ++i)
-    add_disc(radars, static_cast<int>(i), scenario_.radars[i].position.x(), scenario_.radars[i].position.y(),
-             scenario_.radars[i].range);
-  for (std::size_t i = 0; i < scenario_.missiles.size(); ++i)
-    add_disc(missiles, static_cast<int>(i), scenario_.missiles[i].position.x(), scenario_.missiles[i].position.y(),
-             scenario_.missiles[i].range);
-  for (std::size_t i = 0; i < scenario_.no_fly_zones.size(); ++i) {
-    const NoFlyZone& z = scenario_.no_fly_zones[i];
+  // Calls visit(cell) for each cell a zone's footprint box meets.
+  auto zone_cells = [&](const NoFlyZone& z, auto visit) {
     int i0, i1, j0, j1;
     cell_range(z.lower().x(), z.upper().x(), z.lower().y(), z.upper().y(), i0, i1, j0, j1);
     for (int cyi = j0; cyi <= j1; ++cyi)
@@ -142,23 +136,50 @@ void CostModel::build_grid() {
         const double rx0 = gx0_ + cxi * cell_size_, ry0 = gy0_ + cyi * cell_size_;
         if (z.lower().x() <= rx0 + cell_size_ && z.upper().x() >= rx0 && z.lower().y() <= ry0 + cell_size_ &&
             z.upper().y() >= ry0)
-          zones[cyi * gnx_ + cxi].push_back(static_cast<int>(i));
+          visit(cyi * gnx_ + cxi);
       }
-  }
+  };
+  // Each cell's items in index order, as flat lists (a count, then a fill: no list per cell
+  // to allocate; a plan builds this model once or twice, and that is part of its time).
+  struct CellLists {
+    std::vector<int> start, items;  // cell c's items are items[start[c], start[c + 1])
+  };
+  auto lists_of = [&](std::size_t count, auto cells_of) {
+    CellLists lists;
+    lists.start.assign(n_cells + 1, 0);
+    for (std::size_t i = 0; i < count; ++i) cells_of(i, [&](int c) { ++lists.start[c + 1]; });
+    for (std::size_t c = 0; c < n_cells; ++c) lists.start[c + 1] += lists.start[c];
+    lists.items.resize(static_cast<std::size_t>(lists.start[n_cells]));
+    std::vector<int> next(lists.start.begin(), lists.start.end() - 1);
+    for (std::size_t i = 0; i < count; ++i)
+      cells_of(i, [&](int c) { lists.items[static_cast<std::size_t>(next[c]++)] = static_cast<int>(i); });
+    return lists;
+  };
+  const CellLists radars = lists_of(scenario_.radars.size(), [&](std::size_t i, auto visit) {
+    disc_cells(scenario_.radars[i].position, scenario_.radars[i].range, visit);
+  });
+  const CellLists missiles = lists_of(scenario_.missiles.size(), [&](std::size_t i, auto visit) {
+    disc_cells(scenario_.missiles[i].position, scenario_.missiles[i].range, visit);
+  });
+  const CellLists zones =
+      lists_of(scenario_.no_fly_zones.size(), [&](std::size_t i, auto visit) { zone_cells(scenario_.no_fly_zones[i], visit); });
   // Each cell's sites copied in (radars, then missiles, in index order: the sums add up in
   // the same order whatever the grid), four to a chunk; its zones by index.
   cells_.resize(n_cells);
   chunks_.clear();
+  chunks_.reserve(n_cells + (radars.items.size() + missiles.items.size()) / kChunk + 1);
   zone_items_.clear();
+  zone_items_.reserve(zones.items.size());
   // An unused slot: d² >= 0 > range², so its term is computed and then dropped (+0.0).
   SiteChunk unused{};
   for (int j = 0; j < kChunk; ++j) unused.range2[j] = -1.0;
-  auto add_sites = [&](const std::vector<int>& indices, auto site_of, double& top) {
-    for (std::size_t k = 0; k < indices.size(); ++k) {
+  auto add_sites = [&](const CellLists& lists, std::size_t c, auto site_of, double& top) {
+    const int first = lists.start[c], count = lists.start[c + 1] - first;
+    for (int k = 0; k < count; ++k) {
       if (k % kChunk == 0) chunks_.push_back(unused);
-      const auto& site = site_of(indices[k]);
+      const auto& site = site_of(lists.items[static_cast<std::size_t>(first + k)]);
       SiteChunk& chunk = chunks_.back();
-      const std::size_t j = k % kChunk;
+      const int j = k % kChunk;
       chunk.x[j] = site.position.x(), chunk.y[j] = site.position.y(), chunk.z[j] = site.position.z();
       chunk.range2[j] = site.range * site.range;
       top = std::max(top, site.position.z() + std::sqrt(chunk.range2[j]));
@@ -169,13 +190,13 @@ void CostModel::build_grid() {
     // Above every dome of the cell no site can reach a point (with room for rounding).
     double top = -kInf;
     cell.radars = static_cast<int>(chunks_.size());
-    add_sites(radars[c], [&](int i) -> const Radar& { return scenario_.radars[i]; }, top);
+    add_sites(radars, c, [&](int i) -> const Radar& { return scenario_.radars[i]; }, top);
     cell.missiles = static_cast<int>(chunks_.size());
-    add_sites(missiles[c], [&](int i) -> const Missile& { return scenario_.missiles[i]; }, top);
+    add_sites(missiles, c, [&](int i) -> const Missile& { return scenario_.missiles[i]; }, top);
     cell.sites_end = static_cast<int>(chunks_.size());
     cell.sites_top = cell.sites_end > cell.radars ? top + 1e-6 * (1.0 + std::abs(top)) : -kInf;
     cell.zones = static_cast<int>(zone_items_.size());
-    zone_items_.insert(zone_items_.end(), zones[c].begin(), zones[c].end());
+    zone_items_.insert(zone_items_.end(), zones.items.begin() + zones.start[c], zones.items.begin() + zones.start[c + 1]);
     cell.zones_end = static_cast<int>(zone_items_.size());
   }
 }
