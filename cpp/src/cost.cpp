@@ -310,26 +310,23 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
     }
   }
 
-  // Interior waypoints 1..n-2: altitude (a terrain lookup per point), then threats and zones
-  // (a broad-phase cell per point). Scalar loops (gathers do not pay here), so over the
-  // paths there are, not whole vectors.
+  // Interior waypoints 1..n-2: altitude (a terrain lookup per point), threats and zones (a
+  // broad-phase cell per point). Scalar, one path after the other: consecutive waypoints of
+  // a path mostly share a cell, so the branches on a cell's contents are predicted, where
+  // taking the paths in turn at each waypoint would jump between cells.
   double altitude[kLanes], radar[kLanes], missile[kLanes], min_clearance[kLanes];
   int in_zones[kLanes];
-  for (int p = 0; p < lanes; ++p) altitude[p] = radar[p] = missile[p] = 0.0, min_clearance[p] = kInf, in_zones[p] = 0;
-  for (int i = 1; i + 1 < n; ++i) {
-    const double *xs = at(i, 0), *ys = at(i, 1), *zs = at(i, 2);
-    for (int p = 0; p < lanes; ++p) {
-      const double clearance = zs[p] - terrain.height(xs[p], ys[p]);
-      altitude[p] += std::max(0.0, clearance);
-      min_clearance[p] = std::min(min_clearance[p], clearance);
+  for (int p = 0; p < lanes; ++p) {
+    double alt = 0.0, lowest = kInf, r = 0.0, m = 0.0;
+    int zones = 0;
+    for (int i = 1; i + 1 < n; ++i) {
+      const double x = at(i, 0)[p], y = at(i, 1)[p], z = at(i, 2)[p];
+      const double clearance = z - terrain.height(x, y);
+      alt += std::max(0.0, clearance);
+      lowest = std::min(lowest, clearance);
+      add_hazards(x, y, z, r, m, zones);
     }
-    for (int p = 0; p < lanes; ++p) {
-      // Through locals, so that the inlined sums stay in registers.
-      double r = radar[p], m = missile[p];
-      int zones = in_zones[p];
-      add_hazards(xs[p], ys[p], zs[p], r, m, zones);
-      radar[p] = r, missile[p] = m, in_zones[p] = zones;
-    }
+    altitude[p] = alt, min_clearance[p] = lowest, radar[p] = r, missile[p] = m, in_zones[p] = zones;
   }
 
   const int interior = std::max(0, n - 2);
