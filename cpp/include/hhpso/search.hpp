@@ -116,8 +116,9 @@ class Search {
   const Problem* search_;
   const Problem* report_;
   PlannerOptions options_;
-  SegmentZoneTest zones_;         // the scenario's zones (strict success)
-  SegmentZoneTest search_zones_;  // the search's: inflated by margins.nfz
+  // The problems' own segment tests (built once a plan, shared by its runs and threads):
+  const SegmentZoneTest* zones_;         // the scenario's zones (strict success)
+  const SegmentZoneTest* search_zones_;  // the search's: inflated by margins.nfz
   bool tight_ = false;  // the search's CV differs from the report's
   Problem::Workspace ws_, report_ws_;
   Problem::BatchWorkspace batch_;
