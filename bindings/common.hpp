@@ -36,6 +36,7 @@ void bind_planner(py::module_& m);
 void bind_trajectory(py::module_& m);
 void bind_lcm(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_isa(py::module_& m);
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 

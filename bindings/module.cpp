@@ -29,4 +29,5 @@ PYBIND11_MODULE(_core, m) {
   bind_trajectory(m);
   bind_lcm(m);
   bind_sim(m);
+  bind_isa(m);
 }

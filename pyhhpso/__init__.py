@@ -51,6 +51,7 @@ from .trajectory import Trajectory, VehicleProfile, load_vehicle, make_trajector
 from .planner import CipdeOptions, CipsoOptions, GaOptions, JadeOptions, MwpsOptions
 from .explain import Reason, explain
 from ._core import AutoSize, AutoSizeScale
+from ._core import active_isa, best_isa, set_active_isa
 from . import hard_worlds
 
 try:

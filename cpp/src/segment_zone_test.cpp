@@ -10,6 +10,7 @@ namespace hhpso {
 
 SegmentZoneTest::SegmentZoneTest(const std::vector<NoFlyZone>& zones) {
   if (zones.empty()) return;
+  zones_.reserve(zones.size());
   gx0_ = gy0_ = std::numeric_limits<double>::infinity();
   gx1_ = gy1_ = -std::numeric_limits<double>::infinity();
   for (const NoFlyZone& nz : zones) {
@@ -42,18 +43,23 @@ SegmentZoneTest::SegmentZoneTest(const std::vector<NoFlyZone>& zones) {
   cell_ = std::max(extent / 32.0, 1e-3);
   gnx_ = std::max(1, static_cast<int>(std::ceil((gx1_ - gx0_) / cell_)));
   gny_ = std::max(1, static_cast<int>(std::ceil((gy1_ - gy0_) / cell_)));
-  std::vector<std::vector<int>> lists(static_cast<std::size_t>(gnx_) * gny_);
   auto cx = [&](double x) { return std::min(gnx_ - 1, std::max(0, static_cast<int>((x - gx0_) / cell_))); };
   auto cy = [&](double y) { return std::min(gny_ - 1, std::max(0, static_cast<int>((y - gy0_) / cell_))); };
+  // Each cell's zones in index order as one flat list: count, then fill (a plan builds this
+  // test for each of its problems, so no list per cell to allocate).
+  const std::size_t n_cells = static_cast<std::size_t>(gnx_) * gny_;
+  cells_.assign(n_cells + 1, 0);
+  for (const Zone& z : zones_)
+    for (int j = cy(z.y0); j <= cy(z.y1); ++j)
+      for (int i = cx(z.x0); i <= cx(z.x1); ++i) ++cells_[static_cast<std::size_t>(j * gnx_ + i) + 1];
+  for (std::size_t c = 0; c < n_cells; ++c) cells_[c + 1] += cells_[c];
+  items_.resize(static_cast<std::size_t>(cells_[n_cells]));
+  std::vector<int> next(cells_.begin(), cells_.end() - 1);
   for (std::size_t k = 0; k < zones_.size(); ++k) {
     const Zone& z = zones_[k];
     for (int j = cy(z.y0); j <= cy(z.y1); ++j)
-      for (int i = cx(z.x0); i <= cx(z.x1); ++i) lists[j * gnx_ + i].push_back(static_cast<int>(k));
-  }
-  cells_.assign(1, 0);
-  for (const auto& l : lists) {
-    items_.insert(items_.end(), l.begin(), l.end());
-    cells_.push_back(static_cast<int>(items_.size()));
+      for (int i = cx(z.x0); i <= cx(z.x1); ++i)
+        items_[static_cast<std::size_t>(next[static_cast<std::size_t>(j * gnx_ + i)]++)] = static_cast<int>(k);
   }
 }
 
