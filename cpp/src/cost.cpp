@@ -92,13 +92,15 @@ void CostModel::build_grid() {
     return;
   }
   outside_ = false;
-  // About 16 cells across the larger side: a 10 m threat on the paper's 100 m map then
-  // touches ~16 cells, and a waypoint is tested against a handful of hazards, not all. The
-  // cell size is a power of two (4 m there), so that finding a cell multiplies exactly.
+  // 32 to 64 cells across the larger side (2 m on the paper's maps): a waypoint is tested
+  // against the few hazards near it, and more cells lie above every dome of theirs (no site
+  // tested at all). Measured: 1.2x faster about the start–goal line than 16 to 32 cells,
+  // no faster with 64 to 128. The cell size is a power of two, so that finding a cell
+  // multiplies exactly.
   const double extent = std::max({x1 - x0, y1 - y0, 1e-6});
   int exponent = 0;
-  std::frexp(extent / 16.0, &exponent);
-  cell_size_ = std::ldexp(1.0, exponent - 1);  // the largest power of two <= extent / 16
+  std::frexp(extent / 32.0, &exponent);
+  cell_size_ = std::ldexp(1.0, exponent - 1);  // the largest power of two <= extent / 32
   inv_cell_size_ = 1.0 / cell_size_;
   gx0_ = x0;
   gy0_ = y0;
