@@ -418,8 +418,12 @@ void CostModel::check_waypoints(const Points& waypoints) const {
 
 bool CostModel::polyline_clear(const Points& waypoints, Evaluation& out) const {
   check_waypoints(waypoints);
-  out.first_segment_in_nfz = segment_test_.first_segment_hit(waypoints.data(), static_cast<int>(waypoints.rows()));
-  const double lowest = scenario_.terrain.min_clearance_along(waypoints.data(), static_cast<int>(waypoints.rows()));
+  return polyline_clear(waypoints.data(), static_cast<int>(waypoints.rows()), out);
+}
+
+bool CostModel::polyline_clear(const double* waypoints, int n, Evaluation& out) const {
+  out.first_segment_in_nfz = segment_test_.first_segment_hit(waypoints, n);
+  const double lowest = scenario_.terrain.min_clearance_along(waypoints, n);
   out.min_polyline_clearance = lowest;
   return out.first_segment_in_nfz < 0 && lowest >= scenario_.limits.h_safe;
 }
@@ -427,8 +431,9 @@ bool CostModel::polyline_clear(const Points& waypoints, Evaluation& out) const {
 Evaluation CostModel::evaluate(const Points& waypoints) const {
   check_waypoints(waypoints);
   Evaluation e;
-  evaluate(waypoints.data(), static_cast<int>(waypoints.rows()), e);
-  const bool clear = polyline_clear(waypoints, e);
+  const int n = static_cast<int>(waypoints.rows());
+  evaluate(waypoints.data(), n, e);
+  const bool clear = polyline_clear(waypoints.data(), n, e);  // checked above
   e.strict_success = e.conditions_met() == 5 && clear;
   return e;
 }

@@ -92,6 +92,8 @@ class CostModel {
   /// room (8: one AVX-512 vector of doubles).
   static constexpr int kLaneBlock = 8;
   void build_grid();
+  /// polyline_clear() of n checked waypoints (row-major n × 3).
+  bool polyline_clear(const double* waypoints, int n, Evaluation& out) const;
   int cell_of(double x, double y) const;
   /// The kernel behind both evaluate()s: `lanes` <= kLanes paths at soa (layout of
   /// evaluate_batch). kOnePath fixes stride and lanes to 1 for the single evaluation.
