@@ -32,6 +32,7 @@ void bind_collision(py::module_& m);
 void bind_cost(py::module_& m);
 void bind_problem(py::module_& m);
 void bind_auto_size(py::module_& m);
+void bind_route_seed(py::module_& m);
 void bind_planner(py::module_& m);
 void bind_trajectory(py::module_& m);
 void bind_lcm(py::module_& m);

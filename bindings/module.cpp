@@ -25,6 +25,7 @@ PYBIND11_MODULE(_core, m) {
   bind_cost(m);
   bind_problem(m);
   bind_auto_size(m);
+  bind_route_seed(m);
   bind_planner(m);
   bind_trajectory(m);
   bind_lcm(m);

@@ -66,6 +66,10 @@ overrides it; first_injection None means half the swarm.
       .def_readwrite("first_injection", &PsoOptions::first_injection)
       .def_readwrite("mission_margin", &PsoOptions::mission_margin)
       .def_readwrite("init_clearance_floor", &PsoOptions::init_clearance_floor)
+      .def_readwrite("route_seed", &PsoOptions::route_seed,
+                     "seed part of the swarm with RouteSeed routes where the world needs them")
+      .def_readwrite("route_share", &PsoOptions::route_share,
+                     "fraction of the initial swarm drawn from the route seeds")
       .def_property(
           "init_lateral_band",
           [](const PsoOptions& o) {

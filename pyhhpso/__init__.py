@@ -51,6 +51,7 @@ from .trajectory import Trajectory, VehicleProfile, load_vehicle, make_trajector
 from .planner import CipdeOptions, CipsoOptions, GaOptions, JadeOptions, MwpsOptions
 from .explain import Reason, explain
 from ._core import AutoSize, AutoSizeScale
+from ._core import RouteSeed
 from . import hard_worlds
 
 try:

@@ -30,11 +30,11 @@ _BOOL_OPTIONS = ("feasibility_first", "segment_checks", "strict_archive", "feasi
                  "repair", "until_strict")
 #: Settings of the PSO loop (hhpso, heuristic-pso, hybrid-pso), set on PlannerOptions.pso.
 _PSO_FLOATS = ("w", "c1", "c2", "velocity_clamp", "cauchy_scale", "injection_decay",
-               "mission_margin")
+               "mission_margin", "route_share")
 #: The pieces of HHPSO: None lets the algorithm decide, a bool overrides it.
 _PIECES = ("heuristic_init", "penalty_schedule", "mutation", "injection")
 _PSO_OPTIONS = _PSO_FLOATS + _PIECES + ("first_injection", "init_clearance_floor",
-                                         "init_lateral_band")
+                                         "init_lateral_band", "route_seed")
 _MARGIN_KEYS = ("altitude", "slope", "turn", "nfz")
 #: The baselines' settings, passed as one dict per algorithm (e.g. ``jade={"c": 0.1}``) and
 #: set on PlannerOptions.<name>: the integer fields, then the real ones.
@@ -145,8 +145,8 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
             setattr(o, name, _flag(name, value))
         elif name in _PSO_FLOATS:
             setattr(o.pso, name, _number(name, value))
-        elif name == "init_clearance_floor":
-            o.pso.init_clearance_floor = _flag(name, value)
+        elif name in ("init_clearance_floor", "route_seed"):
+            setattr(o.pso, name, _flag(name, value))
         elif name == "init_lateral_band":
             if value not in ("clamp", "truncate"):
                 raise ValueError(f"init_lateral_band must be 'clamp' or 'truncate', got {value!r}")
@@ -195,7 +195,8 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     as in the paper's replanning). The PSO loop's (set on ``options.pso``): w, c1, c2,
     velocity_clamp, cauchy_scale, injection_decay, first_injection (None: N/2),
     mission_margin, init_clearance_floor, init_lateral_band ("clamp" or "truncate"),
-    heuristic_init, penalty_schedule, mutation,
+    route_seed (seed part of the swarm with :class:`RouteSeed` routes where the world needs
+    them; on by default, off with ``paper``), route_share (that part, 1/3), heuristic_init, penalty_schedule, mutation,
     injection. The baselines' settings are one dict each, set on ``options.<name>``:
     ``ga={"crossover", "mutation", "elite_percent", "mutation_scale"}``, ``cipso={"w_max",
     "w_min", "c_max", "c_min", "mutation_rate", "mutation_scale", "velocity_clamp"}``,

@@ -16,6 +16,7 @@
 #include "hhpso/jade.hpp"
 #include "hhpso/mwps.hpp"
 #include "hhpso/pso.hpp"
+#include "hhpso/route_seed.hpp"
 #include "hhpso/search.hpp"
 
 namespace hhpso {
@@ -37,12 +38,13 @@ constexpr int kUntilStrictSlices = 8;
 
 }  // namespace
 
-std::unique_ptr<Optimizer> make_optimizer(const Problem& problem, const PlannerOptions& options) {
+std::unique_ptr<Optimizer> make_optimizer(const Problem& problem, const PlannerOptions& options,
+                                          const Swarm::Matrix* route_seeds) {
   switch (options.algorithm) {
     case Algorithm::Hhpso:
     case Algorithm::HeuristicPso:
     case Algorithm::HybridPso:
-      return std::make_unique<Pso>(problem, options);
+      return std::make_unique<Pso>(problem, options, route_seeds);
     case Algorithm::Ga:
       return std::make_unique<Ga>(options, problem.dimension(), problem.lower().data(),
                                   problem.upper().data());
@@ -111,13 +113,27 @@ namespace {
 
 using Clock = Search::Clock;
 
-/// One run of `options.algorithm` on `problems` from `seed`, until `deadline`
+/// The problems of a plan and the route seeds fitted to the searched one (none when the
+/// world does not need them), built once and shared by its runs.
+struct PlanProblems {
+  PlanProblems(const Scenario& scenario, const PlannerOptions& options, const RouteSeed* route)
+      : problems(scenario, options) {
+    if (route && route->active()) seeds = route->fit(problems.search());
+  }
+  SearchProblems problems;
+  Swarm::Matrix seeds;
+  const Swarm::Matrix* route_seeds() const { return seeds.rows() > 0 ? &seeds : nullptr; }
+};
+
+/// One run of `options.algorithm` on `plan` from `seed`, until `deadline`
 /// (Clock::time_point::max(): the iteration count).
-Result single_run(const SearchProblems& problems, const PlannerOptions& options,
+Result single_run(const PlanProblems& plan, const PlannerOptions& options,
                   std::uint64_t seed, Clock::time_point deadline) {
   if (options.cancelled()) throw Cancelled();
+  const SearchProblems& problems = plan.problems;
   Search search(problems.search(), problems.report(), options);
-  const std::unique_ptr<Optimizer> optimizer = make_optimizer(problems.search(), options);
+  const std::unique_ptr<Optimizer> optimizer =
+      make_optimizer(problems.search(), options, plan.route_seeds());
   return search.run(*optimizer, seed, Clock::now(), deadline);
 }
 
@@ -130,8 +146,8 @@ Clock::time_point end_of(const PlannerOptions& options, Clock::time_point t0) {
 
 /// restarts split the budget (or run their iterations) as given.
 Result plan_restarts(const Scenario& scenario, const PlannerOptions& options,
-                     Clock::time_point t0) {
-  const SearchProblems problems(scenario, options);
+                     const RouteSeed* route, Clock::time_point t0) {
+  const PlanProblems problems(scenario, options, route);
   const bool timed = options.time_budget_ms > 0;
   const int workers = std::min(options.threads, options.restarts);
   const Clock::time_point t_setup = Clock::now();
@@ -157,8 +173,8 @@ Result plan_restarts(const Scenario& scenario, const PlannerOptions& options,
 /// least options.iterations iterations) until one is strictly successful, then the rest of
 /// the budget on one long run a worker (the polish); the best plan of all wins.
 Result plan_until_strict(const Scenario& scenario, const PlannerOptions& options,
-                         Clock::time_point t0) {
-  const SearchProblems problems(scenario, options);
+                         const RouteSeed* route, Clock::time_point t0) {
+  const PlanProblems problems(scenario, options, route);
   const Clock::time_point end = end_of(options, t0);
   Clock::duration slice = (end - t0) / kUntilStrictSlices;
   const int workers = options.threads;
@@ -199,8 +215,20 @@ Result plan(const Scenario& scenario, const PlannerOptions& given) {
   given.validate();
   PlannerOptions options = given;
   options.problem = given.sized_problem(scenario);
-  Result best = options.until_strict ? plan_until_strict(scenario, options, t0)
-                                     : plan_restarts(scenario, options, t0);
+  // Route seeds for the PSO's heuristic initialization where the world needs them; with
+  // auto-sizing, a bent detour also gets the control points to follow it.
+  std::optional<RouteSeed> route;
+  if (options.pso.route_seed && options.pieces().heuristic_init &&
+      (options.algorithm == Algorithm::Hhpso || options.algorithm == Algorithm::HeuristicPso)) {
+    route.emplace(scenario);
+    if (options.auto_size) {
+      options.problem.control_points = route->control_points(options.problem.control_points);
+      options.problem.waypoints = route->waypoints(options.problem.waypoints);
+    }
+  }
+  const RouteSeed* seeds = route ? &*route : nullptr;
+  Result best = options.until_strict ? plan_until_strict(scenario, options, seeds, t0)
+                                     : plan_restarts(scenario, options, seeds, t0);
   best.algorithm = to_string(options.algorithm);
   best.seed = options.seed;
   best.scenario = scenario.name;

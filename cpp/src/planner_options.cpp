@@ -47,6 +47,8 @@ void validate_pso(const PsoOptions& o, int particles) {
           num(*o.first_injection));
   }
   require_at_least("pso.mission_margin", o.mission_margin, 0.0);
+  require_at_least("pso.route_share", o.route_share, 0.0);
+  require_at_most("pso.route_share", o.route_share, 1.0);
 }
 
 void require_unit(const std::string& field, double v) {
@@ -115,6 +117,7 @@ PlannerOptions PlannerOptions::paper(Algorithm algorithm) {
   o.repair = false;
   o.pso.init_clearance_floor = false;
   o.pso.velocity_clamp = 0.0;
+  o.pso.route_seed = false;
   o.auto_size = false;
   return o;
 }

@@ -21,10 +21,16 @@ HeuristicInitOptions init_options(const PsoOptions& o) {
 
 }  // namespace
 
-Pso::Pso(const Problem& problem, const PlannerOptions& options)
+Pso::Pso(const Problem& problem, const PlannerOptions& options,
+         const Swarm::Matrix* route_seeds)
     : options_(options), pieces_(options.pieces()), init_(problem, init_options(options.pso)) {
   options_.validate();
   const int n = options_.particles, dim = problem.dimension();
+  if (route_seeds && route_seeds->rows() > 0 && route_seeds->cols() == dim &&
+      pieces_.heuristic_init && options_.pso.route_seed) {
+    route_seeds_ = route_seeds;
+    routed_ = std::min(n, static_cast<int>(std::lround(options_.pso.route_share * n)));
+  }
   swarm_.x.setZero(n, dim);
   swarm_.v.setZero(n, dim);
   swarm_.best_x.setZero(n, dim);
@@ -64,10 +70,28 @@ void Pso::draw(Search& search, double* xi) {
     search.sample_uniform(xi);
 }
 
+void Pso::draw_routed(Search& search, int k, double* xi) {
+  const int count = static_cast<int>(route_seeds_->rows());
+  const int dim = swarm_.dimension();
+  const double* seed = route_seeds_->row(k % count).data();
+  // Jitter of up to kRouteJitter metres: enough to spread the copies, small against a gap.
+  constexpr double kRouteJitter = 1.0;
+  const double sigma = kRouteJitter * static_cast<double>(k / count) /
+                       std::max(1, (routed_ - 1) / count);
+  for (int d = 0; d < dim; ++d)
+    xi[d] = seed[d] + (k < count ? 0.0 : sigma * standard_normal(search.rng()));
+  search.enforce_bounds(xi, nullptr);
+}
+
 void Pso::initialize(Search& search, double r) {
   const int n = swarm_.size();
   swarm_.v.setZero();
-  for (int k = 0; k < n; ++k) draw(search, swarm_.x.row(k).data());
+  for (int k = 0; k < n; ++k) {
+    if (k < routed_)
+      draw_routed(search, k, swarm_.x.row(k).data());
+    else
+      draw(search, swarm_.x.row(k).data());
+  }
   search.evaluate_batch(swarm_.x.data(), n, swarm_.f.data(), swarm_.cv.data());
   swarm_.best_x = swarm_.x;
   swarm_.best_f = swarm_.f;

@@ -49,6 +49,13 @@ struct PsoOptions {
   /// How y^R is kept inside the mission band (section 3.2): clamped onto its edges (the
   /// default: it plans better, docs/model.md) or drawn from the window ∩ band.
   LateralBand init_lateral_band = LateralBand::Clamp;
+  /// Seed part of the initial swarm with coarse routes where the heuristic cannot reach a
+  /// strict plan: a detour through gaps in ground-to-sky zones, or the lengthened path of a
+  /// climb or descent too steep for the straight line (RouteSeed, route_seed.hpp). It
+  /// triggers only in such worlds: the paper's scenarios plan as without it.
+  bool route_seed = true;
+  /// Fraction of the initial swarm drawn from the route seeds when they trigger.
+  double route_share = 1.0 / 3.0;
 
   std::optional<bool> heuristic_init;    ///< section 3.2 rules (else uniform in the bounds)
   std::optional<bool> penalty_schedule;  ///< r_α = 10 α²/I_max² (else r = 10 throughout)

@@ -33,8 +33,11 @@ struct Swarm {
 class Pso final : public Optimizer {
  public:
   /// `problem` is the searched problem (Search::problem()), used by the heuristic
-  /// initialization; it must outlive the optimizer.
-  Pso(const Problem& problem, const PlannerOptions& options);
+  /// initialization; it must outlive the optimizer. `route_seeds` (may be null; rows of
+  /// problem.dimension() values, RouteSeed::fit) must outlive it too: with the heuristic
+  /// initialization on, pso.route_share of the initial swarm starts from them.
+  Pso(const Problem& problem, const PlannerOptions& options,
+      const Swarm::Matrix* route_seeds = nullptr);
 
   void initialize(Search& search, double r) override;
   /// select_global, move, then mutation and injection as the pieces say.
@@ -68,11 +71,16 @@ class Pso final : public Optimizer {
 
  private:
   void draw(Search& search, double* xi);
+  /// Particle k of the routed part of the initial swarm: route seed k mod R, the first R
+  /// as fitted, the others jittered more the later they come.
+  void draw_routed(Search& search, int k, double* xi);
   void consider_global(const Search& search, const double* xi, double f, double cv, double r);
 
   PlannerOptions options_;
   PlannerOptions::Pieces pieces_;
   HeuristicInitializer init_;
+  const Swarm::Matrix* route_seeds_ = nullptr;
+  int routed_ = 0;  // initial particles drawn from the route seeds
   Swarm swarm_;
   // Indices and scratch for sorting, preallocated.
   std::vector<int> order_, inject_order_;

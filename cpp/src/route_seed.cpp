@@ -1,0 +1,515 @@
+#include "hhpso/route_seed.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+
+#include <Eigen/QR>
+
+#include "hhpso/auto_size.hpp"
+#include "hhpso/limits.hpp"
+
+namespace hhpso {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+/// Grid cell (metres) and the largest grid: larger maps get coarser cells.
+constexpr double kCell = 1.0;
+constexpr double kMaxCells = 120000.0;
+/// The route keeps at least kMinClearance from every zone (cell centres) and pays for
+/// coming closer than kNearRange: a step there costs up to 1 + kNearCost times its length,
+/// so the route takes the middle of a gap and keeps off the zones where it has room.
+constexpr double kMinClearance = 0.5;
+constexpr double kNearRange = 4.0;
+constexpr double kNearCost = 4.0;
+/// A vertex of the shortened route that turns by more than this is a bend (radians).
+constexpr double kBendAngle = 20.0 * 3.14159265358979323846 / 180.0;
+/// The route's altitude is kept this far above H_safe over the terrain.
+constexpr double kAltitudeMargin = 1.0;
+
+/// Horizontal distance from p to a zone's footprint (negative or 0 inside).
+double footprint_distance(const NoFlyZone& zone, const Eigen::Vector2d& p) {
+  if (zone.shape() == NoFlyZone::Shape::Cylinder) return (p - zone.center()).norm() - zone.radius();
+  const Eigen::MatrixX2d& v = zone.vertices();  // counter-clockwise
+  const Eigen::Index k = v.rows();
+  bool inside = true;
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Eigen::Vector2d a = v.row(i).transpose(), b = v.row((i + 1) % k).transpose();
+    const Eigen::Vector2d ab = b - a, ap = p - a;
+    if (ab.x() * ap.y() - ab.y() * ap.x() < 0) inside = false;  // right of a CCW edge
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (ap - t * ab).norm());
+  }
+  return inside ? -best : best;
+}
+
+/// A zone the path cannot fly over nor under: it reaches the ceiling and comes down to the
+/// lower of the start's and goal's altitudes.
+bool ground_to_sky(const NoFlyZone& zone, const Scenario& s) {
+  return zone.z_max() >= s.bounds.z_max && zone.z_min() <= std::min(s.start.z(), s.goal.z());
+}
+
+/// The map as a grid of cells with each cell's distance to the nearest ground-to-sky zone,
+/// A* on it and line-of-sight tests.
+class Grid {
+ public:
+  explicit Grid(const Scenario& s) : s_(&s) {
+    const MapBounds& b = s.bounds;
+    const double w = b.x_max - b.x_min, h = b.y_max - b.y_min;
+    cell_ = std::max(kCell, std::sqrt(w * h / kMaxCells));
+    nx_ = static_cast<int>(std::ceil(w / cell_)) + 1;
+    ny_ = static_cast<int>(std::ceil(h / cell_)) + 1;
+    const double inf = std::numeric_limits<double>::infinity();
+    clearance_.assign(static_cast<std::size_t>(nx_) * ny_, inf);
+    // Exact distances near the zones (within kNearRange + a cell of their footprints).
+    const double reach = kNearRange + cell_;
+    for (const NoFlyZone& z : s.no_fly_zones) {
+      if (!ground_to_sky(z, s)) continue;
+      const int i0 = std::max(0, index_x(z.lower().x() - reach) - 1);
+      const int i1 = std::min(nx_ - 1, index_x(z.upper().x() + reach) + 1);
+      const int j0 = std::max(0, index_y(z.lower().y() - reach) - 1);
+      const int j1 = std::min(ny_ - 1, index_y(z.upper().y() + reach) + 1);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          double& c = clearance_[at(i, j)];
+          c = std::min(c, std::max(footprint_distance(z, centre(i, j)), 0.0));
+        }
+    }
+  }
+
+  double cell() const { return cell_; }
+  bool free(int c) const { return clearance_[c] >= kMinClearance + 0.5 * cell_; }
+
+  /// Lowest clearance along the segment a→b (sampled at a quarter cell), the cells at a
+  /// and b themselves left out.
+  double clearance_along(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const int ia = cell_of(a), ib = cell_of(b);
+    const double len = (b - a).norm();
+    const int steps = std::max(1, static_cast<int>(std::ceil(len / (0.25 * cell_))));
+    double low = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= steps; ++k) {
+      const int c = cell_of(a + (b - a) * (static_cast<double>(k) / steps));
+      if (c != ia && c != ib) low = std::min(low, clearance_[c]);
+    }
+    return low;
+  }
+  bool clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    return clearance_along(a, b) >= kMinClearance + 0.5 * cell_;
+  }
+
+  /// Cheapest 8-connected path of cell centres from a's cell to b's cell (empty if none),
+  /// a and b themselves as its ends: steps cost their length, more near the zones.
+  /// Diagonal steps need both side cells free.
+  std::vector<Eigen::Vector2d> cheapest(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    const int start = cell_of(a), goal = cell_of(b);
+    const std::size_t cells = clearance_.size();
+    std::vector<double> g(cells, std::numeric_limits<double>::infinity());
+    std::vector<int> parent(cells, -1);
+    std::vector<char> closed(cells, 0);
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    const int gi = goal % nx_, gj = goal / nx_;
+    auto heuristic = [&](int c) {  // octile distance: a step costs at least its length
+      const double dx = std::abs(c % nx_ - gi), dy = std::abs(c / nx_ - gj);
+      return cell_ * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
+    };
+    auto weight = [&](int c) {
+      return 1.0 + kNearCost * std::max(0.0, 1.0 - clearance_[c] / kNearRange);
+    };
+    g[start] = 0;
+    open.emplace(heuristic(start), start);
+    while (!open.empty()) {
+      const int c = open.top().second;
+      open.pop();
+      if (closed[c]) continue;
+      closed[c] = 1;
+      if (c == goal) break;
+      const int ci = c % nx_, cj = c / nx_;
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0) continue;
+          const int i = ci + di, j = cj + dj;
+          if (i < 0 || j < 0 || i >= nx_ || j >= ny_) continue;
+          const int n = at(i, j);
+          if (closed[n] || (!free(n) && n != goal)) continue;
+          if (di != 0 && dj != 0 && (!free(at(ci + di, cj)) || !free(at(ci, cj + dj)))) continue;
+          const double step = ((di != 0 && dj != 0) ? std::sqrt(2.0) : 1.0) * cell_ * weight(n);
+          if (g[c] + step < g[n]) {
+            g[n] = g[c] + step;
+            parent[n] = c;
+            open.emplace(g[n] + heuristic(n), n);
+          }
+        }
+    }
+    if (!closed[goal]) return {};
+    std::vector<Eigen::Vector2d> path;
+    for (int c = goal; c != start; c = parent[c]) path.push_back(centre(c % nx_, c / nx_));
+    path.push_back(a);
+    std::reverse(path.begin(), path.end());
+    path.back() = b;
+    return path;
+  }
+
+  /// The path shortened by line of sight: from each kept vertex straight to the farthest
+  /// later vertex it sees with no less clearance than the path had in between (so the
+  /// shortening does not pull the route out of a gap's middle onto its edge).
+  std::vector<Eigen::Vector2d> shorten(const std::vector<Eigen::Vector2d>& path) const {
+    std::vector<Eigen::Vector2d> out;
+    if (path.empty()) return out;
+    const std::size_t n = path.size();
+    std::vector<double> own(n);
+    for (std::size_t k = 0; k < n; ++k) own[k] = clearance_[cell_of(path[k])];
+    std::size_t i = 0;
+    out.push_back(path[0]);
+    std::vector<double> low(n);  // low[j]: the path's lowest clearance strictly between i and j
+    while (i + 1 < n) {
+      low[i + 1] = std::numeric_limits<double>::infinity();
+      for (std::size_t k = i + 2; k < n; ++k) low[k] = std::min(low[k - 1], own[k - 1]);
+      std::size_t j = n - 1;
+      for (; j > i + 1; --j) {
+        const double need = std::min(low[j], kNearRange);
+        if (clearance_along(path[i], path[j]) >= std::max(need, kMinClearance + 0.5 * cell_) - 1e-9)
+          break;
+      }
+      out.push_back(path[j]);
+      i = j;
+    }
+    return out;
+  }
+
+ private:
+  int index_x(double x) const {
+    return static_cast<int>(std::lround((x - s_->bounds.x_min) / cell_));
+  }
+  int index_y(double y) const {
+    return static_cast<int>(std::lround((y - s_->bounds.y_min) / cell_));
+  }
+  int at(int i, int j) const { return j * nx_ + i; }
+  int cell_of(const Eigen::Vector2d& p) const {
+    return at(std::clamp(index_x(p.x()), 0, nx_ - 1), std::clamp(index_y(p.y()), 0, ny_ - 1));
+  }
+  Eigen::Vector2d centre(int i, int j) const {
+    return {s_->bounds.x_min + i * cell_, s_->bounds.y_min + j * cell_};
+  }
+
+  const Scenario* s_;
+  double cell_ = kCell;
+  int nx_ = 0, ny_ = 0;
+  std::vector<double> clearance_;  // metres to the nearest ground-to-sky zone (capped: inf)
+};
+
+/// An upper bound on how far a route must leave the straight line to get round the
+/// ground-to-sky zones, without a grid: zones whose circumcircles come closer than two
+/// minimum clearances are one cluster (a route cannot pass between them), and a cluster
+/// near the line is passed on its narrower side, kNearRange beyond its extent across the
+/// line. Cheap (no grid) and never below the grid route's need, so worlds like the paper's
+/// scenarios, whose small zones are passed close to the line, skip the grid search.
+double detour_bound(const Scenario& s) {
+  std::vector<const NoFlyZone*> zones;
+  for (const NoFlyZone& z : s.no_fly_zones)
+    if (ground_to_sky(z, s)) zones.push_back(&z);
+  const std::size_t n = zones.size();
+  std::vector<std::size_t> root(n);
+  for (std::size_t i = 0; i < n; ++i) root[i] = i;
+  auto find = [&](std::size_t i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  const double join = 2.0 * (kMinClearance + kCell);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double gap = (zones[i]->center() - zones[j]->center()).norm() -
+                         zones[i]->circumradius() - zones[j]->circumradius();
+      if (gap < join) root[find(i)] = find(j);
+    }
+  const Eigen::Vector2d a = s.start.head<2>(), b = s.goal.head<2>();
+  const double length = (b - a).norm();
+  const Eigen::Vector2d u = (b - a) / length, normal(-u.y(), u.x());
+  // Per cluster: its extent across the line (lo, hi) and whether it comes near the segment.
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> lo(n, inf), hi(n, -inf);
+  std::vector<char> near(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t c = find(i);
+    const Eigen::Vector2d d = zones[i]->center() - a;
+    const double r = zones[i]->circumradius();
+    const double across = normal.dot(d), along = std::clamp(u.dot(d), 0.0, length);
+    lo[c] = std::min(lo[c], across - r);
+    hi[c] = std::max(hi[c], across + r);
+    if ((d - along * u).norm() < r + kNearRange) near[c] = 1;
+  }
+  double bound = 0.0;
+  for (std::size_t c = 0; c < n; ++c)
+    if (near[c]) bound = std::max(bound, std::min(std::max(hi[c], 0.0), std::max(-lo[c], 0.0)) + kNearRange);
+  return bound;
+}
+
+/// Vertices of a polyline that turn by more than kBendAngle.
+int count_bends(const std::vector<Eigen::Vector2d>& p) {
+  int bends = 0;
+  for (std::size_t k = 1; k + 1 < p.size(); ++k) {
+    const Eigen::Vector2d u = p[k] - p[k - 1], v = p[k + 1] - p[k];
+    const double c = u.dot(v) / std::max(u.norm() * v.norm(), 1e-12);
+    if (std::acos(std::clamp(c, -1.0, 1.0)) > kBendAngle) ++bends;
+  }
+  return bends;
+}
+
+/// A horizontal polyline given altitudes: linear in horizontal arc length from the start's
+/// to the goal's, kept H_safe + kAltitudeMargin above the terrain (sampled every `step` m).
+Points with_altitudes(const Scenario& s, const std::vector<Eigen::Vector2d>& xy, double step) {
+  std::vector<Eigen::Vector2d> dense;
+  for (std::size_t k = 0; k + 1 < xy.size(); ++k) {
+    const double len = (xy[k + 1] - xy[k]).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+    for (int i = 0; i < n; ++i) dense.push_back(xy[k] + (xy[k + 1] - xy[k]) * (double(i) / n));
+  }
+  dense.push_back(xy.back());
+  std::vector<double> arc(dense.size(), 0.0);
+  for (std::size_t k = 1; k < dense.size(); ++k) arc[k] = arc[k - 1] + (dense[k] - dense[k - 1]).norm();
+  const double total = std::max(arc.back(), 1e-12);
+  Points out(static_cast<Eigen::Index>(dense.size()), 3);
+  for (std::size_t k = 0; k < dense.size(); ++k) {
+    const double t = arc[k] / total;
+    double z = s.start.z() + t * (s.goal.z() - s.start.z());
+    if (k > 0 && k + 1 < dense.size())
+      z = std::max(z, s.terrain.height(dense[k].x(), dense[k].y()) + s.limits.h_safe + kAltitudeMargin);
+    out.row(static_cast<Eigen::Index>(k)) << dense[k].x(), dense[k].y(), z;
+  }
+  out.row(0) = s.start.transpose();
+  out.row(out.rows() - 1) = s.goal.transpose();
+  return out;
+}
+
+/// A sine bulge of height h to side `side` (+1 left of S→T) sampled at `samples` points.
+std::vector<Eigen::Vector2d> bulge(const Scenario& s, double h, double side, int samples) {
+  const Eigen::Vector2d a = s.start.head<2>(), b = s.goal.head<2>();
+  const Eigen::Vector2d d = b - a;
+  const double len = d.norm();
+  const Eigen::Vector2d normal = len > 0 ? Eigen::Vector2d(-d.y() / len, d.x() / len)
+                                         : Eigen::Vector2d(0.0, 1.0);
+  std::vector<Eigen::Vector2d> out(static_cast<std::size_t>(samples));
+  for (int i = 0; i < samples; ++i) {
+    const double t = static_cast<double>(i) / (samples - 1);
+    out[static_cast<std::size_t>(i)] = a + t * d + side * h * std::sin(kPi * t) * normal;
+  }
+  return out;
+}
+
+double horizontal_length(const Points& p) {
+  double total = 0.0;
+  for (Eigen::Index i = 1; i < p.rows(); ++i) total += (p.row(i).head<2>() - p.row(i - 1).head<2>()).norm();
+  return total;
+}
+
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// Least-squares decision control points whose waypoints follow `route`, clamped to the
+/// bounds; `waypoints` receives their waypoints.
+Eigen::VectorXd fit_route(const Problem& problem, const Points& route, Points& waypoints) {
+  const Eigen::MatrixXd& basis = problem.spline().basis();
+  const Eigen::Index n = basis.rows(), m = basis.cols() - 1, k = problem.decision_points();
+  const Scenario& s = problem.scenario();
+  const Points target = RouteSeed::resample(route, static_cast<int>(n));
+  Eigen::MatrixXd rhs(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    rhs.row(i) = target.row(i) - basis(i, 0) * s.start.transpose() - basis(i, m) * s.goal.transpose();
+  const Eigen::MatrixXd inner = basis.middleCols(1, k);
+  const Eigen::MatrixXd control = inner.colPivHouseholderQr().solve(rhs);  // k × 3
+  Eigen::VectorXd xi(3 * k);
+  for (Eigen::Index j = 0; j < k; ++j)
+    for (int c = 0; c < 3; ++c)
+      xi[3 * j + c] = std::clamp(control(j, c), problem.lower()[3 * j + c], problem.upper()[3 * j + c]);
+  Points polygon(m + 1, 3);
+  polygon.row(0) = s.start.transpose();
+  for (Eigen::Index j = 0; j < k; ++j) polygon.row(j + 1) << xi[3 * j], xi[3 * j + 1], xi[3 * j + 2];
+  polygon.row(m) = s.goal.transpose();
+  waypoints = problem.spline().evaluate(polygon);
+  return xi;
+}
+
+/// [S, ξ, T] as the problem's waypoints.
+Points waypoints_of(const Problem& problem, const Eigen::VectorXd& xi) {
+  const Scenario& s = problem.scenario();
+  const Eigen::Index m = problem.spline().control_points() - 1, k = problem.decision_points();
+  Points polygon(m + 1, 3);
+  polygon.row(0) = s.start.transpose();
+  for (Eigen::Index j = 0; j < k; ++j) polygon.row(j + 1) << xi[3 * j], xi[3 * j + 1], xi[3 * j + 2];
+  polygon.row(m) = s.goal.transpose();
+  return problem.spline().evaluate(polygon);
+}
+
+/// True if every segment of the waypoints climbs and descends within the limits.
+bool slopes_hold(const Scenario& s, const Points& w) {
+  for (Eigen::Index i = 0; i + 1 < w.rows(); ++i) {
+    const double run = (w.row(i + 1).head<2>() - w.row(i).head<2>()).norm();
+    const double rise = w(i + 1, 2) - w(i, 2);
+    if (!(run > 1e-9)) return false;
+    const double slope = rise / run, z = w(i, 2);
+    if (slope > s.limits.max_climb(z) || slope < s.limits.min_glide(z)) return false;
+  }
+  return true;
+}
+
+/// Refit the altitudes of `xi` to the lowest profile slopes at fraction u of the limits
+/// allow along its waypoints' horizontal arc length H: z(H) = max(floor, z_S − u·glide·H,
+/// z_T − u·climb·(H_total − H)), floor being H_safe + kAltitudeMargin above the terrain:
+/// down from the start, low over the ground, up to the goal. The objective's f2 pays for
+/// every metre above the ground, so the seed flies as low as the slopes let it. With u = 0
+/// the profile is the even one instead: linear in H from the start's altitude to the goal's.
+void fit_profile(const Problem& problem, double u, Eigen::VectorXd& xi) {
+  const Eigen::MatrixXd& basis = problem.spline().basis();
+  const Eigen::Index n = basis.rows(), m = basis.cols() - 1, k = problem.decision_points();
+  const Scenario& s = problem.scenario();
+  const VehicleLimits& lim = s.limits;
+  // The limits read at the ends of the altitude range (as AutoSize::scale does).
+  const double z_low = std::min({s.start.z(), s.goal.z(), s.terrain.min_height() + lim.h_safe});
+  const double z_high = std::max(s.start.z(), s.goal.z());
+  const double climb = u * std::min(lim.max_climb(z_low), lim.max_climb(z_high));
+  const double glide = u * std::min(-lim.min_glide(z_low), -lim.min_glide(z_high));
+  for (int pass = 0; pass < 2; ++pass) {
+    const Points w = waypoints_of(problem, xi);
+    Eigen::VectorXd arc = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 1; i < n; ++i) arc[i] = arc[i - 1] + (w.row(i).head<2>() - w.row(i - 1).head<2>()).norm();
+    if (!(arc[n - 1] > 0)) return;
+    Eigen::VectorXd rhs(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double floor = s.terrain.height(w(i, 0), w(i, 1)) + lim.h_safe + kAltitudeMargin;
+      const double z = u > 0 ? std::max({floor, s.start.z() - glide * arc[i],
+                                         s.goal.z() - climb * (arc[n - 1] - arc[i])})
+                             : s.start.z() + (s.goal.z() - s.start.z()) * arc[i] / arc[n - 1];
+      rhs[i] = z - basis(i, 0) * s.start.z() - basis(i, m) * s.goal.z();
+    }
+    const Eigen::VectorXd z = basis.middleCols(1, k).colPivHouseholderQr().solve(rhs);
+    for (Eigen::Index j = 0; j < k; ++j)
+      xi[3 * j + 2] = std::clamp(z[j], problem.lower()[3 * j + 2], problem.upper()[3 * j + 2]);
+  }
+}
+
+/// The lowest of the profiles of kProfileUses whose fitted waypoints keep the slope limits
+/// (the spline smooths a profile's corners, which can steepen its slopes), else the even one.
+void low_profile(const Problem& problem, Eigen::VectorXd& xi) {
+  Eigen::VectorXd trial = xi;
+  for (double u : RouteSeed::kProfileUses) {
+    trial = xi;
+    fit_profile(problem, u, trial);
+    if (slopes_hold(problem.scenario(), waypoints_of(problem, trial))) {
+      xi = trial;
+      return;
+    }
+  }
+  fit_profile(problem, 0.0, xi);
+}
+
+}  // namespace
+
+RouteSeed::RouteSeed(const Scenario& scenario) : scenario_(scenario) {
+  const Scenario& s = scenario_;
+  const Eigen::Vector2d a = s.start.head<2>(), b = s.goal.head<2>();
+  const double straight = (b - a).norm();
+  if (!(straight > 0)) return;
+
+  // Slope: the straight line breaks β(z) (descents only: see the header).
+  const AutoSize::Scale scale = AutoSize::scale(s);
+  if (s.goal.z() < s.start.z() && scale.required_horizontal > straight) {
+    required_horizontal_ = scale.required_horizontal;
+    need_ = Need::Slope;
+    // Per side, one route per slope use, shortest first: the swarm keeps the shortest that
+    // is strict.
+    for (double use : kSlopeUses)
+      for (double side : {1.0, -1.0}) {
+        // The sine bulge's height for the target length as a first route (fit() adjusts it
+        // to the fitted spline): L ≈ |ST|·sqrt(1 + (πh/|ST|)²/2) is close enough here.
+        const double ratio = required_horizontal_ / use / straight;
+        const double h = straight / kPi * std::sqrt(std::max(2.0 * (ratio * ratio - 1.0), 0.0));
+        routes_.push_back(with_altitudes(s, bulge(s, h, side, 200), 2.0));
+        sides_.push_back(side);
+        uses_.push_back(use);
+      }
+    return;
+  }
+
+  // Blocked: only if going round the zones near the line may need a wide detour.
+  if (detour_bound(s) <= kDetourTrigger * straight) return;
+  const Grid grid(s);
+  if (grid.clearance_along(a, b) >= kNearRange) return;
+  const std::vector<Eigen::Vector2d> path = grid.cheapest(a, b);
+  if (path.empty()) return;
+  const std::vector<Eigen::Vector2d> route = grid.shorten(path);
+  const Eigen::Vector2d u = (b - a) / straight;
+  for (const Eigen::Vector2d& p : route)
+    detour_ = std::max(detour_, std::abs(u.x() * (p - a).y() - u.y() * (p - a).x()));
+  bends_ = count_bends(route);
+  if (detour_ > kDetourTrigger * straight) {
+    need_ = Need::Blocked;
+    routes_.push_back(with_altitudes(s, route, grid.cell()));
+  }
+}
+
+int RouteSeed::control_points(int given) const {
+  if (need_ != Need::Blocked) return given;
+  return std::clamp(kControlPerBend * bends_, given, std::max(given, Limits::kMaxControlPoints));
+}
+
+int RouteSeed::waypoints(int given) const {
+  if (need_ != Need::Blocked) return given;
+  const Points& r = routes_[0];
+  double length = 0.0;
+  for (Eigen::Index i = 1; i < r.rows(); ++i) length += (r.row(i) - r.row(i - 1)).norm();
+  const double needed = std::ceil(length / kRouteSpacing) + 1.0;
+  const int cap = std::max(given, kMaxRouteWaypoints);
+  return needed >= cap ? cap : std::max(given, static_cast<int>(needed));
+}
+
+Points RouteSeed::resample(const Points& route, int n) {
+  Points out(n, 3);
+  const Eigen::Index k = route.rows();
+  std::vector<double> arc(static_cast<std::size_t>(k), 0.0);
+  for (Eigen::Index i = 1; i < k; ++i)
+    arc[i] = arc[i - 1] + (route.row(i) - route.row(i - 1)).norm();
+  const double total = arc.back();
+  Eigen::Index seg = 0;
+  for (int i = 0; i < n; ++i) {
+    const double s = total * i / (n - 1);
+    while (seg + 2 < k && arc[seg + 1] < s) ++seg;
+    const double len = arc[seg + 1] - arc[seg];
+    const double t = len > 0 ? std::clamp((s - arc[seg]) / len, 0.0, 1.0) : 0.0;
+    out.row(i) = route.row(seg) + t * (route.row(seg + 1) - route.row(seg));
+  }
+  out.row(0) = route.row(0);
+  out.row(n - 1) = route.row(k - 1);
+  return out;
+}
+
+Matrix RouteSeed::fit(const Problem& problem) const {
+  Matrix out(static_cast<Eigen::Index>(routes_.size()), problem.dimension());
+  Points waypoints;
+  for (std::size_t r = 0; r < routes_.size(); ++r) {
+    Eigen::VectorXd xi = fit_route(problem, routes_[r], waypoints);
+    if (need_ == Need::Slope) {
+      // Bisect the bulge's height until the fitted waypoints are long enough horizontally
+      // (the spline smooths the bulge, and the bounds may clip it).
+      const double target = required_horizontal_ / uses_[r];
+      const MapBounds& bd = scenario_.bounds;
+      double lo = 0.0, hi = std::max(bd.x_max - bd.x_min, bd.y_max - bd.y_min);
+      for (int it = 0; it < 40; ++it) {
+        const double h = 0.5 * (lo + hi);
+        fit_route(problem, with_altitudes(scenario_, bulge(scenario_, h, sides_[r], 200), 2.0),
+                  waypoints);
+        if (horizontal_length(waypoints) < target) lo = h; else hi = h;
+      }
+      xi = fit_route(problem, with_altitudes(scenario_, bulge(scenario_, hi, sides_[r], 200), 2.0),
+                     waypoints);
+      low_profile(problem, xi);
+    }
+    out.row(static_cast<Eigen::Index>(r)) = xi.transpose();
+  }
+  return out;
+}
+
+}  // namespace hhpso

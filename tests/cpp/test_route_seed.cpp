@@ -1,0 +1,181 @@
+// RouteSeed: routes through gaps in ground-to-sky walls and lengthened routes for steep
+// descents, fitted to control points; silent on the paper's scenarios; deterministic.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "helpers.hpp"
+#include "hhpso/auto_size.hpp"
+#include "hhpso/planner.hpp"
+#include "hhpso/problem.hpp"
+#include "hhpso/pso.hpp"
+#include "hhpso/route_seed.hpp"
+#include "hhpso/search.hpp"
+
+using namespace hhpso;
+using hhpso_test::flat_world;
+using hhpso_test::paper;
+
+namespace {
+
+/// A flat 200 m world, start and goal across it, a ground-to-sky wall at x = 100 from
+/// y = 0 to 200 with one 8 m gap at y = 150..158, far off the straight line y = 100.
+Scenario gap_world() {
+  Scenario s = flat_world();
+  s.bounds = MapBounds{0, 200, 0, 200, 100};
+  s.terrain = Terrain::flat(0, 0, 200, 200);
+  s.start = Vector3(15, 100, 10);
+  s.goal = Vector3(185, 100, 10);
+  s.no_fly_zones = {NoFlyZone::box(100, 75, 3, 150, 0),     // y = 0 .. 150
+                    NoFlyZone::box(100, 179, 3, 42, 0)};    // y = 158 .. 200
+  return s;
+}
+
+/// A flat 300 m world: the goal 80 m below the start only 100 m away (twice the glide limit).
+Scenario descent_world() {
+  Scenario s = flat_world();
+  s.bounds = MapBounds{0, 300, 0, 300, 150};
+  s.terrain = Terrain::flat(0, 0, 300, 300);
+  s.start = Vector3(100, 150, 100);
+  s.goal = Vector3(200, 150, 20);
+  return s;
+}
+
+/// True if the horizontal segment a→b, sampled every 5 cm, stays out of every zone's footprint.
+bool misses_zones(const Scenario& s, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const int n = std::max(2, static_cast<int>((b - a).head<2>().norm() / 0.05));
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector3d p = a + (b - a) * (double(i) / n);
+    for (const NoFlyZone& z : s.no_fly_zones)
+      if (z.contains_xy(p.x(), p.y())) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(RouteSeed, SilentOnThePaperScenarios) {
+  for (int k = 1; k <= 4; ++k) {
+    const RouteSeed r(paper(k));
+    EXPECT_EQ(r.need(), RouteSeed::Need::None) << "scenario " << k;
+    EXPECT_TRUE(r.routes().empty());
+    EXPECT_EQ(r.control_points(4), 4);
+  }
+}
+
+TEST(RouteSeed, BlockedRouteGoesThroughTheGapAndAvoidsTheZones) {
+  const Scenario s = gap_world();
+  const RouteSeed r(s);
+  ASSERT_EQ(r.need(), RouteSeed::Need::Blocked);
+  ASSERT_EQ(r.routes().size(), 1u);
+  const Points& route = r.routes()[0];
+  EXPECT_TRUE(route.row(0).isApprox(s.start.transpose()));
+  EXPECT_TRUE(route.row(route.rows() - 1).isApprox(s.goal.transpose()));
+  bool through_gap = false;
+  for (Eigen::Index i = 0; i + 1 < route.rows(); ++i) {
+    EXPECT_TRUE(misses_zones(s, route.row(i).transpose(), route.row(i + 1).transpose()))
+        << "segment " << i;
+    if (std::abs(route(i, 0) - 100) < 2) through_gap |= route(i, 1) > 150 && route(i, 1) < 158;
+  }
+  EXPECT_TRUE(through_gap);
+  EXPECT_GT(r.detour(), 40.0);  // the gap is 50 m off the line
+  EXPECT_GE(r.bends(), 1);
+}
+
+TEST(RouteSeed, IsDeterministic) {
+  const RouteSeed a(gap_world()), b(gap_world());
+  ASSERT_EQ(a.routes().size(), b.routes().size());
+  for (std::size_t k = 0; k < a.routes().size(); ++k)
+    EXPECT_TRUE((a.routes()[k].array() == b.routes()[k].array()).all());
+  const Problem p(gap_world());
+  EXPECT_TRUE((a.fit(p).array() == b.fit(p).array()).all());
+}
+
+TEST(RouteSeed, FitFollowsTheRouteInsideTheBounds) {
+  const Scenario s = gap_world();
+  const RouteSeed r(s);
+  const Problem p(s, ProblemOptions{35, 6});
+  const auto fit = r.fit(p);
+  ASSERT_EQ(fit.rows(), 1);
+  ASSERT_EQ(fit.cols(), p.dimension());
+  for (int d = 0; d < p.dimension(); ++d) {
+    EXPECT_GE(fit(0, d), p.lower()[d]);
+    EXPECT_LE(fit(0, d), p.upper()[d]);
+  }
+  // The fitted path bends towards the gap: its waypoints near the wall are well off the line.
+  const Points w = p.waypoints(fit.row(0).transpose());
+  double best = 1e9;
+  for (Eigen::Index i = 0; i < w.rows(); ++i)
+    if (std::abs(w(i, 0) - 100) < 10) best = std::min(best, std::abs(w(i, 1) - 154));
+  EXPECT_LT(best, 15.0);
+}
+
+TEST(RouteSeed, SlopeRoutesAreLongEnoughOnceFitted) {
+  const Scenario s = descent_world();
+  const RouteSeed r(s);
+  ASSERT_EQ(r.need(), RouteSeed::Need::Slope);
+  ASSERT_EQ(r.routes().size(), 8u);
+  const Problem p(s);
+  const auto fit = r.fit(p);
+  const double needed = AutoSize::scale(s).required_horizontal;
+  ASSERT_GT(needed, 100.0);
+  for (Eigen::Index k = 0; k < fit.rows(); ++k) {
+    const Points w = p.waypoints(fit.row(k).transpose());
+    double horizontal = 0;
+    for (Eigen::Index i = 1; i < w.rows(); ++i) horizontal += (w.row(i) - w.row(i - 1)).head<2>().norm();
+    EXPECT_GE(horizontal, needed / RouteSeed::kSlopeUses[0] - 1.0) << "route " << k;
+    // One route bulges left of S→T (+y here), the other right.
+    double side = 0;
+    for (Eigen::Index i = 0; i < w.rows(); ++i) side += w(i, 1) - 150;
+    EXPECT_GT(std::abs(side), 100.0);
+  }
+  EXPECT_LT((p.waypoints(fit.row(0).transpose()).col(1).array() - 150).sum() *
+                (p.waypoints(fit.row(1).transpose()).col(1).array() - 150).sum(),
+            0.0);
+}
+
+TEST(RouteSeed, SeedsEnterTheInitialSwarm) {
+  const Scenario s = gap_world();
+  const RouteSeed r(s);
+  PlannerOptions o;
+  const Problem p(s);
+  const auto fit = r.fit(p);
+  Search search(p, p, o);
+  search.reset(7);
+  Pso pso(p, o, &fit);
+  pso.initialize(search, 0.1);
+  EXPECT_TRUE((pso.swarm().x.row(0).array() == fit.row(0).array()).all());
+  // The other routed particles are jittered copies near it; the rest are heuristic draws.
+  EXPECT_LT((pso.swarm().x.row(5) - fit.row(0)).cwiseAbs().maxCoeff(), 5.0);
+  EXPECT_GT((pso.swarm().x.row(5) - fit.row(0)).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(RouteSeed, MakesTheGapWorldStrictAndIgnoresTheThreadCount) {
+  PlannerOptions o;
+  const Result plain = [&] {
+    PlannerOptions off = o;
+    off.pso.route_seed = false;
+    return plan(gap_world(), off);
+  }();
+  const Result seeded = plan(gap_world(), o);
+  EXPECT_TRUE(seeded.strict_success());
+  EXPECT_FALSE(plain.strict_success());  // the heuristic alone does not find the gap
+  o.restarts = 2;
+  o.threads = 1;
+  const Result one = plan(gap_world(), o);
+  o.threads = 2;
+  const Result two = plan(gap_world(), o);
+  EXPECT_EQ(one.fitness(), two.fitness());
+  EXPECT_TRUE((one.waypoints.array() == two.waypoints.array()).all());
+}
+
+TEST(RouteSeed, ClimbsAreLeftToTheHeuristic) {
+  Scenario s = descent_world();
+  std::swap(s.start, s.goal);
+  EXPECT_EQ(RouteSeed(s).need(), RouteSeed::Need::None);
+}
+
+TEST(RouteSeed, PaperConfigurationHasItOff) {
+  EXPECT_FALSE(PlannerOptions::paper().pso.route_seed);
+  EXPECT_TRUE(PlannerOptions{}.pso.route_seed);
+}
