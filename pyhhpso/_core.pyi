@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -1005,6 +1005,56 @@ class AutoSize:
         """
         Waypoints for scale, never fewer than floor.
         """
+class RouteSeed:
+    """
+    The route seeds a world needs (RouteSeed(scenario)). need is "none", "blocked" (ground-to-sky
+    zones force a detour: a shortest grid path around them, when it leaves the straight line by
+    more than DETOUR_TRIGGER x |ST|) or "slope" (a descent too steep for the glide limit on the
+    straight line: sine-bulge detours, left and right, long enough for SLOPE_USES of the limit,
+    flying the lowest profile at PROFILE_USES of the limits). Climbs are left to the heuristic.
+    routes are the polylines (k x 3, start to goal); fit(problem) gives their decision control
+    points (one row each), which the PSO puts in part of its initial swarm (pso.route_share).
+    """
+    CONTROL_PER_BEND: typing.ClassVar[int] = 2
+    DETOUR_TRIGGER: typing.ClassVar[float] = 0.15
+    MAX_ROUTE_WAYPOINTS: typing.ClassVar[int] = 150
+    PROFILE_USES: typing.ClassVar[list] = [0.9, 0.7, 0.5]
+    ROUTE_SPACING: typing.ClassVar[float] = 4.0
+    SLOPE_USES: typing.ClassVar[list] = [0.9, 0.65, 0.45, 0.3]
+    @staticmethod
+    def resample(route: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 3]"], n: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        ...
+    def __init__(self, scenario: Scenario) -> None:
+        ...
+    def control_points(self, given: typing.SupportsInt | typing.SupportsIndex = 4) -> int:
+        """
+        decision control points the route's bends call for (never fewer than given)
+        """
+    def fit(self, problem: Problem) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        the routes as decision vectors of problem, one row each
+        """
+    def waypoints(self, given: typing.SupportsInt | typing.SupportsIndex = 35) -> int:
+        """
+        waypoints the blocked route calls for (one every ROUTE_SPACING m, never fewer than given)
+        """
+    @property
+    def active(self) -> bool:
+        ...
+    @property
+    def bends(self) -> int:
+        ...
+    @property
+    def detour(self) -> float:
+        """
+        largest distance of the grid route's vertices from the line (m)
+        """
+    @property
+    def need(self) -> str:
+        ...
+    @property
+    def routes(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]]:
+        ...
 class ConstraintMargins:
     """
     Constraint margins used during the search only (results are always evaluated on the
@@ -1113,6 +1163,22 @@ class PsoOptions:
         ...
     @mission_margin.setter
     def mission_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def route_seed(self) -> bool:
+        """
+        seed part of the swarm with RouteSeed routes where the world needs them
+        """
+    @route_seed.setter
+    def route_seed(self, arg0: bool) -> None:
+        ...
+    @property
+    def route_share(self) -> float:
+        """
+        fraction of the initial swarm drawn from the route seeds
+        """
+    @route_share.setter
+    def route_share(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def velocity_clamp(self) -> float:

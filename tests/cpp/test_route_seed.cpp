@@ -18,16 +18,26 @@ using hhpso_test::paper;
 
 namespace {
 
-/// A flat 200 m world, start and goal across it, a ground-to-sky wall at x = 100 from
-/// y = 0 to 200 with one 8 m gap at y = 150..158, far off the straight line y = 100.
+/// Gap k of gap_world(): the wall's x and the gap's y range.
+struct Gap {
+  double x, y0, y1;
+};
+constexpr Gap kGaps[] = {{70, 150, 157}, {130, 43, 50}};
+
+/// A flat 200 m world, start and goal across it, two ground-to-sky walls across the whole
+/// map (x = 70 and x = 130), each with a 7 m gap far off the straight line y = 100, on
+/// opposite sides of it.
 Scenario gap_world() {
   Scenario s = flat_world();
   s.bounds = MapBounds{0, 200, 0, 200, 100};
   s.terrain = Terrain::flat(0, 0, 200, 200);
   s.start = Vector3(15, 100, 10);
   s.goal = Vector3(185, 100, 10);
-  s.no_fly_zones = {NoFlyZone::box(100, 75, 3, 150, 0),     // y = 0 .. 150
-                    NoFlyZone::box(100, 179, 3, 42, 0)};    // y = 158 .. 200
+  s.no_fly_zones.clear();
+  for (const Gap& g : kGaps) {
+    s.no_fly_zones.push_back(NoFlyZone::box(g.x, g.y0 / 2, 3, g.y0, 0));
+    s.no_fly_zones.push_back(NoFlyZone::box(g.x, (g.y1 + 200) / 2, 3, 200 - g.y1, 0));
+  }
   return s;
 }
 
@@ -71,15 +81,17 @@ TEST(RouteSeed, BlockedRouteGoesThroughTheGapAndAvoidsTheZones) {
   const Points& route = r.routes()[0];
   EXPECT_TRUE(route.row(0).isApprox(s.start.transpose()));
   EXPECT_TRUE(route.row(route.rows() - 1).isApprox(s.goal.transpose()));
-  bool through_gap = false;
-  for (Eigen::Index i = 0; i + 1 < route.rows(); ++i) {
+  for (Eigen::Index i = 0; i + 1 < route.rows(); ++i)
     EXPECT_TRUE(misses_zones(s, route.row(i).transpose(), route.row(i + 1).transpose()))
         << "segment " << i;
-    if (std::abs(route(i, 0) - 100) < 2) through_gap |= route(i, 1) > 150 && route(i, 1) < 158;
+  for (const Gap& g : kGaps) {
+    bool through = false;
+    for (Eigen::Index i = 0; i < route.rows(); ++i)
+      through |= std::abs(route(i, 0) - g.x) < 2 && route(i, 1) > g.y0 && route(i, 1) < g.y1;
+    EXPECT_TRUE(through) << "gap at x = " << g.x;
   }
-  EXPECT_TRUE(through_gap);
-  EXPECT_GT(r.detour(), 40.0);  // the gap is 50 m off the line
-  EXPECT_GE(r.bends(), 1);
+  EXPECT_GT(r.detour(), 40.0);  // the gaps are 50 m off the line
+  EXPECT_GE(r.bends(), 2);
 }
 
 TEST(RouteSeed, IsDeterministic) {
@@ -102,12 +114,14 @@ TEST(RouteSeed, FitFollowsTheRouteInsideTheBounds) {
     EXPECT_GE(fit(0, d), p.lower()[d]);
     EXPECT_LE(fit(0, d), p.upper()[d]);
   }
-  // The fitted path bends towards the gap: its waypoints near the wall are well off the line.
+  // The fitted path bends towards each gap: its waypoints near a wall are near the gap.
   const Points w = p.waypoints(fit.row(0).transpose());
-  double best = 1e9;
-  for (Eigen::Index i = 0; i < w.rows(); ++i)
-    if (std::abs(w(i, 0) - 100) < 10) best = std::min(best, std::abs(w(i, 1) - 154));
-  EXPECT_LT(best, 15.0);
+  for (const Gap& g : kGaps) {
+    double best = 1e9;
+    for (Eigen::Index i = 0; i < w.rows(); ++i)
+      if (std::abs(w(i, 0) - g.x) < 10) best = std::min(best, std::abs(w(i, 1) - 0.5 * (g.y0 + g.y1)));
+    EXPECT_LT(best, 15.0) << "gap at x = " << g.x;
+  }
 }
 
 TEST(RouteSeed, SlopeRoutesAreLongEnoughOnceFitted) {
