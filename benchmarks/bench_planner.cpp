@@ -69,6 +69,8 @@ void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   else if (key == "first_injection") o.pso.first_injection = d;
   else if (key == "mission_margin") o.pso.mission_margin = d;
   else if (key == "init_clearance_floor") o.pso.init_clearance_floor = as_bool(v);
+  else if (key == "route_seed") o.pso.route_seed = as_bool(v);
+  else if (key == "route_share") o.pso.route_share = d;
   else if (key == "init_lateral_band")
     o.pso.init_lateral_band = v == "truncate" ? LateralBand::Truncate : LateralBand::Clamp;
   else if (key == "heuristic_init") o.pso.heuristic_init = as_bool(v);
