@@ -203,12 +203,13 @@ class Grid {
   std::vector<double> clearance_;  // metres to the nearest ground-to-sky zone (capped: inf)
 };
 
-/// An upper bound on how far a route must leave the straight line to get round the
-/// ground-to-sky zones, without a grid: zones whose circumcircles come closer than two
-/// minimum clearances are one cluster (a route cannot pass between them), and a cluster
+/// A generous estimate, without a grid, of how far a route must leave the straight line to
+/// get round the ground-to-sky zones: zones whose circumcircles come closer than two
+/// minimum clearances are one cluster (taken as impassable between them), and a cluster
 /// near the line is passed on its narrower side, kNearRange beyond its extent across the
-/// line. Cheap (no grid) and never below the grid route's need, so worlds like the paper's
-/// scenarios, whose small zones are passed close to the line, skip the grid search.
+/// line (circumcircles overstate the extents). Where even this stays below the trigger, as
+/// on the paper's scenarios, whose small zones are passed close to the line, the grid
+/// search is skipped.
 double detour_bound(const Scenario& s) {
   std::vector<const NoFlyZone*> zones;
   for (const NoFlyZone& z : s.no_fly_zones)
