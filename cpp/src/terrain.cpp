@@ -214,7 +214,8 @@ namespace {
 /// the clamped border's, whose kinks are where the other coordinate crosses a grid line. So
 /// each walk is bounded by the grid's size, however far the segment reaches.
 struct Family {
-  double s0, s1, lo, hi;
+  double s0 = 0, s1 = 0, lo = 0, hi = 0;
+  Family() = default;
   Family(double s0_, double s1_, double g_min, double g_max)
       : s0(s0_), s1(s1_), lo(std::max(std::min(s0_, s1_), g_min)), hi(std::min(std::max(s0_, s1_), g_max)) {}
 };
@@ -231,24 +232,36 @@ struct Segment {
   }
 };
 
-/// The plain walk: every crossing, in the order the minimum has always been taken (which
-/// matters only for NaN).
+/// The families of lines that segment `seg` can cross.
+void families(const Terrain& terrain, const Segment& seg, Family* out) {
+  const double umax = static_cast<double>(terrain.cols() - 1), vmax = static_cast<double>(terrain.rows() - 1);
+  out[0] = Family(seg.u[0], seg.u[1], 0.0, umax);
+  out[1] = Family(seg.v[0], seg.v[1], 0.0, vmax);
+  out[2] = Family(seg.u[0] - seg.v[0], seg.u[1] - seg.v[1], -vmax, umax);
+}
+
+/// Lowers `lowest` by the clearance at every interior crossing of the segment, in the order
+/// the minimum has always been taken (which matters only for NaN).
+void every_crossing(const Terrain& terrain, const Segment& seg, double& lowest) {
+  Family fams[3];
+  families(terrain, seg, fams);
+  for (const Family& f : fams) {
+    if (f.s0 == f.s1) continue;
+    for (double g = std::ceil(f.lo); g <= f.hi; g += 1.0) {
+      const double t = (g - f.s0) / (f.s1 - f.s0);
+      if (t > 0.0 && t < 1.0) lowest = std::min(lowest, seg.clearance(terrain, t));
+    }
+  }
+}
+
+/// The plain walk over one segment: its ends, then every crossing.
 double plain_walk(const Terrain& terrain, const double* a, const double* b) {
   const double s = terrain.spacing();
   const double u[2] = {(a[0] - terrain.x0()) / s, (b[0] - terrain.x0()) / s};
   const double v[2] = {(a[1] - terrain.y0()) / s, (b[1] - terrain.y0()) / s};
   const Segment seg(a, b, u, v);
   double best = std::min(seg.clearance(terrain, 0.0), seg.clearance(terrain, 1.0));
-  if (terrain.is_flat()) return best;
-  const double umax = static_cast<double>(terrain.cols() - 1), vmax = static_cast<double>(terrain.rows() - 1);
-  for (const Family& f : {Family(u[0], u[1], 0.0, umax), Family(v[0], v[1], 0.0, vmax),
-                          Family(u[0] - v[0], u[1] - v[1], -vmax, umax)}) {
-    if (f.s0 == f.s1) continue;
-    for (double g = std::ceil(f.lo); g <= f.hi; g += 1.0) {
-      const double t = (g - f.s0) / (f.s1 - f.s0);
-      if (t > 0.0 && t < 1.0) best = std::min(best, seg.clearance(terrain, t));
-    }
-  }
+  if (!terrain.is_flat()) every_crossing(terrain, seg, best);
   return best;
 }
 
@@ -423,19 +436,10 @@ double Terrain::min_clearance_along(const double* points, int n) const {
     u[0] = u[1], v[0] = v[1];
     u[1] = (b[0] - x0_) / spacing_, v[1] = (b[1] - y0_) / spacing_;
     const Segment seg(points + 3 * i, b, u, v);
-    if (walk.usable()) {
+    if (walk.usable())
       walk.interior(seg, lowest);
-    } else {
-      const double umax = static_cast<double>(cols() - 1), vmax = static_cast<double>(rows() - 1);
-      for (const Family& f : {Family(u[0], u[1], 0.0, umax), Family(v[0], v[1], 0.0, vmax),
-                              Family(u[0] - v[0], u[1] - v[1], -vmax, umax)}) {
-        if (f.s0 == f.s1) continue;
-        for (double g = std::ceil(f.lo); g <= f.hi; g += 1.0) {
-          const double t = (g - f.s0) / (f.s1 - f.s0);
-          if (t > 0.0 && t < 1.0) lowest = std::min(lowest, seg.clearance(*this, t));
-        }
-      }
-    }
+    else
+      every_crossing(*this, seg, lowest);
   }
   return lowest;
 }
