@@ -349,8 +349,8 @@ class PrunedWalk {
   /// The highest grid node in columns l0..l1, rows k0..k1. A piece spans at most
   /// kPieceCells + 2 rows (unless capped by kMaxPieces): then each column reads a fixed
   /// window of kWindow consecutive rows that holds k0..k1 (more nodes can only raise the
-  /// maximum, which keeps it a bound), a loop without a data-dependent exit that the
-  /// compiler turns into vector maxima.
+  /// maximum, which keeps it a bound), an inner loop without a data-dependent exit to
+  /// mispredict.
   double highest_node(Eigen::Index l0, Eigen::Index l1, Eigen::Index k0, Eigen::Index k1) const {
     constexpr int kWindow = static_cast<int>(kPieceCells) + 2;
     const Eigen::Index rows = terrain_.rows();
