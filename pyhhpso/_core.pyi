@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'algorithm_names', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'active_isa', 'algorithm_names', 'best_isa', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -1755,9 +1755,17 @@ class Simulator:
     @property
     def scale(self) -> float:
         ...
+def active_isa() -> str:
+    """
+    The instruction set the batch kernels use now (best_isa() unless lowered by set_active_isa or the HHPSO_ISA environment variable). Every level gives the same numbers to the last bit; only the speed differs.
+    """
 def algorithm_names() -> list[str]:
     """
     The algorithms plan() knows.
+    """
+def best_isa() -> str:
+    """
+    The widest instruction set of the batch kernels this CPU supports: 'avx2' or 'baseline'.
     """
 def generate_scenario(options: GeneratorOptions) -> Scenario:
     """
@@ -1796,6 +1804,10 @@ def radar_probability(d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
 def restart_seed(seed: typing.SupportsInt | typing.SupportsIndex, restart: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
     Seed of restart k of a plan seeded `seed`.
+    """
+def set_active_isa(name: str) -> None:
+    """
+    Choose the batch kernels' instruction set, 'baseline' or 'avx2' (process-wide). Raises ValueError for an unknown name or one this CPU lacks.
     """
 def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '') -> tuple:
     """
