@@ -20,6 +20,8 @@
 #include <ctime>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "hhpso/hhpso.hpp"
@@ -50,6 +52,21 @@ double now_ms(bool cpu_time) {
 
 bool as_bool(const std::string& v) { return v == "1" || v == "true" || v == "on" || v == "yes"; }
 
+// The route seeds' keys, where the library has them (this file builds against older
+// versions too, for benchmarks/speed.py).
+template <class P, class = void>
+struct HasRouteSeed : std::false_type {};
+template <class P>
+struct HasRouteSeed<P, std::void_t<decltype(std::declval<P&>().route_seed)>> : std::true_type {};
+template <class P>
+bool apply_route_seed(P& pso, const std::string& key, const std::string& v) {
+  if constexpr (HasRouteSeed<P>::value) {
+    if (key == "route_seed") return pso.route_seed = as_bool(v), true;
+    if (key == "route_share") return pso.route_share = std::atof(v.c_str()), true;
+  }
+  return false;
+}
+
 void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   const double d = std::atof(v.c_str());
   if (key == "particles") o.particles = std::atoi(v.c_str());
@@ -69,8 +86,8 @@ void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   else if (key == "first_injection") o.pso.first_injection = d;
   else if (key == "mission_margin") o.pso.mission_margin = d;
   else if (key == "init_clearance_floor") o.pso.init_clearance_floor = as_bool(v);
-  else if (key == "route_seed") o.pso.route_seed = as_bool(v);
-  else if (key == "route_share") o.pso.route_share = d;
+  else if (apply_route_seed(o.pso, key, v)) {
+  }
   else if (key == "init_lateral_band")
     o.pso.init_lateral_band = v == "truncate" ? LateralBand::Truncate : LateralBand::Clamp;
   else if (key == "heuristic_init") o.pso.heuristic_init = as_bool(v);
