@@ -89,7 +89,7 @@ class CostModel {
   /// Paths evaluated together by the batch kernel (its per-path sums live on the stack).
   static constexpr int kLanes = 16;
   /// The kernel's vector loops run over whole blocks of this many paths where the layout has
-  /// room (8: one AVX-512 vector of doubles).
+  /// room (8: two AVX2 vectors of doubles, four SSE2 ones).
   static constexpr int kLaneBlock = 8;
   void build_grid();
   /// polyline_clear() of n checked waypoints (row-major n × 3).

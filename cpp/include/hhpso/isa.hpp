@@ -8,9 +8,10 @@ namespace hhpso {
 ///
 /// The library is compiled for the baseline of its target (SSE2 on x86-64) and carries the
 /// batch kernel once more, built for AVX2, chosen at run time when the CPU supports it
-/// (AVX-512 was measured no faster than AVX2 for these loops). Every level gives the same numbers to the last bit: the kernels use only
-/// operations IEEE 754 rounds exactly (+, −, ×, ÷, √, min, max, compare), in the same order,
-/// and never a fused multiply-add (the build has -ffp-contract=off). Only the speed differs.
+/// (AVX-512 was measured no faster than AVX2 for these loops). Every level gives the same
+/// numbers to the last bit: the kernels use only operations IEEE 754 rounds exactly (+, −,
+/// ×, ÷, √, min, max, compare), in the same order, and never a fused multiply-add (the build
+/// has -ffp-contract=off). Only the speed differs.
 enum class Isa { Baseline, Avx2 };
 
 /// "baseline" or "avx2".
