@@ -225,8 +225,8 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(double x, double y, doubl
   // alone, in index order.
   double term[kChunk];
   if (model.zeta1 == 1.0) {
-    for (int c = cell.radars; c < missiles; ++c) {
-      const SiteChunk& s = chunks[c];
+    for (int k = cell.radars; k < missiles; ++k) {
+      const SiteChunk& s = chunks[k];
       for (int j = 0; j < kChunk; ++j) {
         const double sx = x - s.x[j], sy = y - s.y[j], sz = z - s.z[j];
         const double d2 = sx * sx + sy * sy + sz * sz;
@@ -236,8 +236,8 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(double x, double y, doubl
       for (int j = 0; j < kChunk; ++j) radar += term[j];
     }
   } else {
-    for (int c = cell.radars; c < missiles; ++c) {
-      const SiteChunk& s = chunks[c];
+    for (int k = cell.radars; k < missiles; ++k) {
+      const SiteChunk& s = chunks[k];
       for (int j = 0; j < kChunk; ++j) {
         const double sx = x - s.x[j], sy = y - s.y[j], sz = z - s.z[j];
         const double d2 = sx * sx + sy * sy + sz * sz;
@@ -246,8 +246,8 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(double x, double y, doubl
       }
     }
   }
-  for (int c = missiles; c < sites_end; ++c) {
-    const SiteChunk& s = chunks[c];
+  for (int k = missiles; k < sites_end; ++k) {
+    const SiteChunk& s = chunks[k];
     for (int j = 0; j < kChunk; ++j) {
       const double sx = x - s.x[j], sy = y - s.y[j], sz = z - s.z[j];
       const double d2 = sx * sx + sy * sy + sz * sz;
@@ -272,7 +272,7 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
   // The loops that vectorize run over whole vectors where the layout has the room (`readable`
   // lanes from w): a lane beyond `lanes` is computed and dropped, which is cheaper than the
   // scalar remainder loop the compiler would add (with a branch per turn).
-  const int vlanes = kOnePath ? 1 : std::min(readable_arg, (lanes_arg + kLaneBlock - 1) / kLaneBlock * kLaneBlock);
+  const int vlanes = kOnePath ? 1 : std::min(readable_arg, (lanes_arg + kBatchBlock - 1) / kBatchBlock * kBatchBlock);
   const Terrain& terrain = scenario_.terrain;
   const VehicleLimits& limits = scenario_.limits;
   const double c0 = limits.climb[0], c1 = limits.climb[1], c2 = limits.climb[2];
@@ -368,18 +368,21 @@ void CostModel::evaluate(const double* w, int n, Evaluation& e) const {
 
 // The batch kernel once per instruction set: the same source inlined into functions built for
 // each target, so the loops over the paths vectorize 2 or 4 wide (AVX-512's 8 measured no
-// faster than AVX2 here). Same operations in the
-// same order, none fused: the same bits from each (tests/cpp/test_cost.cpp compares them).
+// faster than AVX2 here). Same operations in the same order, none fused: the same bits from
+// each (tests/cpp/test_problem.cpp compares them).
 struct CostModel::Kernels {
-  static void baseline(const CostModel& m, const double* soa, int n, int stride, int count, Evaluation* out) {
+  HHPSO_ALWAYS_INLINE static void run(const CostModel& m, const double* soa, int n, int stride, int count,
+                                      Evaluation* out) {
     for (int p0 = 0; p0 < count; p0 += kLanes)
       m.evaluate_lanes<false>(soa + p0, n, stride, std::min(kLanes, count - p0), stride - p0, out + p0);
+  }
+  static void baseline(const CostModel& m, const double* soa, int n, int stride, int count, Evaluation* out) {
+    run(m, soa, n, stride, count, out);
   }
 #if defined(HHPSO_X86_DISPATCH)
   __attribute__((target("avx2"))) static void avx2(const CostModel& m, const double* soa, int n, int stride,
                                                     int count, Evaluation* out) {
-    for (int p0 = 0; p0 < count; p0 += kLanes)
-      m.evaluate_lanes<false>(soa + p0, n, stride, std::min(kLanes, count - p0), stride - p0, out + p0);
+    run(m, soa, n, stride, count, out);
   }
 #endif
 };

@@ -17,7 +17,8 @@ Problem::BatchWorkspace::BatchWorkspace(const Problem& problem, int capacity_)
   if (capacity > Limits::kMaxParticles)
     throw InvalidInput("batch capacity must be <= " + std::to_string(Limits::kMaxParticles) + ", got " +
                        std::to_string(capacity));
-  stride = (capacity + 7) / 8 * 8;
+  constexpr int block = CostModel::kBatchBlock;
+  stride = (capacity + block - 1) / block * block;
   // Zeros in the lanes no batch has used yet: the padding lanes compute on finite numbers.
   control.assign(static_cast<std::size_t>(problem.decision_points() + 2) * 3 * stride, 0.0);
   waypoints.assign(static_cast<std::size_t>(waypoint_count) * 3 * stride, 0.0);
@@ -105,9 +106,10 @@ void Problem::evaluate_batch(const double* xs, int count, BatchWorkspace& ws) co
     const double* xi = xs + static_cast<std::size_t>(p) * dim;
     for (int k = 0; k < dim; ++k) control[static_cast<std::size_t>(k + 3) * cap + p] = xi[k];
   }
-  // The spline over whole blocks of 8 too (the lanes past count hold an earlier batch's
-  // paths or zeros: finite, and dropped by the cost kernel).
-  spline_.evaluate_batch(control, cap, std::min(cap, (count + 7) / 8 * 8), ws.waypoints.data());
+  // The spline over whole blocks too (the lanes past count hold an earlier batch's paths or
+  // zeros: finite, and dropped by the cost kernel).
+  constexpr int block = CostModel::kBatchBlock;
+  spline_.evaluate_batch(control, cap, std::min(cap, (count + block - 1) / block * block), ws.waypoints.data());
   cost_.evaluate_batch(ws.waypoints.data(), ws.waypoint_count, cap, count, ws.evaluations.data());
   if (has_lead_in_) {
     // The lead-in's turn needs only the first two waypoints: gather them per path.

@@ -264,6 +264,8 @@ TEST(Problem, BatchFitnessTakesAnyCountInChunks) {
   for (int q = 0; q < count; ++q) EXPECT_EQ(fit[q], p.fitness(xs.data() + q * p.dimension(), 10.0, ws));
   EXPECT_THROW(p.evaluate_batch(xs.data(), 17, batch), InvalidInput);
   EXPECT_THROW(Problem::BatchWorkspace(p, 0), InvalidInput);
+  EXPECT_THROW(Problem::BatchWorkspace(p, Limits::kMaxParticles + 1), InvalidInput);
+  EXPECT_EQ(Problem::BatchWorkspace(p, 30).stride % CostModel::kBatchBlock, 0);
 }
 
 TEST(Problem, LeadInEntersTheTurningTermsOnly) {

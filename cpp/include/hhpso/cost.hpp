@@ -33,8 +33,11 @@ class CostModel {
   /// evaluate() of path p: with stride 1 and one path the layout is the row-major n × 3
   /// array, and both run the same code. The lanes count..stride−1 of each row may be read
   /// (whole vectors are cheaper than remainders) but never change out[0, count): a stride
-  /// rounded up to a multiple of 8 with finite values there is fastest.
+  /// rounded up to a multiple of kBatchBlock with finite values there is fastest.
   void evaluate_batch(const double* soa, int n, int stride, int count, Evaluation* out) const;
+  /// evaluate_batch's vector loops run over whole blocks of this many paths where the stride
+  /// has room (8: two AVX2 vectors of doubles, four SSE2 ones).
+  static constexpr int kBatchBlock = 8;
   /// Full evaluation including the strict (segment-level) checks. Validates the array:
   /// it must be (n, 3) with n >= 2 and finite, else InvalidInput.
   Evaluation evaluate(const Points& waypoints) const;
@@ -88,9 +91,6 @@ class CostModel {
   };
   /// Paths evaluated together by the batch kernel (its per-path sums live on the stack).
   static constexpr int kLanes = 16;
-  /// The kernel's vector loops run over whole blocks of this many paths where the layout has
-  /// room (8: two AVX2 vectors of doubles, four SSE2 ones).
-  static constexpr int kLaneBlock = 8;
   void build_grid();
   /// polyline_clear() of n checked waypoints (row-major n × 3).
   bool polyline_clear(const double* waypoints, int n, Evaluation& out) const;

@@ -42,7 +42,7 @@ class Problem {
   /// Per-thread scratch of the batch evaluation: up to `capacity` decision vectors at once,
   /// their control polygons and waypoints as structures of arrays (coordinate c of point j
   /// of path p at [(3 j + c) · stride + p], the stride `capacity` rounded up to a multiple of
-  /// 8 so that the kernels run over whole vectors).
+  /// CostModel::kBatchBlock so that the kernels run over whole vectors).
   struct BatchWorkspace {
     BatchWorkspace(const Problem& problem, int capacity);
     int capacity;
