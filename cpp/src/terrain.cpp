@@ -289,7 +289,6 @@ class PrunedWalk {
     const double h_mag = std::max(std::abs(terrain.min_height()), std::abs(terrain.max_height()));
     margin_ = 1e-9 * (1.0 + 2.0 * z_mag + h_mag) + 8.0 * uv_error * (terrain.max_height() - terrain.min_height());
     highest_ = terrain.max_height();
-    umax_ = static_cast<double>(terrain.cols() - 1), vmax_ = static_cast<double>(terrain.rows() - 1);
   }
   bool usable() const { return usable_; }
 
@@ -301,8 +300,8 @@ class PrunedWalk {
     const double span = std::max(std::abs(seg.u[1] - seg.u[0]), std::abs(seg.v[1] - seg.v[0]));
     // span <= 2e9 (usable), so the count fits an int before the cap.
     const int pieces = span > kPieceCells ? static_cast<int>(std::min(kMaxPieces, std::ceil(span / kPieceCells))) : 1;
-    const Family fams[3] = {Family(seg.u[0], seg.u[1], 0.0, umax_), Family(seg.v[0], seg.v[1], 0.0, vmax_),
-                            Family(seg.u[0] - seg.v[0], seg.u[1] - seg.v[1], -vmax_, umax_)};
+    Family fams[3];
+    families(terrain_, seg, fams);
     for (int p = 0; p < pieces; ++p) {
       const double t0 = static_cast<double>(p) / pieces, t1 = static_cast<double>(p + 1) / pieces;
       if (piece_bound(seg, t0, t1, lowest) >= lowest) continue;
@@ -385,7 +384,7 @@ class PrunedWalk {
 
   const Terrain& terrain_;
   bool usable_ = false;
-  double margin_ = 0, highest_ = 0, umax_ = 0, vmax_ = 0;
+  double margin_ = 0, highest_ = 0;
 };
 
 }  // namespace
