@@ -90,15 +90,13 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
     : search_(&search),
       report_(&report),
       options_(options),
-      zones_(&report.cost().segment_test()),
-      search_zones_(&search.cost().segment_test()),
       ws_(search),
       report_ws_(report),
       batch_(search, std::min(std::max(1, options.particles), 64)) {  // chunks of at most 64
   options_.validate();
   const ConstraintMargins& m = options_.margins;
   tight_ = m.altitude != 0.0 || m.slope != 0.0 || m.turn != 0.0 ||
-           (options_.segment_checks && !zones_->empty());
+           (options_.segment_checks && !report.cost().segment_test().empty());
   if (search.dimension() != report.dimension() ||
       search.spline().waypoints() != report.spline().waypoints())
     throw InvalidInput("the search and report problems must have the same sizes");
@@ -144,7 +142,8 @@ void Search::finish_evaluation(const double* xi, const Evaluation& e, const doub
       const int n = search_->spline().waypoints();
       // Against the zones as the search sees them: inflated by margins.nfz, so that the
       // segments between the waypoints keep the margin too, not only the waypoints.
-      cuts = search_zones_->segments_hit(w, n);
+      // (The problems' own segment tests: built once a plan, shared by its runs and threads.)
+      cuts = search_->cost().segment_test().segments_hit(w, n);
       // Clearance at the segments' midpoints too: the terrain can rise between waypoints,
       // and a flown segment must clear it (strict success). The margin covers the rest.
       const Terrain& terrain = search_->scenario().terrain;
@@ -234,7 +233,7 @@ double Search::strict_violation(const double* xi) {
   ++evaluations_;
   const Points& w = report_ws_.waypoints;
   const int n = static_cast<int>(w.rows());
-  double v = e.constraint_value + zones_->segments_hit(w.data(), n);
+  double v = e.constraint_value + report_->cost().segment_test().segments_hit(w.data(), n);
   const Scenario& s = report_->scenario();
   const double lowest = s.terrain.min_clearance_along(w.data(), n);
   if (lowest < s.limits.h_safe) {

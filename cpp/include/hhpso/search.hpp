@@ -13,7 +13,6 @@
 #include "hhpso/problem.hpp"
 #include "hhpso/result.hpp"
 #include "hhpso/scenario.hpp"
-#include "hhpso/segment_zone_test.hpp"
 
 namespace hhpso {
 
@@ -116,9 +115,6 @@ class Search {
   const Problem* search_;
   const Problem* report_;
   PlannerOptions options_;
-  // The problems' own segment tests (built once a plan, shared by its runs and threads):
-  const SegmentZoneTest* zones_;         // the scenario's zones (strict success)
-  const SegmentZoneTest* search_zones_;  // the search's: inflated by margins.nfz
   bool tight_ = false;  // the search's CV differs from the report's
   Problem::Workspace ws_, report_ws_;
   Problem::BatchWorkspace batch_;
