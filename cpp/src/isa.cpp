@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <string>
 
 #include "hhpso/error.hpp"
 
@@ -19,12 +20,11 @@ Isa detect() {
 Isa from_environment(Isa best) {
   const char* name = std::getenv("HHPSO_ISA");
   if (name == nullptr) return best;
-  try {
-    const Isa wanted = parse_isa(name);
-    return static_cast<int>(wanted) <= static_cast<int>(best) ? wanted : best;
-  } catch (const InvalidInput&) {
-    return best;  // an unknown name is ignored (documented): the variable is a tuning knob
-  }
+  const std::string value(name);
+  if (value != "baseline" && value != "avx2")
+    throw InvalidInput("HHPSO_ISA must be baseline or avx2, got '" + value + "'");
+  const Isa wanted = parse_isa(value);
+  return static_cast<int>(wanted) <= static_cast<int>(best) ? wanted : best;
 }
 
 std::atomic<int>& active() {

@@ -27,3 +27,14 @@ def test_unknown_or_unsupported_levels_are_refused():
     if pyhhpso.best_isa() == "baseline":
         with pytest.raises(ValueError, match="not supported"):
             pyhhpso.set_active_isa("avx2")
+
+
+def test_a_bad_environment_value_is_named(tmp_path):
+    import os
+    import subprocess
+    import sys
+    code = "import pyhhpso\ntry:\n    pyhhpso.active_isa()\nexcept ValueError as e:\n    print(e)\n"
+    env = dict(os.environ, HHPSO_ISA="sse9")
+    out = subprocess.run([sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True,
+                         check=True).stdout
+    assert "HHPSO_ISA must be baseline or avx2, got 'sse9'" in out

@@ -20,7 +20,8 @@ const char* isa_name(Isa isa);
 Isa best_isa();
 /// The level the batch kernels use: best_isa() unless lowered by set_active_isa() or, at the
 /// first call, by the environment variable HHPSO_ISA (baseline or avx2; a level the CPU lacks
-/// falls back to the best it has, an unknown name is ignored).
+/// falls back to the best it has). Throws InvalidInput naming the variable when it holds any
+/// other value (and again at every call until it is mended: nothing is evaluated with it).
 Isa active_isa();
 /// Choose the level (for benchmarks and for tests that compare the levels). Throws
 /// InvalidInput when the CPU or the build lacks it. Process-wide; safe from any thread.
