@@ -210,9 +210,17 @@ HHPSO_ALWAYS_INLINE inline int CostModel::cell_of(double x, double y) const {
   return cy * gnx_ + cx;
 }
 
-HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(double x, double y, double z, double& radar, double& missile,
-                                                     int& in_zones) const {
-  const int c = cell_of(x, y);
+HHPSO_ALWAYS_INLINE inline int CostModel::cell_of_branchless(double x, double y) const {
+  // cell_of() without a branch (the batch kernel's loop over paths vectorizes): the index is
+  // computed for every point, clamped first so that no conversion overflows (NaN clamps to 0).
+  const bool inside = !outside_ & (x >= gx0_) & (x <= gx1_) & (y >= gy0_) & (y <= gy1_);
+  const int cx = static_cast<int>(std::min(std::max(0.0, (x - gx0_) * inv_cell_size_), gnx_ - 1.0));
+  const int cy = static_cast<int>(std::min(std::max(0.0, (y - gy0_) * inv_cell_size_), gny_ - 1.0));
+  return inside ? cy * gnx_ + cx : -1;
+}
+
+HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(int c, double x, double y, double z, double& radar,
+                                                     double& missile, int& in_zones) const {
   if (c < 0) return;
   const Cell& cell = cells_[c];
   const RadarModel& model = scenario_.radar_model;
@@ -312,23 +320,46 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
     }
   }
 
-  // Interior waypoints 1..n-2: altitude (a terrain lookup per point), threats and zones (a
-  // broad-phase cell per point). Scalar, one path after the other: consecutive waypoints of
-  // a path mostly share a cell, so the branches on a cell's contents are predicted, where
-  // taking the paths in turn at each waypoint would jump between cells.
+  // Interior waypoints 1..n-2, a block of them at a time. First across the paths (these loops
+  // vectorize): altitude (a terrain lookup per point) and the point's broad-phase cell. Then
+  // threats and zones, scalar, one path after the other: consecutive waypoints of a path
+  // mostly share a cell, so the branches on a cell's contents are predicted, where taking
+  // the paths in turn at each waypoint would jump between cells.
+  constexpr int kBlock = 8;
   double altitude[kLanes], radar[kLanes], missile[kLanes], min_clearance[kLanes];
   int in_zones[kLanes];
-  for (int p = 0; p < lanes; ++p) {
-    double alt = 0.0, lowest = kInf, r = 0.0, m = 0.0;
-    int zones = 0;
+  int cell[kBlock][kLanes];
+  for (int p = 0; p < vlanes; ++p) altitude[p] = 0.0, min_clearance[p] = kInf;
+  for (int p = 0; p < lanes; ++p) radar[p] = 0.0, missile[p] = 0.0, in_zones[p] = 0;
+  if constexpr (kOnePath) {  // the same, without the blocks' bookkeeping
     for (int i = 1; i + 1 < n; ++i) {
-      const double x = at(i, 0)[p], y = at(i, 1)[p], z = at(i, 2)[p];
+      const double x = at(i, 0)[0], y = at(i, 1)[0], z = at(i, 2)[0];
       const double clearance = z - terrain.height(x, y);
-      alt += std::max(0.0, clearance);
-      lowest = std::min(lowest, clearance);
-      add_hazards(x, y, z, r, m, zones);
+      altitude[0] += std::max(0.0, clearance);
+      min_clearance[0] = std::min(min_clearance[0], clearance);
+      add_hazards(cell_of(x, y), x, y, z, radar[0], missile[0], in_zones[0]);
     }
-    altitude[p] = alt, min_clearance[p] = lowest, radar[p] = r, missile[p] = m, in_zones[p] = zones;
+  }
+  for (int i0 = 1; !kOnePath && i0 + 1 < n; i0 += kBlock) {
+    const int i1 = std::min(n - 1, i0 + kBlock);
+    for (int i = i0; i < i1; ++i) {
+      const double *x = at(i, 0), *y = at(i, 1), *z = at(i, 2);
+      int* cells = cell[i - i0];
+      double height[kLanes];
+      terrain.heights(x, y, vlanes, height);
+      for (int p = 0; p < vlanes; ++p) {
+        const double clearance = z[p] - height[p];
+        altitude[p] += std::max(0.0, clearance);
+        min_clearance[p] = std::min(min_clearance[p], clearance);
+        cells[p] = cell_of_branchless(x[p], y[p]);
+      }
+    }
+    for (int p = 0; p < lanes; ++p) {
+      double r = radar[p], m = missile[p];
+      int zones = in_zones[p];
+      for (int i = i0; i < i1; ++i) add_hazards(cell[i - i0][p], at(i, 0)[p], at(i, 1)[p], at(i, 2)[p], r, m, zones);
+      radar[p] = r, missile[p] = m, in_zones[p] = zones;
+    }
   }
 
   const int interior = std::max(0, n - 2);

@@ -94,15 +94,16 @@ class CostModel {
   void build_grid();
   /// polyline_clear() of n checked waypoints (row-major n × 3).
   bool polyline_clear(const double* waypoints, int n, Evaluation& out) const;
-  int cell_of(double x, double y) const;
+  int cell_of(double x, double y) const;  // broad-phase cell of (x, y), or −1 outside the grid
+  int cell_of_branchless(double x, double y) const;  // the same
   /// The kernel behind both evaluate()s: `lanes` <= kLanes paths at soa (layout of
   /// evaluate_batch). kOnePath fixes stride and lanes to 1 for the single evaluation.
   template <bool kOnePath>
   void evaluate_lanes(const double* soa, int n, int stride, int lanes, int readable, Evaluation* out) const;
   /// The batch kernel built for each instruction set (hhpso/isa.hpp), in cost.cpp.
   struct Kernels;
-  /// Radar and missile terms and the zone count of one interior waypoint.
-  void add_hazards(double x, double y, double z, double& radar, double& missile, int& in_zones) const;
+  /// Radar and missile terms and the zone count of one interior waypoint in `cell` (cell_of).
+  void add_hazards(int cell, double x, double y, double z, double& radar, double& missile, int& in_zones) const;
 
   Scenario scenario_;
   WorldBox world_box_;

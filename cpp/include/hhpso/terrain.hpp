@@ -10,6 +10,13 @@
 
 #include "hhpso/types.hpp"
 
+// Inlined even into the batch kernel's AVX2 build, so that it is built for AVX2 there.
+#if defined(__GNUC__)
+#define HHPSO_TERRAIN_INLINE inline __attribute__((always_inline))
+#else
+#define HHPSO_TERRAIN_INLINE inline
+#endif
+
 namespace hhpso {
 
 /// One octave of Perlin noise: `frequency` in cycles per metre, `amplitude` in metres.
@@ -43,27 +50,22 @@ class Terrain {
   /// reads it at every waypoint).
   double height(double x, double y) const {
     if (flat_) return 0.0;
-    // Grid units; a power-of-two spacing (the usual 1 m) divides exactly as a product.
-    double u = exact_inverse_ ? (x - x0_) * inv_spacing_ : (x - x0_) / spacing_;
-    double v = exact_inverse_ ? (y - y0_) * inv_spacing_ : (y - y0_) / spacing_;
-    // Clamp to the grid: outside points take the border's height. std::max(0.0, u) is
-    // (0 < u ? u : 0), so NaN lands on 0 (a border height), never in an out-of-range index;
-    // min and max compile to minsd/maxsd, not to branches.
-    u = std::min(std::max(0.0, u), umax_);
-    v = std::min(std::max(0.0, v), vmax_);
-    const Eigen::Index cols = grid_.cols(), rows = grid_.rows();
-    const Eigen::Index l = std::min<Eigen::Index>(static_cast<Eigen::Index>(u), cols - 2);
-    const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(v), rows - 2);
-    const double a = u - static_cast<double>(l), b = v - static_cast<double>(k);
-    const double* col = grid_.data() + l * rows + k;  // column-major: (k, l), then (k + 1, l)
-    const double h00 = col[0], h01 = col[1], h10 = col[rows], h11 = col[rows + 1];
-    // The diagonal runs from (x_l, y_k) to (x_{l+1}, y_{k+1}): a >= b is the lower-right
-    // triangle. Both planes, then a select by bit mask: which triangle is a coin toss along a
-    // path, and a mispredicted branch (what the compiler makes of `?:` here) costs more than
-    // the three extra operations.
-    const double lower_right = h00 + a * (h10 - h00) + b * (h11 - h10);
-    const double upper_left = h00 + b * (h01 - h00) + a * (h11 - h01);
-    return select(a >= b, lower_right, upper_left);
+    // A power-of-two spacing (the usual 1 m) divides exactly as a product.
+    const Lookup g = lookup();
+    return exact_inverse_ ? g.height<true>(x, y) : g.height<false>(x, y);
+  }
+  /// out[p] = height(x[p], y[p]) for p < count: the same values, in a loop without branches
+  /// (it vectorizes, with gathers, where the caller is built for AVX2).
+  HHPSO_TERRAIN_INLINE void heights(const double* x, const double* y, int count, double* out) const {
+    // The constants copied out first: stores to out[] might otherwise overwrite them.
+    const Lookup g = lookup();
+    if (flat_) {
+      for (int p = 0; p < count; ++p) out[p] = 0.0;
+    } else if (exact_inverse_) {
+      for (int p = 0; p < count; ++p) out[p] = g.height<true>(x[p], y[p]);
+    } else {
+      for (int p = 0; p < count; ++p) out[p] = g.height<false>(x[p], y[p]);
+    }
   }
   /// `pick ? x : y` without a branch.
   static double select(bool pick, double x, double y) {
@@ -103,6 +105,41 @@ class Terrain {
 
  private:
   void finish();  // min/max, flat flag, the lookup's constants
+  /// What the height lookup of a terrain that is not flat reads.
+  struct Lookup {
+    double x0, y0, inv_spacing, spacing, umax, vmax;
+    const double* grid;
+    int rows, cols;  // a grid has at most 4096² nodes: 32-bit indices, whose conversions
+                     // vectorize (64-bit ones need AVX-512)
+    /// x and y scaled to grid units by a product (kExactInverse) or a division.
+    template <bool kExactInverse>
+    HHPSO_TERRAIN_INLINE double height(double x, double y) const {
+      double u = kExactInverse ? (x - x0) * inv_spacing : (x - x0) / spacing;
+      double v = kExactInverse ? (y - y0) * inv_spacing : (y - y0) / spacing;
+      // Clamp to the grid: outside points take the border's height. std::max(0.0, u) is
+      // (0 < u ? u : 0), so NaN lands on 0 (a border height), never in an out-of-range
+      // index; min and max compile to minsd/maxsd, not to branches.
+      u = std::min(std::max(0.0, u), umax);
+      v = std::min(std::max(0.0, v), vmax);
+      const int l = std::min(static_cast<int>(u), cols - 2);
+      const int k = std::min(static_cast<int>(v), rows - 2);
+      const double a = u - static_cast<double>(l), b = v - static_cast<double>(k);
+      // Column-major: (k, l), then (k + 1, l). One index each, so the loads vectorize as gathers.
+      const int i00 = l * rows + k, i01 = i00 + 1, i10 = i00 + rows, i11 = i10 + 1;
+      const double h00 = grid[i00], h01 = grid[i01], h10 = grid[i10], h11 = grid[i11];
+      // The diagonal runs from (x_l, y_k) to (x_{l+1}, y_{k+1}): a >= b is the lower-right
+      // triangle. Both planes, then a select by bit mask: which triangle is a coin toss
+      // along a path, and a mispredicted branch (what the compiler makes of `?:` here)
+      // costs more than the three extra operations.
+      const double lower_right = h00 + a * (h10 - h00) + b * (h11 - h10);
+      const double upper_left = h00 + b * (h01 - h00) + a * (h11 - h01);
+      return select(a >= b, lower_right, upper_left);
+    }
+  };
+  Lookup lookup() const {
+    return {x0_, y0_, inv_spacing_, spacing_, umax_, vmax_, grid_.data(), static_cast<int>(grid_.rows()),
+            static_cast<int>(grid_.cols())};
+  }
 
   Source source_ = Source::Flat;
   double x0_ = 0.0, y0_ = 0.0, spacing_ = 1.0;
