@@ -60,6 +60,41 @@ bool circle_meets_rect(double cx, double cy, double r, double x0, double y0, dou
   return dx * dx + dy * dy <= r * r;
 }
 
+// How a zone's footprint meets the rectangle [x0, x1] × [y0, y1], decided with a margin: Covers
+// when every point of the rectangle is inside by more than `margin`, Disjoint when every point
+// is outside by more, else Partial. The margin (far above the rounding of the footprint test)
+// makes NoFlyZone::contains_xy agree with Covers and Disjoint for every point of the cell,
+// however it rounds.
+enum class Overlap { Disjoint, Partial, Covers };
+Overlap footprint_overlap(const NoFlyZone& zone, double x0, double y0, double x1, double y1, double margin) {
+  if (zone.shape() == NoFlyZone::Shape::Cylinder) {
+    const double cx = zone.center().x(), cy = zone.center().y(), r = zone.radius();
+    const double nx = std::max({x0 - cx, 0.0, cx - x1}), ny = std::max({y0 - cy, 0.0, cy - y1});
+    if (nx * nx + ny * ny > (r + margin) * (r + margin)) return Overlap::Disjoint;
+    const double fx = std::max(std::abs(x0 - cx), std::abs(x1 - cx)), fy = std::max(std::abs(y0 - cy), std::abs(y1 - cy));
+    return r > margin && fx * fx + fy * fy < (r - margin) * (r - margin) ? Overlap::Covers : Overlap::Partial;
+  }
+  // A counter-clockwise convex polygon: the rectangle is inside when its corners are left of
+  // every edge, and outside when they are all right of one edge (or off the box, which the
+  // caller has tested).
+  const Eigen::MatrixX2d& v = zone.vertices();
+  const double corners[4][2] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
+  bool covers = true;
+  for (Eigen::Index i = 0, k = v.rows(); i < k; ++i) {
+    const Eigen::Index j = i + 1 == k ? 0 : i + 1;
+    const double ex = v(j, 0) - v(i, 0), ey = v(j, 1) - v(i, 1);
+    const double reach = margin * std::sqrt(ex * ex + ey * ey);  // the margin as a cross product
+    double lowest = kInf, highest = -kInf;
+    for (const auto& c : corners) {
+      const double side = ex * (c[1] - v(i, 1)) - ey * (c[0] - v(i, 0));
+      lowest = std::min(lowest, side), highest = std::max(highest, side);
+    }
+    if (highest < -reach) return Overlap::Disjoint;
+    covers = covers && lowest > reach;
+  }
+  return covers ? Overlap::Covers : Overlap::Partial;
+}
+
 }  // namespace
 
 CostModel::CostModel(const Scenario& scenario)
@@ -129,18 +164,36 @@ void CostModel::build_grid() {
         if (circle_meets_rect(cx, cy, r, rx0, ry0, rx0 + cell_size_, ry0 + cell_size_)) visit(cyi * gnx_ + cxi);
       }
   };
-  // Calls visit(cell) for each cell a zone's footprint box meets.
+  // Calls visit(cell, overlap) for each cell a zone's footprint box meets, with how the
+  // footprint meets the cell (footprint_overlap, with a margin of 1e-9 of the coordinates'
+  // scale: the footprint test's rounding, and a point's rounding into its cell, are ~1e-16).
+  double scale = 1.0;
+  for (double c : {gx0_, gx1_, gy0_, gy1_}) scale = std::max(scale, std::abs(c));
+  const double margin = 1e-9 * scale;
   auto zone_cells = [&](const NoFlyZone& z, auto visit) {
     int i0, i1, j0, j1;
     cell_range(z.lower().x(), z.upper().x(), z.lower().y(), z.upper().y(), i0, i1, j0, j1);
     for (int cyi = j0; cyi <= j1; ++cyi)
       for (int cxi = i0; cxi <= i1; ++cxi) {
         const double rx0 = gx0_ + cxi * cell_size_, ry0 = gy0_ + cyi * cell_size_;
-        if (z.lower().x() <= rx0 + cell_size_ && z.upper().x() >= rx0 && z.lower().y() <= ry0 + cell_size_ &&
-            z.upper().y() >= ry0)
-          visit(cyi * gnx_ + cxi);
+        const double rx1 = rx0 + cell_size_, ry1 = ry0 + cell_size_;
+        if (!(z.lower().x() <= rx1 && z.upper().x() >= rx0 && z.lower().y() <= ry1 && z.upper().y() >= ry0)) continue;
+        const Overlap overlap = footprint_overlap(z, rx0, ry0, rx1, ry1, margin);
+        if (overlap != Overlap::Disjoint) visit(cyi * gnx_ + cxi, overlap);
       }
   };
+  // A cell inside a zone's footprint needs no footprint test: a point in it is in the zone
+  // when it is in the zone's altitude band. The first such zone of a cell is its cover (the
+  // others stay in its list).
+  cells_.assign(n_cells, Cell{});
+  std::vector<int> cover(n_cells, -1);
+  for (std::size_t i = 0; i < scenario_.no_fly_zones.size(); ++i)
+    zone_cells(scenario_.no_fly_zones[i], [&](int c, Overlap overlap) {
+      if (overlap != Overlap::Covers || cover[c] >= 0) return;
+      cover[c] = static_cast<int>(i);
+      cells_[c].cover_z_min = scenario_.no_fly_zones[i].z_min();
+      cells_[c].cover_z_max = scenario_.no_fly_zones[i].z_max();
+    });
   // Each cell's items in index order, as flat lists (a count, then a fill: no list per cell
   // to allocate; a plan builds this model once or twice, and that is part of its time).
   struct CellLists {
@@ -163,11 +216,13 @@ void CostModel::build_grid() {
   const CellLists missiles = lists_of(scenario_.missiles.size(), [&](std::size_t i, auto visit) {
     disc_cells(scenario_.missiles[i].position, scenario_.missiles[i].range, visit);
   });
-  const CellLists zones =
-      lists_of(scenario_.no_fly_zones.size(), [&](std::size_t i, auto visit) { zone_cells(scenario_.no_fly_zones[i], visit); });
+  const CellLists zones = lists_of(scenario_.no_fly_zones.size(), [&](std::size_t i, auto visit) {
+    zone_cells(scenario_.no_fly_zones[i], [&](int c, Overlap) {
+      if (cover[c] != static_cast<int>(i)) visit(c);
+    });
+  });
   // Each cell's sites copied in (radars, then missiles, in index order: the sums add up in
   // the same order whatever the grid), four to a chunk; its zones by index.
-  cells_.resize(n_cells);
   chunks_.clear();
   chunks_.reserve(n_cells + (radars.items.size() + missiles.items.size()) / kChunk + 1);
   zone_items_.clear();
@@ -264,6 +319,10 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(int c, double x, double y
       term[j] = d2 > s.range2[j] ? 0.0 : t;
     }
     for (int j = 0; j < kChunk; ++j) missile += term[j];
+  }
+  if (!(z < cell.cover_z_min) && !(z > cell.cover_z_max)) {  // NoFlyZone::contains' band test
+    ++in_zones;
+    return;
   }
   for (int k = cell.zones; k < cell.zones_end; ++k)
     if (scenario_.no_fly_zones[zone_items_[k]].contains(Vector3(x, y, z))) {

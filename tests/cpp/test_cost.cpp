@@ -536,6 +536,64 @@ TEST(Cost, BroadPhaseMatchesBruteForce) {
   EXPECT_GT(nonzero_h1, 200);
 }
 
+TEST(Cost, ZoneCountMatchesContainsOnEveryShapeAndEdge) {
+  // The broad phase classifies each cell against each zone's footprint (inside, outside or
+  // across its edge, with a margin) and skips the footprint test where it can: the count must
+  // still be exactly NoFlyZone::contains' for every point, on edges and corners too.
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u01(0, 1);
+  Scenario s = generate_scenario(paper_scenario_options(2));
+  s.radars.clear(), s.missiles.clear(), s.no_fly_zones.clear();
+  for (int i = 0; i < 12; ++i) {
+    const double cx = 10 + 80 * u01(rng), cy = 10 + 80 * u01(rng), size = 3 + 15 * u01(rng);
+    const double z_min = i % 3 == 0 ? 5 + 10 * u01(rng) : NoFlyZone::kDefaultZMin;
+    const double z_max = i % 4 == 0 ? 20 + 20 * u01(rng) : NoFlyZone::kDefaultZMax;
+    if (i % 3 == 0) {
+      s.no_fly_zones.push_back(NoFlyZone::cylinder(cx, cy, size, z_min, z_max));
+    } else if (i % 3 == 1) {
+      s.no_fly_zones.push_back(NoFlyZone::box(cx, cy, size, 0.5 * size, 3.0 * u01(rng), z_min, z_max));
+    } else {
+      Eigen::MatrixX2d hexagon(6, 2);
+      for (int k = 0; k < 6; ++k)
+        hexagon.row(k) << cx + size * std::cos(k * M_PI / 3 + 0.1 * i), cy + size * std::sin(k * M_PI / 3 + 0.1 * i);
+      s.no_fly_zones.push_back(NoFlyZone::polygon(hexagon, z_min, z_max));
+    }
+  }
+  s.no_fly_zones.push_back(NoFlyZone::box(50, 50, 40, 40, 0.0));  // covers whole cells, edges on cell lines
+  const CostModel cost(s);
+  int inside = 0, on_boundary = 0;
+  for (int t = 0; t < 100000; ++t) {
+    Vector3 p(-5 + 110 * u01(rng), -5 + 110 * u01(rng), 45 * u01(rng));
+    const NoFlyZone& z = s.no_fly_zones[t % s.no_fly_zones.size()];
+    if (t % 4 == 1 && z.shape() != NoFlyZone::Shape::Cylinder) {  // on an edge or a vertex
+      const Eigen::MatrixX2d& v = z.vertices();
+      const int k = int(u01(rng) * v.rows()) % int(v.rows());
+      const double a = t % 8 == 1 ? 0.0 : u01(rng);
+      p.x() = v(k, 0) + a * (v((k + 1) % v.rows(), 0) - v(k, 0));
+      p.y() = v(k, 1) + a * (v((k + 1) % v.rows(), 1) - v(k, 1));
+      ++on_boundary;
+    } else if (t % 4 == 1) {  // on the circle
+      const double a = 2 * M_PI * u01(rng);
+      p.x() = z.center().x() + z.radius() * std::cos(a), p.y() = z.center().y() + z.radius() * std::sin(a);
+      ++on_boundary;
+    } else if (t % 4 == 2) {  // on a broad-phase cell line (the cells are 2 m here)
+      p.x() = std::round(p.x() / 2) * 2;
+    }
+    if (t % 16 == 3) p.z() = z.z_min();  // on the band's edges
+    if (t % 16 == 7) p.z() = z.z_max();
+    Points w(3, 3);
+    w << 0, 0, 30, p.x(), p.y(), p.z(), 100, 100, 30;
+    bool in = false;
+    for (const NoFlyZone& zone : s.no_fly_zones) in = in || zone.contains(p);
+    Evaluation e;
+    cost.evaluate(w.data(), 3, e);
+    ASSERT_EQ(e.h1_nfz, in ? 1 : 0) << "point " << p.transpose() << " (t = " << t << ")";
+    inside += in;
+  }
+  EXPECT_GT(inside, 20000);
+  EXPECT_GT(on_boundary, 20000);
+}
+
 TEST(Cost, TurningAnglesWithinAFewUlpOfLibmAtan2) {
   // The hot path computes the turning angle without libm (a branch-free arctangent, so that
   // the batch loops vectorize): f5 and g3 of three-point paths against std::atan2, over

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "hhpso/collision.hpp"
@@ -88,6 +89,10 @@ class CostModel {
   struct Cell {
     int radars = 0, missiles = 0, sites_end = 0, zones = 0, zones_end = 0;
     double sites_top = 0;  // no site reaches a point above this altitude
+    // A zone whose footprint holds the whole cell (not in the cell's list): its altitude band,
+    // empty when there is none.
+    double cover_z_min = std::numeric_limits<double>::infinity();
+    double cover_z_max = -std::numeric_limits<double>::infinity();
   };
   /// Paths evaluated together by the batch kernel (its per-path sums live on the stack).
   static constexpr int kLanes = 16;
