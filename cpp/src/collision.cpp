@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <string>
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -85,21 +86,31 @@ bool collide_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
 
 }  // namespace
 
+// The FCL objects are built on the first query (std::call_once: queries may come from several
+// threads): a planner's cost model carries a CollisionWorld but only the tests and the strict
+// cross-checks query it, and building it is part of every plan's fixed cost.
 struct CollisionWorld::Impl {
+  std::vector<NoFlyZone> zones;
+  std::once_flag built;
   std::vector<std::unique_ptr<Object>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
 
-  int query(Object& probe) const {
+  void build();
+  int query(Object& probe) {
+    std::call_once(built, [this] { build(); });
     if (objects.empty()) return -1;
     probe.computeAABB();
     QueryData data;
-    // The manager's collide() is logically const; FCL declares it so for queries.
-    const_cast<fcl::DynamicAABBTreeCollisionManagerd&>(manager).collide(&probe, &data, collide_callback);
+    manager.collide(&probe, &data, collide_callback);
     return data.hit;
   }
 };
 
 CollisionWorld::CollisionWorld(const std::vector<NoFlyZone>& zones) : impl_(std::make_unique<Impl>()) {
+  impl_->zones = zones;
+}
+
+void CollisionWorld::Impl::build() {
   std::vector<Object*> raw;
   for (std::size_t i = 0; i < zones.size(); ++i) {
     const NoFlyZone& zone = zones[i];
@@ -115,11 +126,11 @@ CollisionWorld::CollisionWorld(const std::vector<NoFlyZone>& zones) : impl_(std:
     object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i + 1)));
     object->computeAABB();
     raw.push_back(object.get());
-    impl_->objects.push_back(std::move(object));
+    objects.push_back(std::move(object));
   }
   if (!raw.empty()) {
-    impl_->manager.registerObjects(raw);
-    impl_->manager.setup();
+    manager.registerObjects(raw);
+    manager.setup();
   }
 }
 
@@ -127,7 +138,11 @@ CollisionWorld::~CollisionWorld() = default;
 CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
-std::size_t CollisionWorld::size() const { return impl_->objects.size(); }
+std::size_t CollisionWorld::size() const {
+  return static_cast<std::size_t>(std::count_if(impl_->zones.begin(), impl_->zones.end(), [](const NoFlyZone& zone) {
+    return clipped_z_max(zone) > clipped_z_min(zone);  // as build() keeps them
+  }));
+}
 
 int CollisionWorld::zone_containing(const Vector3& p) const {
   check_query_point(p, "p");
