@@ -416,7 +416,8 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
     for (int p = 0; p < lanes; ++p) {
       double r = radar[p], m = missile[p];
       int zones = in_zones[p];
-      for (int i = i0; i < i1; ++i) add_hazards(cell[i - i0][p], at(i, 0)[p], at(i, 1)[p], at(i, 2)[p], r, m, zones);
+      const double* q = at(i0, 0) + p;  // waypoint i of path p: q[0], q[stride], q[2 * stride]
+      for (int i = i0; i < i1; ++i, q += 3 * stride) add_hazards(cell[i - i0][p], q[0], q[stride], q[2 * stride], r, m, zones);
       radar[p] = r, missile[p] = m, in_zones[p] = zones;
     }
   }

@@ -139,21 +139,6 @@ void NoFlyZone::finish() {
     circumradius_ = std::max(circumradius_, (Eigen::Vector2d(vertices_.row(i)) - center_).norm());
 }
 
-bool NoFlyZone::contains_xy(double x, double y) const {
-  if (shape_ == Shape::Cylinder) {
-    const double dx = x - center_.x(), dy = y - center_.y();
-    return dx * dx + dy * dy <= radius_ * radius_;
-  }
-  // Counter-clockwise convex polygon: inside when left of (or on) every edge.
-  const Eigen::Index k = vertices_.rows();
-  for (Eigen::Index i = 0; i < k; ++i) {
-    const Eigen::Index j = i + 1 == k ? 0 : i + 1;
-    const double ex = vertices_(j, 0) - vertices_(i, 0), ey = vertices_(j, 1) - vertices_(i, 1);
-    if (ex * (y - vertices_(i, 1)) - ey * (x - vertices_(i, 0)) < 0) return false;
-  }
-  return true;
-}
-
 Eigen::MatrixX2d NoFlyZone::outline() const {
   if (shape_ != Shape::Cylinder) return vertices_;
   constexpr int kSides = 64;

@@ -32,7 +32,21 @@ class NoFlyZone {
     if (p.x() < lo_.x() || p.x() > hi_.x() || p.y() < lo_.y() || p.y() > hi_.y()) return false;
     return contains_xy(p.x(), p.y());
   }
-  bool contains_xy(double x, double y) const;
+  bool contains_xy(double x, double y) const {  // inline: the hot path calls it
+    if (shape_ == Shape::Cylinder) {
+      const double dx = x - center_.x(), dy = y - center_.y();
+      return dx * dx + dy * dy <= radius_ * radius_;
+    }
+    // Counter-clockwise convex polygon: inside when left of (or on) every edge, the edge from
+    // vertex i to vertex j = i + 1 (the last one closing to 0; taken first, so that the loop
+    // has no branch on the wrap).
+    const Eigen::Index k = vertices_.rows();
+    for (Eigen::Index i = k - 1, j = 0; j < k; i = j++) {
+      const double ex = vertices_(j, 0) - vertices_(i, 0), ey = vertices_(j, 1) - vertices_(i, 1);
+      if (ex * (y - vertices_(i, 1)) - ey * (x - vertices_(i, 0)) < 0) return false;
+    }
+    return true;
+  }
 
   Shape shape() const { return shape_; }
   Eigen::Vector2d center() const { return center_; }
