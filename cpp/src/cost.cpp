@@ -182,45 +182,52 @@ void CostModel::build_grid() {
         if (overlap != Overlap::Disjoint) visit(cyi * gnx_ + cxi, overlap);
       }
   };
-  // A cell inside a zone's footprint needs no footprint test: a point in it is in the zone
-  // when it is in the zone's altitude band. The first such zone of a cell is its cover (the
-  // others stay in its list).
-  cells_.assign(n_cells, Cell{});
-  std::vector<int> cover(n_cells, -1);
-  for (std::size_t i = 0; i < scenario_.no_fly_zones.size(); ++i)
-    zone_cells(scenario_.no_fly_zones[i], [&](int c, Overlap overlap) {
-      if (overlap != Overlap::Covers || cover[c] >= 0) return;
-      cover[c] = static_cast<int>(i);
-      cells_[c].cover_z_min = scenario_.no_fly_zones[i].z_min();
-      cells_[c].cover_z_max = scenario_.no_fly_zones[i].z_max();
-    });
-  // Each cell's items in index order, as flat lists (a count, then a fill: no list per cell
-  // to allocate; a plan builds this model once or twice, and that is part of its time).
+  // Each cell's items in index order, as flat lists from (cell, item) pairs in item order
+  // (each pair found once; no list per cell to allocate: a plan builds this model once or
+  // twice, and that is part of its time).
   struct CellLists {
     std::vector<int> start, items;  // cell c's items are items[start[c], start[c + 1])
   };
-  auto lists_of = [&](std::size_t count, auto cells_of) {
+  struct Pair {
+    int cell, item;
+  };
+  auto lists_of = [&](const std::vector<Pair>& pairs) {
     CellLists lists;
     lists.start.assign(n_cells + 1, 0);
-    for (std::size_t i = 0; i < count; ++i) cells_of(i, [&](int c) { ++lists.start[c + 1]; });
+    for (const Pair& pair : pairs) ++lists.start[static_cast<std::size_t>(pair.cell) + 1];
     for (std::size_t c = 0; c < n_cells; ++c) lists.start[c + 1] += lists.start[c];
-    lists.items.resize(static_cast<std::size_t>(lists.start[n_cells]));
+    lists.items.resize(pairs.size());
     std::vector<int> next(lists.start.begin(), lists.start.end() - 1);
-    for (std::size_t i = 0; i < count; ++i)
-      cells_of(i, [&](int c) { lists.items[static_cast<std::size_t>(next[c]++)] = static_cast<int>(i); });
+    for (const Pair& pair : pairs) lists.items[static_cast<std::size_t>(next[pair.cell]++)] = pair.item;
     return lists;
   };
-  const CellLists radars = lists_of(scenario_.radars.size(), [&](std::size_t i, auto visit) {
-    disc_cells(scenario_.radars[i].position, scenario_.radars[i].range, visit);
-  });
-  const CellLists missiles = lists_of(scenario_.missiles.size(), [&](std::size_t i, auto visit) {
-    disc_cells(scenario_.missiles[i].position, scenario_.missiles[i].range, visit);
-  });
-  const CellLists zones = lists_of(scenario_.no_fly_zones.size(), [&](std::size_t i, auto visit) {
-    zone_cells(scenario_.no_fly_zones[i], [&](int c, Overlap) {
-      if (cover[c] != static_cast<int>(i)) visit(c);
+  auto site_pairs = [&](const auto& sites) {
+    std::vector<Pair> pairs;
+    for (std::size_t i = 0; i < sites.size(); ++i)
+      disc_cells(sites[i].position, sites[i].range, [&](int c) { pairs.push_back({c, static_cast<int>(i)}); });
+    return pairs;
+  };
+  const CellLists radars = lists_of(site_pairs(scenario_.radars));
+  const CellLists missiles = lists_of(site_pairs(scenario_.missiles));
+  // A cell inside a zone's footprint needs no footprint test: a point in it is in the zone
+  // when it is in the zone's altitude band. The first such zone of a cell is its cover (not in
+  // its list); the others stay in the list.
+  cells_.assign(n_cells, Cell{});
+  std::vector<Pair> zone_pairs;
+  std::vector<char> covered(n_cells, 0);
+  for (std::size_t i = 0; i < scenario_.no_fly_zones.size(); ++i) {
+    const NoFlyZone& zone = scenario_.no_fly_zones[i];
+    zone_cells(zone, [&](int c, Overlap overlap) {
+      if (overlap == Overlap::Covers && !covered[c]) {
+        covered[c] = 1;
+        cells_[c].cover_z_min = zone.z_min();
+        cells_[c].cover_z_max = zone.z_max();
+      } else {
+        zone_pairs.push_back({c, static_cast<int>(i)});
+      }
     });
-  });
+  }
+  const CellLists zones = lists_of(zone_pairs);
   // Each cell's sites copied in (radars, then missiles, in index order: the sums add up in
   // the same order whatever the grid), four to a chunk; its zones by index.
   chunks_.clear();
