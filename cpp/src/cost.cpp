@@ -356,34 +356,42 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
 
   // Segments 0..n-2: length, climb/glide slopes, and the turn at each segment's start. One
   // pass over the segments, the paths innermost (contiguous: these loops vectorize).
+  // In groups of 4 paths (one AVX2 vector), all the segments of a group before the next
+  // group: a group's running sums stay in registers, where a pass over all paths per segment
+  // stores and reloads them at every segment.
+  constexpr int kGroup = kOnePath ? 1 : 4;
   double length[kLanes], g1[kLanes], g2[kLanes], turn_sum[kLanes], turn_max[kLanes];
-  double pdx[kLanes], pdy[kLanes], ph[kLanes];
-  for (int p = 0; p < vlanes; ++p) {
-    length[p] = 0.0, g1[p] = -kInf, g2[p] = -kInf, turn_sum[p] = 0.0, turn_max[p] = 0.0;
-    pdx[p] = 0.0, pdy[p] = 0.0, ph[p] = 0.0;
-  }
-  for (int i = 0; i + 1 < n; ++i) {
-    const double *ax = at(i, 0), *ay = at(i, 1), *az = at(i, 2);
-    const double *bx = at(i + 1, 0), *by = at(i + 1, 1), *bz = at(i + 1, 2);
-    for (int p = 0; p < vlanes; ++p) {
-      const double dx = bx[p] - ax[p], dy = by[p] - ay[p], dz = bz[p] - az[p], z = az[p];
-      const double h2 = dx * dx + dy * dy;
-      const double h = std::sqrt(h2);
-      length[p] += std::sqrt(h2 + dz * dz);
-      const double slope = dz / std::max(h, kMinHorizontal);
-      // α(z) and β(z) of eq. 15–16 (VehicleLimits::max_climb, min_glide).
-      g1[p] = std::max(g1[p], slope - ((c0 * z + c1) * z + c2));
-      g2[p] = std::max(g2[p], ((l0 * z + l1) * z + l2) - slope);
-      // Horizontal turning angle at waypoint i (eq. 12), 0 at i = 0 (no previous leg) and
-      // for a zero-length leg: arccos(a·b / |a||b|) as atan2(|a×b|, a·b), the same angle
-      // without arccos's cancellation near 0 and π (a straight path gives exactly 0).
-      // (Computed for every leg and then selected: no branch, so the loop vectorizes.)
-      const double angle = turn_angle(std::abs(pdx[p] * dy - pdy[p] * dx), pdx[p] * dx + pdy[p] * dy);
-      const double theta = (ph[p] > 0.0) & (h > 0.0) ? angle : 0.0;
-      turn_sum[p] += theta;
-      turn_max[p] = std::max(turn_max[p], theta);
-      pdx[p] = dx, pdy[p] = dy, ph[p] = h;
+  for (int p0 = 0; p0 < vlanes; p0 += kGroup) {
+    double len[kGroup], gc[kGroup], gg[kGroup], ts[kGroup], tm[kGroup], pdx[kGroup], pdy[kGroup], ph[kGroup];
+    for (int p = 0; p < kGroup; ++p) {
+      len[p] = 0.0, gc[p] = -kInf, gg[p] = -kInf, ts[p] = 0.0, tm[p] = 0.0;
+      pdx[p] = 0.0, pdy[p] = 0.0, ph[p] = 0.0;
     }
+    for (int i = 0; i + 1 < n; ++i) {
+      const double *ax = at(i, 0) + p0, *ay = at(i, 1) + p0, *az = at(i, 2) + p0;
+      const double *bx = at(i + 1, 0) + p0, *by = at(i + 1, 1) + p0, *bz = at(i + 1, 2) + p0;
+      for (int p = 0; p < kGroup; ++p) {
+        const double dx = bx[p] - ax[p], dy = by[p] - ay[p], dz = bz[p] - az[p], z = az[p];
+        const double h2 = dx * dx + dy * dy;
+        const double h = std::sqrt(h2);
+        len[p] += std::sqrt(h2 + dz * dz);
+        const double slope = dz / std::max(h, kMinHorizontal);
+        // α(z) and β(z) of eq. 15–16 (VehicleLimits::max_climb, min_glide).
+        gc[p] = std::max(gc[p], slope - ((c0 * z + c1) * z + c2));
+        gg[p] = std::max(gg[p], ((l0 * z + l1) * z + l2) - slope);
+        // Horizontal turning angle at waypoint i (eq. 12), 0 at i = 0 (no previous leg) and
+        // for a zero-length leg: arccos(a·b / |a||b|) as atan2(|a×b|, a·b), the same angle
+        // without arccos's cancellation near 0 and π (a straight path gives exactly 0).
+        // (Computed for every leg and then selected: no branch, so the loop vectorizes.)
+        const double angle = turn_angle(std::abs(pdx[p] * dy - pdy[p] * dx), pdx[p] * dx + pdy[p] * dy);
+        const double theta = (ph[p] > 0.0) & (h > 0.0) ? angle : 0.0;
+        ts[p] += theta;
+        tm[p] = std::max(tm[p], theta);
+        pdx[p] = dx, pdy[p] = dy, ph[p] = h;
+      }
+    }
+    for (int p = 0; p < kGroup; ++p)
+      length[p0 + p] = len[p], g1[p0 + p] = gc[p], g2[p0 + p] = gg[p], turn_sum[p0 + p] = ts[p], turn_max[p0 + p] = tm[p];
   }
 
   // Interior waypoints 1..n-2, a block of them at a time. First across the paths (these loops
