@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hhpso/error.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/limits.hpp"
 
 namespace hhpso {
@@ -73,8 +74,14 @@ Points BSpline::evaluate(const Points& control) const {
   return out;
 }
 
+#if defined(__GNUC__)
+#define HHPSO_SPLINE_INLINE inline __attribute__((always_inline))
+#else
+#define HHPSO_SPLINE_INLINE inline
+#endif
+
 template <bool kOne>
-void BSpline::evaluate_lanes(const double* control, int stride_arg, int count_arg, double* out) const {
+HHPSO_SPLINE_INLINE void BSpline::evaluate_lanes(const double* control, int stride_arg, int count_arg, double* out) const {
   // With one polygon and stride 1 the structure of arrays is the row-major (m + 1) × 3 array.
   const int stride = kOne ? 1 : stride_arg, count = kOne ? 1 : count_arg;
   const int n = waypoints();
@@ -91,11 +98,27 @@ void BSpline::evaluate_lanes(const double* control, int stride_arg, int count_ar
 
 void BSpline::evaluate(const double* control, double* out) const { evaluate_lanes<true>(control, 1, 1, out); }
 
+// The batch once per instruction set, as CostModel's kernel: the same operations, the same bits.
+struct BSpline::Kernels {
+  static void baseline(const BSpline& s, const double* control, int stride, int count, double* out) {
+    s.evaluate_lanes<false>(control, stride, count, out);
+  }
+#if defined(HHPSO_X86_DISPATCH)
+  __attribute__((target("avx2"))) static void avx2(const BSpline& s, const double* control, int stride, int count,
+                                                    double* out) {
+    s.evaluate_lanes<false>(control, stride, count, out);
+  }
+#endif
+};
+
 void BSpline::evaluate_batch(const double* control, int stride, int count, double* out) const {
   if (count < 0 || stride < count)
     throw InvalidInput("evaluate_batch needs 0 <= count <= stride, got count " + std::to_string(count) +
                        ", stride " + std::to_string(stride));
-  evaluate_lanes<false>(control, stride, count, out);
+#if defined(HHPSO_X86_DISPATCH)
+  if (active_isa() == Isa::Avx2) return Kernels::avx2(*this, control, stride, count, out);
+#endif
+  Kernels::baseline(*this, control, stride, count, out);
 }
 
 Points BSpline::derivatives(const Points& control, double u, int order) const {

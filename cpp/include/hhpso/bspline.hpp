@@ -45,6 +45,7 @@ class BSpline {
  private:
   template <bool kOne>
   void evaluate_lanes(const double* control, int stride, int count, double* out) const;
+  struct Kernels;  // evaluate_lanes built for each instruction set (hhpso/isa.hpp), in bspline.cpp
   Eigen::MatrixXd basis_;
   Eigen::VectorXd knots_;
   Eigen::VectorXi first_;      // first non-zero column of each row
