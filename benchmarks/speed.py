@@ -4,8 +4,9 @@
 Builds the library twice with today's benchmark programs (benchmarks/bench_fitness.cpp and
 bench_planner.cpp, which build against older versions too): at the base commit (default: the
 code before the batch evaluation and the analytic strict check) and at the working tree.
-Then runs both, alternating old and new, --runs times, and prints the medians and the
-ratios old / new:
+Then runs both, each measurement old and new back to back (in alternating order), --runs
+times, and prints the medians of the times and, for each row, the median of the pairs'
+ratios old / new with their range:
 
 - Problem::fitness on scenario 4 (one ξ at a time), and the new Problem::fitness_batch on
   populations of 30 (what the optimizers call), for uniform ξ and ξ about the start–goal line;
@@ -120,32 +121,44 @@ def main() -> int:
         sys.stderr.write(f"speed.py: build failed: {' '.join(e.cmd)}\n{e.stdout}\n{e.stderr}\n")
         return 2
 
+    # Old and new back to back for each measurement, in alternating order: this virtual
+    # machine's speed drifts by tens of percent over minutes, which a pair shares. Each row's
+    # ratio is the median of the pairs' ratios (and its range, the spread of the pairs).
     samples: dict[str, dict[str, list[float]]] = {"old": {}, "new": {}}
+    measurements = [("fitness", dist) for dist in ("uniform", "near-line")] + [("plan", cfg) for cfg in ("paper", "defaults")]
     for r in range(args.runs):
-        for side, bin_dir in (("old", old_bin), ("new", new_bin)) if r % 2 == 0 else (("new", new_bin), ("old", old_bin)):
-            figs: dict[str, float] = {}
-            for dist in ("uniform", "near-line"):
-                for k, v in fitness_figures(bin_dir, dist).items():
-                    figs[f"{k}:{dist}"] = v
-            for paper in (True, False):
-                for k, v in plan_figures(bin_dir, paper, args.seeds).items():
-                    figs[f"{k}:{'paper' if paper else 'defaults'}"] = v
-            for k, v in figs.items():
-                samples[side].setdefault(k, []).append(v)
+        for kind, what in measurements:
+            order = (("old", old_bin), ("new", new_bin)) if r % 2 == 0 else (("new", new_bin), ("old", old_bin))
+            for side, bin_dir in order:
+                if kind == "fitness":
+                    figs = {f"{k}:{what}": v for k, v in fitness_figures(bin_dir, what).items()}
+                else:
+                    figs = {f"{k}:{what}": v for k, v in plan_figures(bin_dir, what == "paper", args.seeds).items()}
+                for k, v in figs.items():
+                    samples[side].setdefault(k, []).append(v)
         print(f"run {r + 1}/{args.runs} done", file=sys.stderr)
 
     med = {side: {k: statistics.median(v) for k, v in d.items()} for side, d in samples.items()}
+
+    def ratios(key: str, old_key: str | None = None) -> list[float]:
+        return [o / n for o, n in zip(samples["old"][old_key or key], samples["new"][key])]
+
     if args.json:
-        print(json.dumps({"base": args.base, "runs": args.runs, "seeds": args.seeds, "median": med}))
+        pairs = {k: statistics.median(ratios(k, k.replace("batch_us", "fitness_us"))) for k in samples["new"]
+                 if k.split(":")[0] in ("fitness_us", "batch_us", "strict_us", "plan_ms")}
+        print(json.dumps({"base": args.base, "runs": args.runs, "seeds": args.seeds, "median": med,
+                          "median_pair_ratio": pairs}))
         return 0
 
     def row(label: str, key: str, unit: str, old_key: str | None = None) -> None:
         o, n = med["old"][old_key or key], med["new"][key]
-        print(f"{label:<52} {o:>10.2f} {n:>10.2f} {unit:<4} {o / n:>7.2f}x")
+        rs = ratios(key, old_key)
+        print(f"{label:<52} {o:>10.2f} {n:>10.2f} {unit:<4} {statistics.median(rs):>7.2f}x"
+              f"  ({min(rs):.2f}-{max(rs):.2f})")
 
-    print(f"old = {args.base}, new = working tree; medians of {args.runs} alternating runs "
+    print(f"old = {args.base}, new = working tree; {args.runs} pairs, old and new back to back "
           f"(fitness: 10,000 xi x 5 passes, median of 5 repeats; plans: seeds 0..{args.seeds - 1})")
-    print(f"{'':<52} {'old':>10} {'new':>10} {'':<4} {'old/new':>8}")
+    print(f"{'':<52} {'old':>10} {'new':>10} {'':<4} {'old/new':>8}  (pairs' range)")
     for dist in ("uniform", "near-line"):
         row(f"Problem::fitness, scenario 4, {dist} xi", f"fitness_us:{dist}", "us")
         row(f"  batch of 30 (new fitness_batch) vs old fitness", f"batch_us:{dist}", "us", f"fitness_us:{dist}")
