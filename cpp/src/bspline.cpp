@@ -74,14 +74,9 @@ Points BSpline::evaluate(const Points& control) const {
   return out;
 }
 
-#if defined(__GNUC__)
-#define HHPSO_SPLINE_INLINE inline __attribute__((always_inline))
-#else
-#define HHPSO_SPLINE_INLINE inline
-#endif
-
 template <bool kOne>
-HHPSO_SPLINE_INLINE void BSpline::evaluate_lanes(const double* control, int stride_arg, int count_arg, double* out) const {
+HHPSO_ALWAYS_INLINE inline void BSpline::evaluate_lanes(const double* control, int stride_arg, int count_arg,
+                                                        double* out) const {
   // With one polygon and stride 1 the structure of arrays is the row-major (m + 1) × 3 array.
   const int stride = kOne ? 1 : stride_arg, count = kOne ? 1 : count_arg;
   const int n = waypoints();

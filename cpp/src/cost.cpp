@@ -15,11 +15,6 @@ namespace {
 /// Slope of a segment with (almost) no horizontal extent: Δz divided by this floor, which
 /// keeps it finite, steep, and of the sign of Δz (docs/model.md, eq. 17).
 constexpr double kMinHorizontal = 1e-6;
-#if defined(__GNUC__)
-#define HHPSO_ALWAYS_INLINE __attribute__((always_inline))
-#else
-#define HHPSO_ALWAYS_INLINE
-#endif
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The turning angle atan2(c, d) for c >= 0 (so in [0, π]), branch-free so that the batch
@@ -71,7 +66,8 @@ Overlap footprint_overlap(const NoFlyZone& zone, double x0, double y0, double x1
     const double cx = zone.center().x(), cy = zone.center().y(), r = zone.radius();
     const double nx = std::max({x0 - cx, 0.0, cx - x1}), ny = std::max({y0 - cy, 0.0, cy - y1});
     if (nx * nx + ny * ny > (r + margin) * (r + margin)) return Overlap::Disjoint;
-    const double fx = std::max(std::abs(x0 - cx), std::abs(x1 - cx)), fy = std::max(std::abs(y0 - cy), std::abs(y1 - cy));
+    const double fx = std::max(std::abs(x0 - cx), std::abs(x1 - cx));
+    const double fy = std::max(std::abs(y0 - cy), std::abs(y1 - cy));
     return r > margin && fx * fx + fy * fy < (r - margin) * (r - margin) ? Overlap::Covers : Overlap::Partial;
   }
   // A counter-clockwise convex polygon: the rectangle is inside when its corners are left of
@@ -354,11 +350,10 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
   // Coordinate c of waypoint i of path p.
   auto at = [&](int i, int c) { return w + (3 * i + c) * stride; };
 
-  // Segments 0..n-2: length, climb/glide slopes, and the turn at each segment's start. One
-  // pass over the segments, the paths innermost (contiguous: these loops vectorize).
-  // In groups of 4 paths (one AVX2 vector), all the segments of a group before the next
-  // group: a group's running sums stay in registers, where a pass over all paths per segment
-  // stores and reloads them at every segment.
+  // Segments 0..n-2: length, climb/glide slopes, and the turn at each segment's start, the
+  // paths innermost (contiguous: these loops vectorize). In groups of 4 paths (one AVX2
+  // vector), all the segments of a group before the next group: a group's running sums stay
+  // in registers, where a pass over all paths per segment stores and reloads them each time.
   constexpr int kGroup = kOnePath ? 1 : 4;
   double length[kLanes], g1[kLanes], g2[kLanes], turn_sum[kLanes], turn_max[kLanes];
   for (int p0 = 0; p0 < vlanes; p0 += kGroup) {
@@ -391,7 +386,8 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
       }
     }
     for (int p = 0; p < kGroup; ++p)
-      length[p0 + p] = len[p], g1[p0 + p] = gc[p], g2[p0 + p] = gg[p], turn_sum[p0 + p] = ts[p], turn_max[p0 + p] = tm[p];
+      length[p0 + p] = len[p], g1[p0 + p] = gc[p], g2[p0 + p] = gg[p], turn_sum[p0 + p] = ts[p],
+      turn_max[p0 + p] = tm[p];
   }
 
   // Interior waypoints 1..n-2, a block of them at a time. First across the paths (these loops
@@ -432,7 +428,8 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
       double r = radar[p], m = missile[p];
       int zones = in_zones[p];
       const double* q = at(i0, 0) + p;  // waypoint i of path p: q[0], q[stride], q[2 * stride]
-      for (int i = i0; i < i1; ++i, q += 3 * stride) add_hazards(cell[i - i0][p], q[0], q[stride], q[2 * stride], r, m, zones);
+      for (int i = i0; i < i1; ++i, q += 3 * stride)
+        add_hazards(cell[i - i0][p], q[0], q[stride], q[2 * stride], r, m, zones);
       radar[p] = r, missile[p] = m, in_zones[p] = zones;
     }
   }

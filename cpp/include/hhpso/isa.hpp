@@ -2,9 +2,18 @@
 
 #include <string>
 
+/// Forces a function inline (GCC, Clang): a helper of the batch kernels is then built inside
+/// each instruction set's copy of a kernel, not called as baseline code from the AVX2 one.
+#if defined(__GNUC__)
+#define HHPSO_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define HHPSO_ALWAYS_INLINE
+#endif
+
 namespace hhpso {
 
-/// The vector instruction sets the batch kernels (CostModel::evaluate_batch) are built for.
+/// The vector instruction sets the batch kernels (CostModel::evaluate_batch and
+/// BSpline::evaluate_batch) are built for.
 ///
 /// The library is compiled for the baseline of its target (SSE2 on x86-64) and carries the
 /// batch kernel once more, built for AVX2, chosen at run time when the CPU supports it

@@ -8,14 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "hhpso/isa.hpp"
 #include "hhpso/types.hpp"
-
-// Inlined even into the batch kernel's AVX2 build, so that it is built for AVX2 there.
-#if defined(__GNUC__)
-#define HHPSO_TERRAIN_INLINE inline __attribute__((always_inline))
-#else
-#define HHPSO_TERRAIN_INLINE inline
-#endif
 
 namespace hhpso {
 
@@ -56,7 +50,7 @@ class Terrain {
   }
   /// out[p] = height(x[p], y[p]) for p < count: the same values, in a loop without branches
   /// (it vectorizes, with gathers, where the caller is built for AVX2).
-  HHPSO_TERRAIN_INLINE void heights(const double* x, const double* y, int count, double* out) const {
+  HHPSO_ALWAYS_INLINE inline void heights(const double* x, const double* y, int count, double* out) const {
     // The constants copied out first: stores to out[] might otherwise overwrite them.
     const Lookup g = lookup();
     if (flat_) {
@@ -113,7 +107,7 @@ class Terrain {
                      // vectorize (64-bit ones need AVX-512)
     /// x and y scaled to grid units by a product (kExactInverse) or a division.
     template <bool kExactInverse>
-    HHPSO_TERRAIN_INLINE double height(double x, double y) const {
+    HHPSO_ALWAYS_INLINE inline double height(double x, double y) const {
       double u = kExactInverse ? (x - x0) * inv_spacing : (x - x0) / spacing;
       double v = kExactInverse ? (y - y0) * inv_spacing : (y - y0) / spacing;
       // Clamp to the grid: outside points take the border's height. std::max(0.0, u) is
