@@ -277,6 +277,7 @@ HHPSO_ALWAYS_INLINE inline int CostModel::cell_of_branchless(double x, double y)
   return inside ? cy * gnx_ + cx : -1;
 }
 
+template <bool kLinearRadar>
 HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(int c, double x, double y, double z, double& radar,
                                                      double& missile, int& in_zones) const {
   if (c < 0) return;
@@ -290,7 +291,7 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(int c, double x, double y
   // computed as one vector, then added in order, which gives the sums of the in-range sites
   // alone, in index order.
   double term[kChunk];
-  if (model.zeta1 == 1.0) {
+  if constexpr (kLinearRadar) {  // ζ1 = 1
     for (int k = cell.radars; k < missiles; ++k) {
       const SiteChunk& s = chunks[k];
       for (int j = 0; j < kChunk; ++j) {
@@ -334,7 +335,7 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(int c, double x, double y
     }
 }
 
-template <bool kOnePath>
+template <bool kOnePath, bool kLinearRadar>
 HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n, int stride_arg, int lanes_arg,
                                                          int readable_arg, Evaluation* out) const {
   const int stride = kOnePath ? 1 : stride_arg;
@@ -407,7 +408,7 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
       const double clearance = z - terrain.height(x, y);
       altitude[0] += std::max(0.0, clearance);
       min_clearance[0] = std::min(min_clearance[0], clearance);
-      add_hazards(cell_of(x, y), x, y, z, radar[0], missile[0], in_zones[0]);
+      add_hazards<kLinearRadar>(cell_of(x, y), x, y, z, radar[0], missile[0], in_zones[0]);
     }
   }
   for (int i0 = 1; !kOnePath && i0 + 1 < n; i0 += kBlock) {
@@ -429,7 +430,7 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
       int zones = in_zones[p];
       const double* q = at(i0, 0) + p;  // waypoint i of path p: q[0], q[stride], q[2 * stride]
       for (int i = i0; i < i1; ++i, q += 3 * stride)
-        add_hazards(cell[i - i0][p], q[0], q[stride], q[2 * stride], r, m, zones);
+        add_hazards<kLinearRadar>(cell[i - i0][p], q[0], q[stride], q[2 * stride], r, m, zones);
       radar[p] = r, missile[p] = m, in_zones[p] = zones;
     }
   }
@@ -466,7 +467,10 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
 
 void CostModel::evaluate(const double* w, int n, Evaluation& e) const {
   // One path is a batch of one: with stride 1 the structure of arrays is the n × 3 array.
-  evaluate_lanes<true>(w, n, 1, 1, 1, &e);
+  if (scenario_.radar_model.zeta1 == 1.0)
+    evaluate_lanes<true, true>(w, n, 1, 1, 1, &e);
+  else
+    evaluate_lanes<true, false>(w, n, 1, 1, 1, &e);
 }
 
 // The batch kernel once per instruction set: the same source inlined into functions built for
@@ -476,8 +480,16 @@ void CostModel::evaluate(const double* w, int n, Evaluation& e) const {
 struct CostModel::Kernels {
   HHPSO_ALWAYS_INLINE static void run(const CostModel& m, const double* soa, int n, int stride, int count,
                                       Evaluation* out) {
-    for (int p0 = 0; p0 < count; p0 += kLanes)
-      m.evaluate_lanes<false>(soa + p0, n, stride, std::min(kLanes, count - p0), stride - p0, out + p0);
+    // ζ1 = 1 (the paper's radar, and the default) as a constant: the kernel then has no pow
+    // branch, and the compiler keeps more of it in registers (6 % fewer instructions).
+    const bool linear_radar = m.scenario_.radar_model.zeta1 == 1.0;
+    for (int p0 = 0; p0 < count; p0 += kLanes) {
+      const int lanes = std::min(kLanes, count - p0);
+      if (linear_radar)
+        m.evaluate_lanes<false, true>(soa + p0, n, stride, lanes, stride - p0, out + p0);
+      else
+        m.evaluate_lanes<false, false>(soa + p0, n, stride, lanes, stride - p0, out + p0);
+    }
   }
   static void baseline(const CostModel& m, const double* soa, int n, int stride, int count, Evaluation* out) {
     run(m, soa, n, stride, count, out);

@@ -480,6 +480,8 @@ TEST(Cost, BroadPhaseMatchesBruteForce) {
     dense.seed = 99 + k;
     dense.threat_range = 4.0 + 4.0 * k;  // other cell sizes of the broad phase
     worlds.push_back(generate_scenario(dense));
+    worlds.push_back(worlds.back());
+    worlds.back().radar_model.zeta1 = 0.7;  // the kernel's other radar branch (pow)
     for (Scenario& s : worlds) {
       // Sites near and beyond the map edge, with ranges larger than a broad-phase cell.
       s.radars.push_back({Vector3(1, 60, s.terrain.height(1, 60)), 25.0});

@@ -192,19 +192,22 @@ void expect_same_bits(const Evaluation& a, const Evaluation& b, const std::strin
 
 TEST(Problem, BatchEvaluationEqualsTheSingleOneToTheLastBit) {
   // Random populations over the whole box and about the start–goal line (where the threats
-  // and zones are), of sizes around the kernel's 16 lanes, on every paper scenario, with the
-  // batch kernel of every instruction set this CPU has (hhpso/isa.hpp).
+  // and zones are), of sizes around the kernel's 16 lanes, on every paper scenario and on
+  // scenario 4 with ζ1 = 0.7 (k = 5: the kernel's other radar branch), with the batch kernel
+  // of every instruction set this CPU has (hhpso/isa.hpp).
   std::vector<Isa> levels{Isa::Baseline};
   if (best_isa() == Isa::Avx2) levels.push_back(Isa::Avx2);
   const Isa before = active_isa();
   for (Isa isa : levels)
-  for (int k = 1; k <= 4; ++k) {
+  for (int k = 1; k <= 5; ++k) {
     set_active_isa(isa);
+    Scenario world = paper(std::min(k, 4));
+    if (k == 5) world.radar_model.zeta1 = 0.7;
     for (int cp : {2, 4, 7}) {
       ProblemOptions o;
       o.control_points = cp;
-      o.waypoints = k == 4 ? 35 : 20 + 3 * cp;
-      const Problem p(paper(k), o);
+      o.waypoints = k >= 4 ? 35 : 20 + 3 * cp;
+      const Problem p(world, o);
       Problem::Workspace ws(p);
       Problem::BatchWorkspace batch(p, 40);
       std::mt19937_64 rng(100 * k + cp);

@@ -102,12 +102,14 @@ class CostModel {
   int cell_of(double x, double y) const;  // broad-phase cell of (x, y), or −1 outside the grid
   int cell_of_branchless(double x, double y) const;  // the same
   /// The kernel behind both evaluate()s: `lanes` <= kLanes paths at soa (layout of
-  /// evaluate_batch). kOnePath fixes stride and lanes to 1 for the single evaluation.
-  template <bool kOnePath>
+  /// evaluate_batch). kOnePath fixes stride and lanes to 1 for the single evaluation;
+  /// kLinearRadar is the radar model's ζ1 == 1.
+  template <bool kOnePath, bool kLinearRadar>
   void evaluate_lanes(const double* soa, int n, int stride, int lanes, int readable, Evaluation* out) const;
   /// The batch kernel built for each instruction set (hhpso/isa.hpp), in cost.cpp.
   struct Kernels;
   /// Radar and missile terms and the zone count of one interior waypoint in `cell` (cell_of).
+  template <bool kLinearRadar>
   void add_hazards(int cell, double x, double y, double z, double& radar, double& missile, int& in_zones) const;
 
   Scenario scenario_;
