@@ -104,7 +104,7 @@ def plan_figures(bin_dir: Path, paper: bool, seeds: int) -> dict[str, float]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--base", default=DEFAULT_BASE, help="git ref of the old code (default %(default)s)")
-    ap.add_argument("--runs", type=int, default=5, help="alternating runs of each (default %(default)s)")
+    ap.add_argument("--runs", type=int, default=5, help="pairs of old and new runs of each measurement (default %(default)s)")
     ap.add_argument("--seeds", type=int, default=30, help="plans a run, seeds 0..N-1 (default %(default)s)")
     ap.add_argument("--jobs", type=int, default=2, help="build jobs (default %(default)s)")
     ap.add_argument("--json", action="store_true", help="one JSON object instead of the table")
