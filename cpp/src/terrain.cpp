@@ -12,6 +12,7 @@
 
 #include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/limits.hpp"
 
 namespace hhpso {
@@ -187,6 +188,9 @@ void Terrain::finish() {
   min_height_ = grid_.minCoeff();
   max_height_ = grid_.maxCoeff();
   flat_ = min_height_ == 0.0 && max_height_ == 0.0;
+  const Eigen::Index rows = grid_.rows(), cols = grid_.cols();
+  max_rise_x_ = (grid_.rightCols(cols - 1) - grid_.leftCols(cols - 1)).cwiseAbs().maxCoeff();
+  max_rise_y_ = (grid_.bottomRows(rows - 1) - grid_.topRows(rows - 1)).cwiseAbs().maxCoeff();
   umax_ = static_cast<double>(grid_.cols() - 1);
   vmax_ = static_cast<double>(grid_.rows() - 1);
   int exponent = 0;
@@ -265,6 +269,66 @@ double plain_walk(const Terrain& terrain, const double* a, const double* b) {
   return best;
 }
 
+/// The crossings a walk keeps, gathered in a buffer and evaluated a buffer at a time, in
+/// loops without branches that vectorize (with gathers for the height lookups where the CPU
+/// has AVX2). Each point is computed as Segment::clearance computes it, so the values are
+/// the same to the bit; the minimum does not depend on the order (no NaN reaches a walk).
+class Crossings {
+ public:
+  Crossings(const Terrain& terrain, double& lowest) : terrain_(terrain), lowest_(lowest) {}
+  Crossings(const Crossings&) = delete;
+  Crossings& operator=(const Crossings&) = delete;
+
+  /// The crossing at t, taken as is when t is inside (0, 1). Rounding can put a crossing
+  /// that lies on an end at t <= 0 or t >= 1: clamped, it is that end, whose clearance is
+  /// already counted (a + 0·d and a + 1·d, as the ends are computed), so the minimum is the
+  /// same as when it is skipped, and there is no branch.
+  void add(const Segment& seg, double t) {
+    t = std::min(std::max(t, 0.0), 1.0);
+    x_[count_] = seg.a[0] + t * seg.d[0];
+    y_[count_] = seg.a[1] + t * seg.d[1];
+    z_[count_] = seg.a[2] + t * seg.d[2];
+    if (++count_ == kCapacity) flush();
+  }
+  /// Lowers `lowest` by the buffered crossings.
+  void flush() {
+    if (count_ == 0) return;
+#if defined(HHPSO_X86_DISPATCH)
+    if (active_isa() == Isa::Avx2) {
+      lowest_ = lowest_avx2(terrain_, x_, y_, z_, h_, count_, lowest_);
+      count_ = 0;
+      return;
+    }
+#endif
+    lowest_ = lowest_of(terrain_, x_, y_, z_, h_, count_, lowest_);
+    count_ = 0;
+  }
+
+ private:
+  static constexpr int kCapacity = 64;
+
+  // __restrict: the buffers do not overlap, which the loops need to vectorize.
+  HHPSO_ALWAYS_INLINE static inline double lowest_of(const Terrain& terrain, const double* __restrict x,
+                                                     const double* __restrict y, const double* __restrict z,
+                                                     double* __restrict h, int count, double lowest) {
+    terrain.heights(x, y, count, h);
+    for (int i = 0; i < count; ++i) h[i] = z[i] - h[i];
+    for (int i = 0; i < count; ++i) lowest = std::min(lowest, h[i]);
+    return lowest;
+  }
+#if defined(HHPSO_X86_DISPATCH)
+  __attribute__((target("avx2"))) static double lowest_avx2(const Terrain& terrain, const double* x, const double* y,
+                                                            const double* z, double* h, int count, double lowest) {
+    return lowest_of(terrain, x, y, z, h, count, lowest);
+  }
+#endif
+
+  const Terrain& terrain_;
+  double& lowest_;
+  int count_ = 0;
+  double x_[kCapacity], y_[kCapacity], z_[kCapacity], h_[kCapacity];
+};
+
 /// The pruned walk over the interior crossings of a polyline's segments: it skips the
 /// crossings that cannot be below the lowest clearance found so far, first by a bound over
 /// the whole segment (its lower end against the terrain's highest point), then by bounds
@@ -289,27 +353,40 @@ class PrunedWalk {
     const double h_mag = std::max(std::abs(terrain.min_height()), std::abs(terrain.max_height()));
     margin_ = 1e-9 * (1.0 + 2.0 * z_mag + h_mag) + 8.0 * uv_error * (terrain.max_height() - terrain.min_height());
     highest_ = terrain.max_height();
+    rise_u_ = terrain.max_rise_x();
+    rise_v_ = terrain.max_rise_y();
   }
   bool usable() const { return usable_; }
 
-  /// Lowers `lowest` to the lowest clearance at the segment's interior crossings, if any
-  /// is lower.
-  void interior(const Segment& seg, double& lowest) const {
+  /// Passes `crossings` the segment's interior crossings that may be below `lowest`; c0 and
+  /// c1 are its clearances at t = 0 and 1.
+  void interior(const Segment& seg, double c0, double c1, Crossings& crossings, const double& lowest) const {
     const double za = seg.a[2], zb = seg.a[2] + seg.d[2];
     if (std::min(za, zb) - highest_ - margin_ >= lowest) return;
+    // The clearance changes along the segment by at most `rise` over the whole of t (its
+    // own climb, and the steepest a triangle rises per grid unit times the grid units it
+    // crosses), so nowhere on it is it below (c0 + c1 − rise) / 2. On low paths this skips
+    // most short segments with no lookup at all.
+    const double rise = std::abs(seg.d[2]) + rise_u_ * std::abs(seg.u[1] - seg.u[0]) +
+                        rise_v_ * std::abs(seg.v[1] - seg.v[0]);
+    if (0.5 * (c0 + c1 - rise) - margin_ >= lowest) return;
     const double span = std::max(std::abs(seg.u[1] - seg.u[0]), std::abs(seg.v[1] - seg.v[0]));
     // span <= 2e9 (usable), so the count fits an int before the cap.
     const int pieces = span > kPieceCells ? static_cast<int>(std::min(kMaxPieces, std::ceil(span / kPieceCells))) : 1;
     Family fams[3];
     families(terrain_, seg, fams);
+    double c_start = c0;  // the clearance at the piece's start
     for (int p = 0; p < pieces; ++p) {
       const double t0 = static_cast<double>(p) / pieces, t1 = static_cast<double>(p + 1) / pieces;
-      if (piece_bound(seg, t0, t1, lowest) >= lowest) continue;
+      // The same bound over the piece, from the clearances at its ends.
+      const double c_end = p + 1 == pieces ? c1 : seg.clearance(terrain_, t1);
+      const bool below = 0.5 * (c_start + c_end - rise / pieces) - margin_ < lowest;
+      c_start = c_end;
+      if (!below || piece_bound(seg, t0, t1, lowest) >= lowest) continue;
       for (const Family& f : fams) {
         if (f.s0 == f.s1) continue;
-        // The lines whose crossing falls in this piece by its own t (so that each crossing
-        // is evaluated in exactly one piece): such a line is within a few ulp of the piece's
-        // stretch of s, which eps covers.
+        // The lines whose crossing falls in this piece by its own t: such a line is within
+        // a few ulp of the piece's stretch of s, which eps covers.
         double first = std::ceil(f.lo), last = f.hi;
         if (pieces > 1) {
           const double sa = f.s0 + t0 * (f.s1 - f.s0), sb = f.s0 + t1 * (f.s1 - f.s0);
@@ -317,11 +394,9 @@ class PrunedWalk {
           first = std::max(first, std::ceil(std::min(sa, sb) - eps));
           last = std::min(last, std::max(sa, sb) + eps);
         }
-        for (double g = first; g <= last; g += 1.0) {
-          const double t = (g - f.s0) / (f.s1 - f.s0);
-          if (t > 0.0 && t < 1.0 && (pieces == 1 || piece_of(t, pieces) == p))
-            lowest = std::min(lowest, seg.clearance(terrain_, t));
-        }
+        // A crossing that two pieces both take (near their common end) is evaluated twice,
+        // which leaves the minimum as it is.
+        for (double g = first; g <= last; g += 1.0) crossings.add(seg, (g - f.s0) / (f.s1 - f.s0));
       }
     }
   }
@@ -329,8 +404,6 @@ class PrunedWalk {
  private:
   static constexpr double kMaxPieces = 64;
   static constexpr double kPieceCells = 4.0;
-
-  static int piece_of(double t, int pieces) { return std::min(pieces - 1, static_cast<int>(t * pieces)); }
 
   /// A lower bound on the clearance over the piece t in [t0, t1]: its lower end against the
   /// whole terrain when that already reaches `lowest`, else against the highest node of the
@@ -384,7 +457,7 @@ class PrunedWalk {
 
   const Terrain& terrain_;
   bool usable_ = false;
-  double margin_ = 0, highest_ = 0;
+  double margin_ = 0, highest_ = 0, rise_u_ = 0, rise_v_ = 0;
 };
 
 }  // namespace
@@ -412,34 +485,44 @@ double Terrain::min_clearance_along(const double* points, int n) const {
     return lowest;
   }
   // Every clearance is a number, so the minimum does not depend on the order they are met
-  // in: the ends of all segments first, which gives the walks a low bar to prune against.
+  // in: the ends of a chunk of segments first, which gives the walks a low bar to prune
+  // against, then the walk over those segments.
   // A segment's far end a + 1·(b − a) is usually the next one's near end b + 0·(c − b) to
   // the bit; then its clearance is the same and is computed once.
-  const double none[2] = {0.0, 0.0};
-  double end[3] = {0.0, 0.0, 0.0};
-  for (int i = 0; i + 1 < n; ++i) {
-    const Segment seg(points + 3 * i, points + 3 * i + 3, none, none);
-    const double start[3] = {seg.a[0] + 0.0 * seg.d[0], seg.a[1] + 0.0 * seg.d[1], seg.a[2] + 0.0 * seg.d[2]};
-    if (i == 0 || !(start[0] == end[0] && start[1] == end[1] && std::memcmp(&start[2], &end[2], sizeof(double)) == 0))
-      lowest = std::min(lowest, seg.clearance(*this, 0.0));
-    for (int c = 0; c < 3; ++c) end[c] = seg.a[c] + 1.0 * seg.d[c];
-    lowest = std::min(lowest, seg.clearance(*this, 1.0));
-  }
-  if (flat_) return lowest;
   const PrunedWalk walk(*this, xy_mag, z_mag);
+  Crossings crossings(*this, lowest);
+  constexpr int kChunk = 128;
+  double near_end[kChunk], far_end[kChunk];  // the clearances at t = 0 and 1
+  const double none[2] = {0.0, 0.0};
+  double end[3] = {0.0, 0.0, 0.0}, end_clearance = 0.0;
   double u[2], v[2];
   u[1] = (points[0] - x0_) / spacing_, v[1] = (points[1] - y0_) / spacing_;
-  for (int i = 0; i + 1 < n; ++i) {
-    // Grid units as the plain walk computes them; b's are the next segment's a's.
-    const double* b = points + 3 * i + 3;
-    u[0] = u[1], v[0] = v[1];
-    u[1] = (b[0] - x0_) / spacing_, v[1] = (b[1] - y0_) / spacing_;
-    const Segment seg(points + 3 * i, b, u, v);
-    if (walk.usable())
-      walk.interior(seg, lowest);
-    else
-      every_crossing(*this, seg, lowest);
+  for (int i0 = 0; i0 + 1 < n; i0 += kChunk) {
+    const int i1 = std::min(n - 1, i0 + kChunk);
+    for (int i = i0; i < i1; ++i) {
+      const Segment seg(points + 3 * i, points + 3 * i + 3, none, none);
+      const double start[3] = {seg.a[0] + 0.0 * seg.d[0], seg.a[1] + 0.0 * seg.d[1], seg.a[2] + 0.0 * seg.d[2]};
+      const bool shared = i > 0 && start[0] == end[0] && start[1] == end[1] &&
+                          std::memcmp(&start[2], &end[2], sizeof(double)) == 0;
+      near_end[i - i0] = shared ? end_clearance : seg.clearance(*this, 0.0);
+      for (int c = 0; c < 3; ++c) end[c] = seg.a[c] + 1.0 * seg.d[c];
+      far_end[i - i0] = end_clearance = seg.clearance(*this, 1.0);
+      lowest = std::min(lowest, std::min(near_end[i - i0], far_end[i - i0]));
+    }
+    if (flat_) continue;
+    for (int i = i0; i < i1; ++i) {
+      // Grid units as the plain walk computes them; b's are the next segment's a's.
+      const double* b = points + 3 * i + 3;
+      u[0] = u[1], v[0] = v[1];
+      u[1] = (b[0] - x0_) / spacing_, v[1] = (b[1] - y0_) / spacing_;
+      const Segment seg(points + 3 * i, b, u, v);
+      if (walk.usable())
+        walk.interior(seg, near_end[i - i0], far_end[i - i0], crossings, lowest);
+      else
+        every_crossing(*this, seg, lowest);
+    }
   }
+  crossings.flush();
   return lowest;
 }
 

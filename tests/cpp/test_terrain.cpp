@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "hhpso/error.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/terrain.hpp"
 
 using namespace hhpso;
@@ -322,6 +323,9 @@ bool same_bits(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; 
 // touching nodes exactly, along grid lines and diagonals, long ones (many pieces) and far
 // off the map, alone and as polylines, it returns the plain walk's number to the bit.
 TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
+  const Isa before = active_isa();
+  std::vector<Isa> levels = {Isa::Baseline};
+  if (best_isa() == Isa::Avx2) levels.push_back(Isa::Avx2);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   int compared = 0;
@@ -383,7 +387,8 @@ TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
       ++compared;
     }
     for (int trial = 0; trial < 400; ++trial) {
-      const int n = 2 + trial % 40, mode = trial % 3;
+      // Up to 41 points, and every tenth path longer than the walk's chunk of 128 segments.
+      const int n = trial % 10 == 9 ? 100 + 3 * trial % 200 : 2 + trial % 40, mode = trial % 3;
       std::vector<double> path(3 * n);
       Vector3 p = point(mode);
       for (int i = 0; i < n; ++i) {
@@ -393,9 +398,14 @@ TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
           p += Vector3(spacing * (uniform(rng) * 6 - 3), spacing * (uniform(rng) * 6 - 3), uniform(rng) * 2 - 1);
         for (int c = 0; c < 3; ++c) path[3 * i + c] = p[c];
       }
-      const double plain = plain_walk(t, path), pruned = t.min_clearance_along(path.data(), n);
-      ASSERT_TRUE(same_bits(plain, pruned)) << "world " << world << " path " << trial << ": " << plain << " vs "
-                                            << pruned;
+      const double plain = plain_walk(t, path);
+      // The crossings kept are evaluated by the batch kernels, on every instruction set.
+      for (const Isa isa : levels) {
+        set_active_isa(isa);
+        const double pruned = t.min_clearance_along(path.data(), n);
+        ASSERT_TRUE(same_bits(plain, pruned)) << "world " << world << " path " << trial << " " << isa_name(isa) << ": "
+                                              << plain << " vs " << pruned;
+      }
       ++compared;
     }
     // Non-finite and huge coordinates take the plain walk.
@@ -405,17 +415,33 @@ TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
                                            std::vector<double>{-1e300, 5, 5, 1e300, 7, -1e299}})
       EXPECT_TRUE(same_bits(t.min_clearance_along(far.data(), 2), plain_walk(t, far)));
   }
+  set_active_isa(before);
   EXPECT_EQ(compared, 14 * 1600);
+}
+
+// The steepest rise between neighbouring nodes, along x and along y, which bounds how fast
+// the clearance along a segment can change.
+TEST(Terrain, MaxRiseIsTheSteepestStepBetweenNeighbours) {
+  Eigen::MatrixXd h(3, 4);  // rows along y, columns along x
+  h << 0, 1, -2, 0,
+       4, 1, 0, 0.5,
+       4, 1, 0, 0;
+  const Terrain t = Terrain::grid(0, 0, 2.0, h);
+  EXPECT_EQ(t.max_rise_x(), 3.0);  // 1 → −2 in the first row
+  EXPECT_EQ(t.max_rise_y(), 4.0);  // 0 → 4 in the first column
+  EXPECT_EQ(Terrain::flat(0, 0, 10, 10).max_rise_x(), 0.0);
 }
 
 // A bound never hides the minimum where it is exactly reached: a level segment at the height
 // of a lone spike touches it (clearance exactly 0), in every direction over the spike, in
-// one piece or among many; just above it, the clearance is the gap.
+// one piece or among many; just above it, the clearance is the gap. Over two cells the
+// bound from the segment's ends and the steepest rise is exact (the clearance falls at the
+// steepest rate to the spike and rises again), so among lower segments it is what decides.
 TEST(Terrain, PrunedClearanceWalkFindsAGrazedSpike) {
   Eigen::MatrixXd h = Eigen::MatrixXd::Constant(201, 201, 1.0);
   h(100, 100) = 8.0;
   const Terrain t = Terrain::grid(0, 0, 1, h);
-  for (const double reach : {2.0, 30.0, 99.0}) {
+  for (const double reach : {1.0, 2.0, 30.0, 99.0}) {
     for (const Vector3& dir : {Vector3(1, 0, 0), Vector3(0, 1, 0), Vector3(1, 1, 0), Vector3(1, -1, 0)}) {
       const Vector3 over(100, 100, 8.0);
       EXPECT_EQ(t.min_clearance_along(over - reach * dir, over + reach * dir), 0.0) << reach;

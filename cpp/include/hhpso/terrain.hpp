@@ -87,6 +87,10 @@ class Terrain {
   const Eigen::MatrixXd& grid() const { return grid_; }
   double min_height() const { return min_height_; }
   double max_height() const { return max_height_; }
+  /// The largest height difference between neighbouring nodes along x (a row's columns) and
+  /// along y: no triangle's plane rises faster than these per grid unit on that axis.
+  double max_rise_x() const { return max_rise_x_; }
+  double max_rise_y() const { return max_rise_y_; }
   const std::vector<PerlinLayer>& layers() const { return layers_; }
   std::uint64_t seed() const { return seed_; }
 
@@ -141,6 +145,7 @@ class Terrain {
   std::vector<PerlinLayer> layers_;
   std::uint64_t seed_ = 0;
   double min_height_ = 0.0, max_height_ = 0.0;
+  double max_rise_x_ = 0.0, max_rise_y_ = 0.0;
   bool flat_ = true;
   double umax_ = 1.0, vmax_ = 1.0;  // the last node in grid units
   double inv_spacing_ = 1.0;
