@@ -233,6 +233,20 @@ void CostModel::build_grid() {
   // An unused slot: d² >= 0 > range², so its term is computed and then dropped (+0.0).
   SiteChunk unused{};
   for (int j = 0; j < kChunk; ++j) unused.range2[j] = -1.0;
+  // The highest point of a site's dome over cell c: at the cell's horizontal distance d from
+  // the site, the dome (d² + (z − z_s)² <= range²) ends at z_s + sqrt(range² − d²), and cells
+  // near the rim lie below much less than z_s + range. With room for rounding: d less
+  // `margin` (a point's rounding into its cell), and 1e-6 of the magnitudes above, which
+  // puts a point higher than this out of reach by far more than the rounding of its d².
+  auto dome_top = [&](std::size_t c, const Vector3& site, double range) {
+    const double rx0 = gx0_ + static_cast<double>(c % static_cast<std::size_t>(gnx_)) * cell_size_;
+    const double ry0 = gy0_ + static_cast<double>(c / static_cast<std::size_t>(gnx_)) * cell_size_;
+    const double dx = std::max({0.0, rx0 - site.x(), site.x() - (rx0 + cell_size_)});
+    const double dy = std::max({0.0, ry0 - site.y(), site.y() - (ry0 + cell_size_)});
+    const double d = std::max(0.0, std::sqrt(dx * dx + dy * dy) - margin);
+    const double rise = std::sqrt(std::max(0.0, range * range - d * d));
+    return site.z() + rise + 1e-6 * (1.0 + std::abs(site.z()) + range);
+  };
   auto add_sites = [&](const CellLists& lists, std::size_t c, auto site_of, double& top) {
     const int first = lists.start[c], count = lists.start[c + 1] - first;
     for (int k = 0; k < count; ++k) {
@@ -242,7 +256,7 @@ void CostModel::build_grid() {
       const int j = k % kChunk;
       chunk.x[j] = site.position.x(), chunk.y[j] = site.position.y(), chunk.z[j] = site.position.z();
       chunk.range2[j] = site.range * site.range;
-      top = std::max(top, site.position.z() + std::sqrt(chunk.range2[j]));
+      top = std::max(top, dome_top(c, site.position, site.range));
     }
   };
   for (std::size_t c = 0; c < n_cells; ++c) {
@@ -254,7 +268,7 @@ void CostModel::build_grid() {
     cell.missiles = static_cast<int>(chunks_.size());
     add_sites(missiles, c, [&](int i) -> const Missile& { return scenario_.missiles[i]; }, top);
     cell.sites_end = static_cast<int>(chunks_.size());
-    cell.sites_top = cell.sites_end > cell.radars ? top + 1e-6 * (1.0 + std::abs(top)) : -kInf;
+    cell.sites_top = cell.sites_end > cell.radars ? top : -kInf;
     cell.zones = static_cast<int>(zone_items_.size());
     zone_items_.insert(zone_items_.end(), zones.items.begin() + zones.start[c], zones.items.begin() + zones.start[c + 1]);
     cell.zones_end = static_cast<int>(zone_items_.size());

@@ -538,6 +538,96 @@ TEST(Cost, BroadPhaseMatchesBruteForce) {
   EXPECT_GT(nonzero_h1, 200);
 }
 
+// A broad-phase cell skips its sites above the highest point of their domes over the cell,
+// which near a dome's rim is far below the site's height plus its range. No point in reach
+// is lost to it: for points on and about the dome surfaces (most near the rim, where the
+// dome is lowest), the threat sums are the in-range sites' terms added in index order, to
+// the bit.
+TEST(Cost, DomeTopsOfACellKeepEveryPointInReach) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u01(0, 1);
+  int in_reach = 0, out_of_reach = 0;
+  for (int k = 1; k <= 4; ++k) {
+    GeneratorOptions o = paper_scenario_options(k);
+    o.radars = o.missiles = 12;
+    o.seed = 500 + k;
+    Scenario s = generate_scenario(o);
+    s.radars.push_back({Vector3(37.3, 61.9, 3.0), 31.7});   // a dome over many cells
+    s.missiles.push_back({Vector3(70.1, 20.6, 0.0), 2.3});  // within about a cell
+    ASSERT_EQ(s.radar_model.zeta1, 1.0);
+    const CostModel cost(s);
+    const RadarModel& model = s.radar_model;
+    for (int t = 0; t < 20000; ++t) {
+      const bool radar = t % 2 == 0;
+      const std::size_t count = radar ? s.radars.size() : s.missiles.size();
+      const std::size_t i = static_cast<std::size_t>(u01(rng) * count) % count;
+      const Vector3 site = radar ? s.radars[i].position : s.missiles[i].position;
+      const double range = radar ? s.radars[i].range : s.missiles[i].range;
+      const double azimuth = 2 * kPi * u01(rng), elevation = 0.5 * kPi * std::pow(u01(rng), 3);
+      const double stretch[] = {-1e-9, -1e-13, 0.0, 0.0, 1e-13};
+      const double reach = range * (1 + stretch[t % 5]);
+      const Vector3 p = site + reach * Vector3(std::cos(elevation) * std::cos(azimuth),
+                                               std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+      Points w(3, 3);
+      w << -500, -500, 10, p.x(), p.y(), p.z(), -500, 400, 10;  // the ends are not summed
+      Evaluation e;
+      cost.evaluate(w.data(), 3, e);
+      double f3 = 0.0, f4 = 0.0;  // the kernel's operations, in its order
+      for (const Radar& r : s.radars) {
+        const double sx = p.x() - r.position.x(), sy = p.y() - r.position.y(), sz = p.z() - r.position.z();
+        const double d2 = sx * sx + sy * sy + sz * sz;
+        if (!(d2 > r.range * r.range)) f3 += 1.0 / (1.0 + model.zeta2 * (d2 * d2 / model.sigma));
+      }
+      for (const Missile& m : s.missiles) {
+        const double sx = p.x() - m.position.x(), sy = p.y() - m.position.y(), sz = p.z() - m.position.z();
+        const double d2 = sx * sx + sy * sy + sz * sz;
+        const double r2 = m.range * m.range, r4 = r2 * r2;
+        if (!(d2 > r2)) f4 += r4 / (r4 + d2 * d2);
+      }
+      ASSERT_EQ(e.f3_radar, f3) << "k=" << k << " t=" << t;
+      ASSERT_EQ(e.f4_missile, f4) << "k=" << k << " t=" << t;
+      const double sx = p.x() - site.x(), sy = p.y() - site.y(), sz = p.z() - site.z();
+      (sx * sx + sy * sy + sz * sz > range * range ? out_of_reach : in_reach) += 1;
+    }
+  }
+  EXPECT_GT(in_reach, 20000);  // both sides of the surface are met
+  EXPECT_GT(out_of_reach, 10000);
+
+  // Where a cell's dome top is decided: points on the grid lines (and an ulp either side)
+  // level with the site, on the dome surface. The grid of a lone site starts at its disc's
+  // corner, with cells of the largest power of two <= 2 range / 32.
+  for (const double range : {31.7, 9.3, 200.1}) {
+    Scenario s = flat_world();
+    const Vector3 site(41.03, 57.91, 2.2);
+    s.radars.push_back({site, range});
+    s.missiles.push_back({site, range});
+    const CostModel cost(s);
+    const double inf = std::numeric_limits<double>::infinity();
+    int exponent = 0;
+    std::frexp(2 * range / 32.0, &exponent);
+    const double cell = std::ldexp(1.0, exponent - 1), x0 = site.x() - range;
+    for (int line = 1; x0 + line * cell < site.x() + range; ++line) {
+      for (const double x : {std::nextafter(x0 + line * cell, -inf), x0 + line * cell,
+                             std::nextafter(x0 + line * cell, inf)}) {
+        const double dh = std::abs(x - site.x());
+        const double up = std::sqrt(std::max(0.0, range * range - dh * dh));
+        for (const double z : {site.z() + up, std::nextafter(site.z() + up, -inf), std::nextafter(site.z() + up, inf)}) {
+          Points w(3, 3);
+          w << -500, -500, 10, x, site.y(), z, -500, 400, 10;
+          Evaluation e;
+          cost.evaluate(w.data(), 3, e);
+          const double sx = x - site.x(), sy = 0.0, sz = z - site.z();
+          const double d2 = sx * sx + sy * sy + sz * sz, r2 = range * range;
+          const double f3 = d2 > r2 ? 0.0 : 1.0 / (1.0 + s.radar_model.zeta2 * (d2 * d2 / s.radar_model.sigma));
+          const double f4 = d2 > r2 ? 0.0 : r2 * r2 / (r2 * r2 + d2 * d2);
+          ASSERT_EQ(e.f3_radar, f3) << range << " " << x << " " << z;
+          ASSERT_EQ(e.f4_missile, f4) << range << " " << x << " " << z;
+        }
+      }
+    }
+  }
+}
+
 TEST(Cost, ZoneCountMatchesContainsOnEveryShapeAndEdge) {
   // The broad phase classifies each cell against each zone's footprint (inside, outside or
   // across its edge, with a margin) and skips the footprint test where it can: the count must
