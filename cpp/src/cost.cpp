@@ -407,10 +407,13 @@ HHPSO_ALWAYS_INLINE inline void CostModel::evaluate_lanes(const double* w, int n
 
   // Interior waypoints 1..n-2, a block of them at a time. First across the paths (these loops
   // vectorize): altitude (a terrain lookup per point) and the point's broad-phase cell. Then
-  // threats and zones, scalar, one path after the other: consecutive waypoints of a path
-  // mostly share a cell, so the branches on a cell's contents are predicted, where taking
-  // the paths in turn at each waypoint would jump between cells.
-  constexpr int kBlock = 8;
+  // threats and zones, scalar, one path after the other: consecutive waypoints of a path lie
+  // in the same or neighbouring cells, so the branches on a cell's contents are predicted
+  // better than when taking the paths in turn at each waypoint, which jumps between cells.
+  // A block holds a whole path of up to 65 waypoints (the paper's 35 and most sized ones):
+  // blocks of 8 cost a mispredicted loop exit per block and path (measured: 7 % more
+  // mispredictions and 2.5 % more instructions about the start–goal line).
+  constexpr int kBlock = 64;
   double altitude[kLanes], radar[kLanes], missile[kLanes], min_clearance[kLanes];
   int in_zones[kLanes];
   int cell[kBlock][kLanes];

@@ -194,7 +194,8 @@ TEST(Problem, BatchEvaluationEqualsTheSingleOneToTheLastBit) {
   // Random populations over the whole box and about the start–goal line (where the threats
   // and zones are), of sizes around the kernel's 16 lanes, on every paper scenario and on
   // scenario 4 with ζ1 = 0.7 (k = 5: the kernel's other radar branch), with the batch kernel
-  // of every instruction set this CPU has (hhpso/isa.hpp).
+  // of every instruction set this CPU has (hhpso/isa.hpp), with paths of one and of several
+  // blocks of the kernel's waypoint loop.
   std::vector<Isa> levels{Isa::Baseline};
   if (best_isa() == Isa::Avx2) levels.push_back(Isa::Avx2);
   const Isa before = active_isa();
@@ -206,7 +207,7 @@ TEST(Problem, BatchEvaluationEqualsTheSingleOneToTheLastBit) {
     for (int cp : {2, 4, 7}) {
       ProblemOptions o;
       o.control_points = cp;
-      o.waypoints = k >= 4 ? 35 : 20 + 3 * cp;
+      o.waypoints = k >= 4 ? 35 : k == 3 ? 60 + 30 * cp : 20 + 3 * cp;  // k = 3: more than a block of 64
       const Problem p(world, o);
       Problem::Workspace ws(p);
       Problem::BatchWorkspace batch(p, 40);
