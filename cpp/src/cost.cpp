@@ -93,6 +93,39 @@ Overlap footprint_overlap(const NoFlyZone& zone, double x0, double y0, double x1
 
 }  // namespace
 
+// Zone `index` as the points of the rectangle [x0, x1] × [y0, y1] see it (CostModel::CellZone):
+// an edge whose side is more than the margin positive at every corner passes for every point
+// of the rectangle, however the test rounds (the side is linear, so its least is at a corner).
+CostModel::CellZone CostModel::zone_in_cell(const NoFlyZone& zone, int index, double x0, double y0, double x1,
+                                            double y1, double margin) {
+  CellZone cz;
+  cz.zone = index;
+  cz.z_min = zone.z_min(), cz.z_max = zone.z_max();
+  cz.x_lo = zone.lower().x(), cz.x_hi = zone.upper().x(), cz.y_lo = zone.lower().y(), cz.y_hi = zone.upper().y();
+  if (zone.shape() == NoFlyZone::Shape::Cylinder) {
+    cz.cx = zone.center().x(), cz.cy = zone.center().y(), cz.r2 = zone.radius() * zone.radius();
+    return cz;
+  }
+  const Eigen::MatrixX2d& v = zone.vertices();
+  const double corners[4][2] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
+  int kept = 0;
+  for (Eigen::Index i = 0, k = v.rows(); i < k; ++i) {
+    const Eigen::Index j = i + 1 == k ? 0 : i + 1;
+    const double ex = v(j, 0) - v(i, 0), ey = v(j, 1) - v(i, 1);  // as NoFlyZone::contains_xy
+    const double reach = margin * std::sqrt(ex * ex + ey * ey);
+    double lowest = kInf;
+    for (const auto& c : corners) lowest = std::min(lowest, ex * (c[1] - v(i, 1)) - ey * (c[0] - v(i, 0)));
+    if (lowest > reach) continue;
+    if (kept == kCellEdges) {
+      cz.whole = true;
+      return cz;
+    }
+    cz.vx[kept] = v(i, 0), cz.vy[kept] = v(i, 1), cz.ex[kept] = ex, cz.ey[kept] = ey;
+    ++kept;
+  }
+  return cz;
+}
+
 CostModel::CostModel(const Scenario& scenario)
     : scenario_(scenario), world_(scenario.no_fly_zones), segment_test_(scenario.no_fly_zones) {
   // A scenario built in code has not been through from_json: check it here, once.
@@ -270,7 +303,13 @@ void CostModel::build_grid() {
     cell.sites_end = static_cast<int>(chunks_.size());
     cell.sites_top = cell.sites_end > cell.radars ? top : -kInf;
     cell.zones = static_cast<int>(zone_items_.size());
-    zone_items_.insert(zone_items_.end(), zones.items.begin() + zones.start[c], zones.items.begin() + zones.start[c + 1]);
+    const double rx0 = gx0_ + static_cast<double>(c % static_cast<std::size_t>(gnx_)) * cell_size_;
+    const double ry0 = gy0_ + static_cast<double>(c / static_cast<std::size_t>(gnx_)) * cell_size_;
+    for (int k = zones.start[c]; k < zones.start[c + 1]; ++k) {
+      const int z = zones.items[static_cast<std::size_t>(k)];
+      zone_items_.push_back(zone_in_cell(scenario_.no_fly_zones[static_cast<std::size_t>(z)], z, rx0, ry0,
+                                      rx0 + cell_size_, ry0 + cell_size_, margin));
+    }
     cell.zones_end = static_cast<int>(zone_items_.size());
   }
 }
@@ -342,11 +381,22 @@ HHPSO_ALWAYS_INLINE inline void CostModel::add_hazards(int c, double x, double y
     ++in_zones;
     return;
   }
-  for (int k = cell.zones; k < cell.zones_end; ++k)
-    if (scenario_.no_fly_zones[zone_items_[k]].contains(Vector3(x, y, z))) {
-      ++in_zones;
-      break;
+  // Every listed zone, each without a branch (which zone holds a point, and how many, is a
+  // coin toss along a path): the point counts once if any holds it.
+  bool inside_any = false;
+  for (int k = cell.zones; k < cell.zones_end; ++k) {
+    const CellZone& zc = zone_items_[k];
+    if (zc.whole) {
+      inside_any |= scenario_.no_fly_zones[zc.zone].contains(Vector3(x, y, z));
+      continue;
     }
+    const double dx = x - zc.cx, dy = y - zc.cy;
+    bool inside = !(z < zc.z_min) & !(z > zc.z_max) & !(x < zc.x_lo) & !(x > zc.x_hi) & !(y < zc.y_lo) &
+                  !(y > zc.y_hi) & (dx * dx + dy * dy <= zc.r2);
+    for (int e = 0; e < kCellEdges; ++e) inside &= !(zc.ex[e] * (y - zc.vy[e]) - zc.ey[e] * (x - zc.vx[e]) < 0);
+    inside_any |= inside;
+  }
+  in_zones += inside_any;
 }
 
 template <bool kOnePath, bool kLinearRadar>

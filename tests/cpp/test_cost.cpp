@@ -652,6 +652,11 @@ TEST(Cost, ZoneCountMatchesContainsOnEveryShapeAndEdge) {
     }
   }
   s.no_fly_zones.push_back(NoFlyZone::box(50, 50, 40, 40, 0.0));  // covers whole cells, edges on cell lines
+  // Smaller than a cell: more edges cross a cell than a cell's zone test holds.
+  s.no_fly_zones.push_back(NoFlyZone::box(31.1, 77.3, 0.7, 0.5, 0.4));
+  Eigen::MatrixX2d triangle(3, 2);
+  triangle << 60.2, 20.1, 61.0, 20.3, 60.5, 21.2;
+  s.no_fly_zones.push_back(NoFlyZone::polygon(triangle, 2.0, 30.0));
   const CostModel cost(s);
   int inside = 0, on_boundary = 0;
   for (int t = 0; t < 100000; ++t) {

@@ -86,6 +86,21 @@ class CostModel {
   struct SiteChunk {
     double x[kChunk], y[kChunk], z[kChunk], range2[kChunk];
   };
+  // A zone as the points of one cell see it: the tests of NoFlyZone::contains that can fail
+  // there, each computed as contains computes it, combined without a branch. Its band and
+  // box always; a cylinder's circle; of a polygon's edges, those that cross the cell (the
+  // others pass for every point of the cell, by the broad phase's margin). A polygon with
+  // more than kCellEdges of them (one smaller than a cell) is tested by contains().
+  static constexpr int kCellEdges = 2;
+  struct CellZone {
+    double z_min, z_max, x_lo, x_hi, y_lo, y_hi;
+    double cx = 0, cy = 0, r2 = std::numeric_limits<double>::infinity();  // (x − cx)² + (y − cy)² <= r2
+    // Edge e: (vx, vy) + s·(ex, ey); a point is left of it (or on it) when
+    // ex·(y − vy) − ey·(x − vx) >= 0. An unused edge has ex = ey = 0.
+    double vx[kCellEdges] = {}, vy[kCellEdges] = {}, ex[kCellEdges] = {}, ey[kCellEdges] = {};
+    int zone = 0;        // its index in the scenario
+    bool whole = false;  // tested by NoFlyZone::contains
+  };
   struct Cell {
     int radars = 0, missiles = 0, sites_end = 0, zones = 0, zones_end = 0;
     double sites_top = 0;  // no site reaches a point above this altitude
@@ -97,6 +112,9 @@ class CostModel {
   /// Paths evaluated together by the batch kernel (its per-path sums live on the stack).
   static constexpr int kLanes = 16;
   void build_grid();
+  /// Zone `index` as the points of the cell [x0, x1] × [y0, y1] see it.
+  static CellZone zone_in_cell(const NoFlyZone& zone, int index, double x0, double y0, double x1, double y1,
+                               double margin);
   /// polyline_clear() of n checked waypoints (row-major n × 3).
   bool polyline_clear(const double* waypoints, int n, Evaluation& out) const;
   int cell_of(double x, double y) const;  // broad-phase cell of (x, y), or −1 outside the grid
@@ -122,7 +140,7 @@ class CostModel {
   bool outside_ = true;  // no hazards: every point is outside the grid
   std::vector<Cell> cells_;
   std::vector<SiteChunk> chunks_;  // copied per cell, for the inner loops
-  std::vector<int> zone_items_;
+  std::vector<CellZone> zone_items_;
 };
 
 }  // namespace hhpso
