@@ -7,6 +7,7 @@
 
 #include "hhpso/error.hpp"
 #include "hhpso/heuristic_init.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/random.hpp"
 
 namespace hhpso {
@@ -101,6 +102,9 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
       search.spline().waypoints() != report.spline().waypoints())
     throw InvalidInput("the search and report problems must have the same sizes");
   const int dim = search.dimension();
+  const std::size_t lanes = static_cast<std::size_t>(batch_.capacity);
+  cuts_.assign(lanes, 0);
+  g4_.assign(lanes, 0.0);
   checked_x_.setZero(dim);
   recorded_x_.setZero(dim);
   strict_x_.setZero(dim);
@@ -112,49 +116,104 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
 
 void Search::evaluate(const double* xi, double& f, double& cv) {
   search_->evaluate(xi, ws_, eval_);
-  finish_evaluation(xi, eval_, ws_.waypoints.data(), f, cv);
+  int cuts = 0;
+  double g4 = eval_.g4_altitude;
+  if (tight_ && options_.segment_checks) segment_checks(ws_.waypoints.data(), cuts, g4);
+  finish_evaluation(xi, eval_, cuts, g4, f, cv);
 }
 
 void Search::evaluate_batch(const double* xs, int count, double* f, double* cv) {
   const int dim = dimension();
-  const bool need_waypoints = tight_ && options_.segment_checks;
+  const bool checks = tight_ && options_.segment_checks;
   for (int p0 = 0; p0 < count; p0 += batch_.capacity) {
     const int chunk = std::min(batch_.capacity, count - p0);
     const double* chunk_xs = xs + static_cast<std::size_t>(p0) * dim;
     search_->evaluate_batch(chunk_xs, chunk, batch_);
+    if (checks) segment_checks_batch(chunk);
     for (int p = 0; p < chunk; ++p) {
-      if (need_waypoints) batch_.copy_waypoints(p, ws_.waypoints.data());
-      finish_evaluation(chunk_xs + static_cast<std::size_t>(p) * dim, batch_.evaluations[p], ws_.waypoints.data(),
-                        f[p0 + p], cv[p0 + p]);
+      const Evaluation& e = batch_.evaluations[p];
+      finish_evaluation(chunk_xs + static_cast<std::size_t>(p) * dim, e, checks ? cuts_[p] : 0,
+                        checks ? g4_[p] : e.g4_altitude, f[p0 + p], cv[p0 + p]);
     }
   }
 }
 
-void Search::finish_evaluation(const double* xi, const Evaluation& e, const double* w, double& f, double& cv) {
+void Search::segment_checks(const double* w, int& cuts, double& g4) const {
+  const int n = search_->spline().waypoints();
+  // Against the zones as the search sees them: inflated by margins.nfz, so that the segments
+  // between the waypoints keep the margin too, not only the waypoints. (The problems' own
+  // segment tests: built once a plan, shared by its runs and threads.)
+  cuts = search_->cost().segment_test().segments_hit(w, n);
+  // Clearance at the segments' midpoints too: the terrain can rise between waypoints, and a
+  // flown segment must clear it (strict success). The margin covers the rest.
+  const Terrain& terrain = search_->scenario().terrain;
+  const double h_safe = search_->scenario().limits.h_safe;
+  if (terrain.is_flat()) return;
+  for (int i = 0; i + 1 < n; ++i) {
+    const double* a = w + 3 * i;
+    const double x = 0.5 * (a[0] + a[3]), y = 0.5 * (a[1] + a[4]), z = 0.5 * (a[2] + a[5]);
+    g4 = std::max(g4, h_safe - (z - terrain.height(x, y)));
+  }
+}
+
+namespace {
+
+// g4[p] raised by the clearance at the midpoints of path p's segments (structure of arrays,
+// as Problem::BatchWorkspace::waypoints), once per instruction set as the cost kernels are:
+// with AVX2 the terrain lookups are gathers.
+struct MidpointKernels {
+  static constexpr int kLanes = 64;  // a batch's paths at most (Search's chunks)
+  HHPSO_ALWAYS_INLINE static inline void run(const Terrain& terrain, double h_safe, const double* w, int n, int stride,
+                                             int count, double* g4_out) {
+    // On the stack, so that the compiler sees they overlap nothing (and the loops vectorize).
+    double g4[kLanes], mx[kLanes], my[kLanes], h[kLanes];
+    for (int p = 0; p < count; ++p) g4[p] = g4_out[p];
+    for (int i = 0; i + 1 < n; ++i) {
+      const double* ax = w + static_cast<std::size_t>(3 * i) * stride;
+      const double *ay = ax + stride, *az = ax + 2 * stride, *bx = ax + 3 * stride, *by = ax + 4 * stride,
+                   *bz = ax + 5 * stride;
+      for (int p = 0; p < count; ++p) mx[p] = 0.5 * (ax[p] + bx[p]), my[p] = 0.5 * (ay[p] + by[p]);
+      terrain.heights(mx, my, count, h);
+      for (int p = 0; p < count; ++p) g4[p] = std::max(g4[p], h_safe - (0.5 * (az[p] + bz[p]) - h[p]));
+    }
+    for (int p = 0; p < count; ++p) g4_out[p] = g4[p];
+  }
+  static void baseline(const Terrain& t, double h_safe, const double* w, int n, int stride, int count, double* g4) {
+    run(t, h_safe, w, n, stride, count, g4);
+  }
+#if defined(HHPSO_X86_DISPATCH)
+  __attribute__((target("avx2"))) static void avx2(const Terrain& t, double h_safe, const double* w, int n,
+                                                    int stride, int count, double* g4) {
+    run(t, h_safe, w, n, stride, count, g4);
+  }
+#endif
+};
+
+}  // namespace
+
+void Search::segment_checks_batch(int count) {
+  // segment_checks for every path of the batch, from its structure of arrays: the same
+  // operations in the same order for each path, so the same numbers, with the loops across
+  // the paths (no copy of each path's waypoints, no branch per segment).
+  const int n = search_->spline().waypoints(), stride = batch_.stride;
+  const double* w = batch_.waypoints.data();
+  search_->cost().segment_test().segments_hit(w, n, stride, count, cuts_.data());
+  for (int p = 0; p < count; ++p) g4_[p] = batch_.evaluations[p].g4_altitude;
+  const Terrain& terrain = search_->scenario().terrain;
+  const double h_safe = search_->scenario().limits.h_safe;
+  if (terrain.is_flat()) return;
+#if defined(HHPSO_X86_DISPATCH)
+  if (active_isa() == Isa::Avx2) return MidpointKernels::avx2(terrain, h_safe, w, n, stride, count, g4_.data());
+#endif
+  MidpointKernels::baseline(terrain, h_safe, w, n, stride, count, g4_.data());
+}
+
+void Search::finish_evaluation(const double* xi, const Evaluation& e, int cuts, double g4, double& f, double& cv) {
   ++evaluations_;
   f = e.objective;
-  int cuts = 0;
   if (!tight_) {
     cv = e.constraint_value;
   } else {
-    double g4 = e.g4_altitude;
-    if (options_.segment_checks) {
-      const int n = search_->spline().waypoints();
-      // Against the zones as the search sees them: inflated by margins.nfz, so that the
-      // segments between the waypoints keep the margin too, not only the waypoints.
-      // (The problems' own segment tests: built once a plan, shared by its runs and threads.)
-      cuts = search_->cost().segment_test().segments_hit(w, n);
-      // Clearance at the segments' midpoints too: the terrain can rise between waypoints,
-      // and a flown segment must clear it (strict success). The margin covers the rest.
-      const Terrain& terrain = search_->scenario().terrain;
-      const double h_safe = search_->scenario().limits.h_safe;
-      if (!terrain.is_flat())
-        for (int i = 0; i + 1 < n; ++i) {
-          const double* a = w + 3 * i;
-          const double x = 0.5 * (a[0] + a[3]), y = 0.5 * (a[1] + a[4]), z = 0.5 * (a[2] + a[5]);
-          g4 = std::max(g4, h_safe - (z - terrain.height(x, y)));
-        }
-    }
     const ConstraintMargins& m = options_.margins;
     const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
     cv = sq(e.g1_climb + m.slope) + sq(e.g2_glide + m.slope) + sq(e.g3_turn + m.turn) + sq(g4 + m.altitude) +

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "hhpso/isa.hpp"
 #include "hhpso/limits.hpp"
 
 namespace hhpso {
@@ -38,13 +39,18 @@ SegmentZoneTest::SegmentZoneTest(const std::vector<NoFlyZone>& zones) {
     gx1_ = std::max(gx1_, z.x1);
     gy1_ = std::max(gy1_, z.y1);
   }
-  // Cells of about the size of a zone: a waypoint segment then meets a handful of zones.
+  // Cells of about the size of a zone: a waypoint segment then meets a handful of zones. 8 to
+  // 16 a side (measured: fewer instructions per plan than 4–8 or 16–32), the size a power of
+  // two, so that finding a cell is an exact product rather than a division.
   const double extent = std::max({gx1_ - gx0_, gy1_ - gy0_, 1e-6});
-  cell_ = std::max(extent / 32.0, 1e-3);
-  gnx_ = std::max(1, static_cast<int>(std::ceil((gx1_ - gx0_) / cell_)));
-  gny_ = std::max(1, static_cast<int>(std::ceil((gy1_ - gy0_) / cell_)));
-  auto cx = [&](double x) { return std::min(gnx_ - 1, std::max(0, static_cast<int>((x - gx0_) / cell_))); };
-  auto cy = [&](double y) { return std::min(gny_ - 1, std::max(0, static_cast<int>((y - gy0_) / cell_))); };
+  int exponent = 0;
+  std::frexp(std::max(extent / 16.0, 1e-3), &exponent);
+  cell_ = std::ldexp(1.0, exponent);  // the smallest power of two above extent / 16
+  inv_cell_ = 1.0 / cell_;
+  gnx_ = std::max(1, static_cast<int>(std::ceil((gx1_ - gx0_) * inv_cell_)));
+  gny_ = std::max(1, static_cast<int>(std::ceil((gy1_ - gy0_) * inv_cell_)));
+  auto cx = [&](double x) { return std::min(gnx_ - 1, std::max(0, static_cast<int>((x - gx0_) * inv_cell_))); };
+  auto cy = [&](double y) { return std::min(gny_ - 1, std::max(0, static_cast<int>((y - gy0_) * inv_cell_))); };
   // Each cell's zones in index order as one flat list: count, then fill (a plan builds this
   // test for each of its problems, so no list per cell to allocate).
   const std::size_t n_cells = static_cast<std::size_t>(gnx_) * gny_;
@@ -60,6 +66,11 @@ SegmentZoneTest::SegmentZoneTest(const std::vector<NoFlyZone>& zones) {
     for (int j = cy(z.y0); j <= cy(z.y1); ++j)
       for (int i = cx(z.x0); i <= cx(z.x1); ++i)
         items_[static_cast<std::size_t>(next[static_cast<std::size_t>(j * gnx_ + i)]++)] = static_cast<int>(k);
+  }
+  if (zones_.size() <= static_cast<std::size_t>(kMaskZones)) {
+    masks_.assign(n_cells, 0);
+    for (std::size_t c = 0; c < n_cells; ++c)
+      for (int k = cells_[c]; k < cells_[c + 1]; ++k) masks_[c] |= 1ULL << items_[static_cast<std::size_t>(k)];
   }
 }
 
@@ -121,10 +132,18 @@ bool SegmentZoneTest::segment_hits(const double* a, const double* b) const {
   const double ly = std::min(a[1], b[1]), hy = std::max(a[1], b[1]);
   if (hx < gx0_ || lx > gx1_ || hy < gy0_ || ly > gy1_) return false;
   // Clamped both ways: a segment on the grid's far edge (x = gx1_) lies in the last cell.
-  const int i0 = std::min(gnx_ - 1, std::max(0, static_cast<int>((lx - gx0_) / cell_)));
-  const int i1 = std::min(gnx_ - 1, static_cast<int>((hx - gx0_) / cell_));
-  const int j0 = std::min(gny_ - 1, std::max(0, static_cast<int>((ly - gy0_) / cell_)));
-  const int j1 = std::min(gny_ - 1, static_cast<int>((hy - gy0_) / cell_));
+  const int i0 = std::min(gnx_ - 1, std::max(0, static_cast<int>((lx - gx0_) * inv_cell_)));
+  const int i1 = std::min(gnx_ - 1, static_cast<int>((hx - gx0_) * inv_cell_));
+  const int j0 = std::min(gny_ - 1, std::max(0, static_cast<int>((ly - gy0_) * inv_cell_)));
+  const int j1 = std::min(gny_ - 1, static_cast<int>((hy - gy0_) * inv_cell_));
+  if (!masks_.empty() && i1 - i0 <= 1 && j1 - j0 <= 1) {
+    // The (up to) four cells, each zone once; a cell counted twice changes nothing.
+    const std::size_t c00 = static_cast<std::size_t>(j0 * gnx_ + i0), c01 = static_cast<std::size_t>(j0 * gnx_ + i1);
+    const std::size_t c10 = static_cast<std::size_t>(j1 * gnx_ + i0), c11 = static_cast<std::size_t>(j1 * gnx_ + i1);
+    for (unsigned long long mask = masks_[c00] | masks_[c01] | masks_[c10] | masks_[c11]; mask != 0; mask &= mask - 1)
+      if (hits(zones_[static_cast<std::size_t>(__builtin_ctzll(mask))], a, b)) return true;
+    return false;
+  }
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       const int c = j * gnx_ + i;
@@ -139,6 +158,91 @@ int SegmentZoneTest::segments_hit(const double* w, int n) const {
   int count = 0;
   for (int s = 0; s + 1 < n; ++s) count += segment_hits(w + 3 * s, w + 3 * s + 3);
   return count;
+}
+
+// segment_hits' broad phase for the segments from point s to s + 1 of `lanes` polylines
+// (ax: the x of point s of the first, in the structure of arrays of the given stride): the
+// zones of the (up to) four cells under each segment's box, or all of them when the box spans
+// more cells (rare), none off the grid. The indices are clamped before the conversion, which
+// gives segment_hits' cells wherever it looks them up and no overflow elsewhere. No branch:
+// the loop vectorizes (with gathers for the masks where the CPU has AVX2).
+HHPSO_ALWAYS_INLINE inline void SegmentZoneTest::near_zones(const double* __restrict ax, int stride, int lanes,
+                                                           unsigned long long* __restrict near) const {
+  const double *__restrict ay = ax + stride, *__restrict bx = ax + 3 * stride, *__restrict by = ax + 4 * stride;
+  const unsigned long long every = zones_.size() == 64 ? ~0ULL : (1ULL << zones_.size()) - 1;
+  const double top_x = gnx_ - 1.0, top_y = gny_ - 1.0;
+  const double gx0 = gx0_, gy0 = gy0_, gx1 = gx1_, gy1 = gy1_, inv = inv_cell_;
+  const int gnx = gnx_;
+  const unsigned long long* masks = masks_.data();
+  for (int p = 0; p < lanes; ++p) {
+    const double lx = std::min(ax[p], bx[p]), hx = std::max(ax[p], bx[p]);
+    const double ly = std::min(ay[p], by[p]), hy = std::max(ay[p], by[p]);
+    const bool on_grid = !(hx < gx0) & !(lx > gx1) & !(hy < gy0) & !(ly > gy1);
+    const int i0 = static_cast<int>(std::min(std::max(0.0, (lx - gx0) * inv), top_x));
+    const int i1 = static_cast<int>(std::min(std::max(0.0, (hx - gx0) * inv), top_x));
+    const int j0 = static_cast<int>(std::min(std::max(0.0, (ly - gy0) * inv), top_y));
+    const int j1 = static_cast<int>(std::min(std::max(0.0, (hy - gy0) * inv), top_y));
+    const unsigned long long cells = masks[j0 * gnx + i0] | masks[j0 * gnx + i1] | masks[j1 * gnx + i0] |
+                                     masks[j1 * gnx + i1];
+    const unsigned long long wide = 0 - static_cast<unsigned long long>((i1 - i0 > 1) | (j1 - j0 > 1));
+    near[p] = ((cells & ~wide) | (every & wide)) & (0 - static_cast<unsigned long long>(on_grid));
+  }
+}
+
+void SegmentZoneTest::near_zones_baseline(const double* ax, int stride, int lanes, unsigned long long* near) const {
+  near_zones(ax, stride, lanes, near);
+}
+
+#if defined(HHPSO_X86_DISPATCH)
+__attribute__((target("avx2"))) void SegmentZoneTest::near_zones_avx2(const double* ax, int stride, int lanes,
+                                                                      unsigned long long* near) const {
+  near_zones(ax, stride, lanes, near);
+}
+#endif
+
+void SegmentZoneTest::segments_hit(const double* soa, int n, int stride, int count, int* out) const {
+  for (int p = 0; p < count; ++p) out[p] = 0;
+  if (zones_.empty()) return;
+  auto point = [&](int i, int p, double* q) {
+    for (int c = 0; c < 3; ++c) q[c] = soa[static_cast<std::size_t>(3 * i + c) * stride + p];
+  };
+  if (masks_.empty()) {  // many zones: one polyline after the other
+    for (int p = 0; p < count; ++p) {
+      double a[3], b[3];
+      point(0, p, b);
+      for (int s = 0; s + 1 < n; ++s) {
+        std::copy(b, b + 3, a);
+        point(s + 1, p, b);
+        out[p] += segment_hits(a, b);
+      }
+    }
+    return;
+  }
+  constexpr int kGroup = 64;
+  unsigned long long near[kGroup];
+  for (int p0 = 0; p0 < count; p0 += kGroup) {
+    const int lanes = std::min(kGroup, count - p0);
+    for (int s = 0; s + 1 < n; ++s) {
+      const double* ax = soa + static_cast<std::size_t>(3 * s) * stride + p0;
+#if defined(HHPSO_X86_DISPATCH)
+      if (active_isa() == Isa::Avx2)
+        near_zones_avx2(ax, stride, lanes, near);
+      else
+#endif
+        near_zones_baseline(ax, stride, lanes, near);
+      for (int p = 0; p < lanes; ++p) {
+        if (near[p] == 0) continue;
+        double a[3], b[3];
+        point(s, p0 + p, a);
+        point(s + 1, p0 + p, b);
+        for (unsigned long long m = near[p]; m != 0; m &= m - 1)
+          if (hits(zones_[static_cast<std::size_t>(__builtin_ctzll(m))], a, b)) {
+            ++out[p0 + p];
+            break;
+          }
+      }
+    }
+  }
 }
 
 int SegmentZoneTest::first_segment_hit(const double* w, int n) const {

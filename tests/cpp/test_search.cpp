@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/collision.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/hhpso.hpp"
@@ -117,8 +118,14 @@ TEST(Search, EvaluateAppliesTheMarginsAndCountsEvaluations) {
 TEST(Search, BatchEvaluationEqualsOneByOne) {
   // Populations about a strict plan (some feasible, some cutting zones or too low) through
   // evaluate_batch and through evaluate() one by one: the same F, CV, archive and count,
-  // with the defaults (margins, segment checks, inflated zones) and in the paper's mode.
+  // with the defaults (margins, segment checks, inflated zones) and in the paper's mode, with
+  // the batch kernels of every instruction set.
+  std::vector<Isa> levels{Isa::Baseline};
+  if (best_isa() == Isa::Avx2) levels.push_back(Isa::Avx2);
+  const Isa before = active_isa();
+  for (const Isa isa : levels)
   for (bool paper_mode : {false, true}) {
+    set_active_isa(isa);
     PlannerOptions o = paper_mode ? PlannerOptions::paper() : PlannerOptions();
     o.particles = 12;  // chunks of 12: populations of 30 take three
     const SearchProblems problems(paper(4), o);
@@ -148,6 +155,7 @@ TEST(Search, BatchEvaluationEqualsOneByOne) {
     EXPECT_GT(feasible, 0);
     EXPECT_GT(infeasible, 0);
   }
+  set_active_isa(before);
 }
 
 TEST(Search, FeasibleArchiveWinsOverAnInfeasibleBest) {

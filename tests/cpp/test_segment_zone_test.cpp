@@ -9,6 +9,7 @@
 
 #include "helpers.hpp"
 #include "hhpso/collision.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/segment_zone_test.hpp"
 
 using namespace hhpso;
@@ -223,4 +224,67 @@ TEST(SegmentZoneTest, HugeZRangesStillBlock) {
     const hhpso::Points line = hhpso_test::points({{5, 50, 10}, {95, 50, 10}, {95, 80, 10}});
     EXPECT_EQ(test.segments_hit(line.data(), 3), 1) << z;
   }
+}
+
+// The batch form (a structure of arrays, the broad phase across the polylines) gives each
+// polyline's count, the same as the polyline alone and as testing every segment against every
+// zone: with few zones (a bit mask per cell), exactly 64, and more (the lists), for short and
+// long segments, on and off the grid, on every instruction set.
+TEST(SegmentZoneTest, BatchCountsEqualTheSingleOnesOnEveryInstructionSet) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u01(0, 1);
+  auto field = [&](int count) {
+    std::vector<NoFlyZone> zones;
+    for (int k = 0; k < count; ++k) {
+      const double x = 10 + 80 * u01(rng), y = 10 + 80 * u01(rng), size = 1 + 4 * u01(rng);
+      if (k % 3 == 0)
+        zones.push_back(NoFlyZone::cylinder(x, y, size, -100, 5 + 20 * u01(rng)));
+      else
+        zones.push_back(NoFlyZone::box(x, y, size, 0.6 * size, 3 * u01(rng)));
+    }
+    return zones;
+  };
+  std::vector<Isa> levels{Isa::Baseline};
+  if (best_isa() == Isa::Avx2) levels.push_back(Isa::Avx2);
+  const Isa before = active_isa();
+  int hits = 0;
+  for (const std::vector<NoFlyZone>& zones : {every_shape(), field(64), field(90)}) {
+    const SegmentZoneTest test(zones);
+    constexpr int n = 25, count = 45, stride = 48;
+    std::vector<double> soa(static_cast<std::size_t>(3 * n) * stride, 0.0);
+    std::vector<Points> paths;
+    for (int p = 0; p < count; ++p) {
+      Points w(n, 3);
+      w.row(0) << -10 + 120 * u01(rng), -10 + 120 * u01(rng), 10 * u01(rng);
+      for (int i = 1; i < n; ++i) {
+        const double reach = p % 5 == 0 ? 60 : 4;  // every fifth path with long segments
+        w.row(i) << w(i - 1, 0) + reach * (u01(rng) - 0.5), w(i - 1, 1) + reach * (u01(rng) - 0.5),
+            std::max(0.0, w(i - 1, 2) + 4 * (u01(rng) - 0.5));
+        if (i % 7 == 0) w(i, 0) = std::round(w(i, 0));  // on cell lines (cells are powers of two)
+      }
+      for (int i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) soa[static_cast<std::size_t>(3 * i + c) * stride + p] = w(i, c);
+      paths.push_back(w);
+    }
+    for (const Isa isa : levels) {
+      set_active_isa(isa);
+      std::vector<int> out(count, -1);
+      test.segments_hit(soa.data(), n, stride, count, out.data());
+      for (int p = 0; p < count; ++p) {
+        const Points& w = paths[static_cast<std::size_t>(p)];
+        int brute = 0;
+        for (int i = 0; i + 1 < n; ++i) {
+          bool any = false;
+          for (int k = 0; k < static_cast<int>(zones.size()); ++k)
+            any = any || test.hits(k, w.row(i).transpose(), w.row(i + 1).transpose());
+          brute += any;
+        }
+        ASSERT_EQ(out[p], test.segments_hit(w.data(), n)) << zones.size() << " zones, path " << p;
+        ASSERT_EQ(out[p], brute) << zones.size() << " zones, path " << p;
+        hits += out[p];
+      }
+    }
+  }
+  set_active_isa(before);
+  EXPECT_GT(hits, 100);
 }

@@ -104,9 +104,14 @@ class Search {
   Result choose(const double* best_x, std::uint64_t seed);
 
  private:
-  /// The search's F and CV of ξ from its breakdown and waypoints (row-major n × 3, read with
-  /// segment checks only), and the feasible archive's update: the shared half of evaluate().
-  void finish_evaluation(const double* xi, const Evaluation& e, const double* waypoints, double& f, double& cv);
+  /// With segment checks, the segments of a path (row-major n × 3) that cut a zone, and g4
+  /// raised by the clearance at the segments' midpoints (`g4` comes in as e.g4_altitude).
+  void segment_checks(const double* waypoints, int& cuts, double& g4) const;
+  /// The same for the first `count` paths of the last batch, into cuts_ and g4_.
+  void segment_checks_batch(int count);
+  /// The search's F and CV of ξ from its breakdown (and, with segment checks, their `cuts`
+  /// and `g4`), and the feasible archive's update: the shared half of evaluate().
+  void finish_evaluation(const double* xi, const Evaluation& e, int cuts, double g4, double& f, double& cv);
   /// Distance of ξ from strict success on the report problem without FCL (0 when strict).
   double strict_violation(const double* xi);
   /// Move ξ to strict success if a short local search can; true if it did.
@@ -118,6 +123,8 @@ class Search {
   bool tight_ = false;  // the search's CV differs from the report's
   Problem::Workspace ws_, report_ws_;
   Problem::BatchWorkspace batch_;
+  std::vector<int> cuts_;  // segment_checks_batch's results and buffers, one per path of a batch
+  std::vector<double> g4_;
   Evaluation eval_;
   std::mt19937_64 rng_;
   long evaluations_ = 0;
