@@ -104,7 +104,7 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
   const int dim = search.dimension();
   const std::size_t lanes = static_cast<std::size_t>(batch_.capacity);
   cuts_.assign(lanes, 0);
-  g4_.assign(lanes, 0.0);
+  g4_.assign(static_cast<std::size_t>(batch_.stride), 0.0);
   checked_x_.setZero(dim);
   recorded_x_.setZero(dim);
   strict_x_.setZero(dim);
@@ -202,6 +202,9 @@ void Search::segment_checks_batch(int count) {
   const Terrain& terrain = search_->scenario().terrain;
   const double h_safe = search_->scenario().limits.h_safe;
   if (terrain.is_flat()) return;
+  // Whole vectors where the stride has room (the lanes after `count` hold finite values and
+  // are dropped), as in the cost kernel.
+  count = std::min(stride, (count + CostModel::kBatchBlock - 1) / CostModel::kBatchBlock * CostModel::kBatchBlock);
 #if defined(HHPSO_X86_DISPATCH)
   if (active_isa() == Isa::Avx2) return MidpointKernels::avx2(terrain, h_safe, w, n, stride, count, g4_.data());
 #endif

@@ -222,14 +222,17 @@ void SegmentZoneTest::segments_hit(const double* soa, int n, int stride, int cou
   unsigned long long near[kGroup];
   for (int p0 = 0; p0 < count; p0 += kGroup) {
     const int lanes = std::min(kGroup, count - p0);
+    // Whole vectors of four where the stride has room: a lane read beyond `count` costs less
+    // than the scalar remainder.
+    const int read = std::min(stride - p0, (lanes + 3) / 4 * 4);
     for (int s = 0; s + 1 < n; ++s) {
       const double* ax = soa + static_cast<std::size_t>(3 * s) * stride + p0;
 #if defined(HHPSO_X86_DISPATCH)
       if (active_isa() == Isa::Avx2)
-        near_zones_avx2(ax, stride, lanes, near);
+        near_zones_avx2(ax, stride, read, near);
       else
 #endif
-        near_zones_baseline(ax, stride, lanes, near);
+        near_zones_baseline(ax, stride, read, near);
       for (int p = 0; p < lanes; ++p) {
         if (near[p] == 0) continue;
         double a[3], b[3];

@@ -23,7 +23,8 @@ class SegmentZoneTest {
   /// point i of polyline p at soa[(3 i + c) · stride + p], the layout of
   /// Problem::BatchWorkspace::waypoints): out[p] = segments_hit of polyline p. The broad
   /// phase runs across the polylines, a segment at a time, without branches; the exact test
-  /// only where a zone is near.
+  /// only where a zone is near. The lanes count..stride−1 may be read (whole vectors), never
+  /// used: finite values there are fastest.
   void segments_hit(const double* soa, int n, int stride, int count, int* out) const;
   /// Index of the first segment of the polyline that touches a zone, or −1: the exact
   /// strict check (the same answer as CollisionWorld::first_segment_hit, without FCL).
