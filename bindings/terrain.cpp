@@ -125,6 +125,10 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
           "y of each grid row")
       .def_property_readonly("min_height", &Terrain::min_height)
       .def_property_readonly("max_height", &Terrain::max_height)
+      .def_property_readonly("max_rise_x", &Terrain::max_rise_x,
+                             "largest height difference between neighbouring nodes along x (m)")
+      .def_property_readonly("max_rise_y", &Terrain::max_rise_y,
+                             "largest height difference between neighbouring nodes along y (m)")
       .def_property_readonly("layers", &Terrain::layers)
       .def_property_readonly("seed", &Terrain::seed)
       .def("__repr__", [](const Terrain& t) {

@@ -143,6 +143,16 @@ class Terrain:
     def max_height(self) -> float:
         ...
     @property
+    def max_rise_x(self) -> float:
+        """
+        largest height difference between neighbouring nodes along x (m)
+        """
+    @property
+    def max_rise_y(self) -> float:
+        """
+        largest height difference between neighbouring nodes along y (m)
+        """
+    @property
     def min_height(self) -> float:
         ...
     @property

@@ -88,6 +88,11 @@ def test_paper_scenarios_follow_design(scenarios):
     hills = scenarios[4].terrain
     assert 5 < hills.max_height - hills.min_height < 60  # "hills of a few tens of metres"
     assert hills.min_height == pytest.approx(0.0, abs=1e-9)  # shifted to the lowest node
+    # The steepest step between neighbouring nodes, which bounds the clearance walk.
+    g = np.asarray(hills.grid)
+    assert hills.max_rise_x == np.abs(np.diff(g, axis=1)).max()
+    assert hills.max_rise_y == np.abs(np.diff(g, axis=0)).max()
+    assert 0 < hills.max_rise_x < 1
 
 
 @pytest.mark.parametrize("k", [1, 2, 3, 4])
