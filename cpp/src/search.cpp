@@ -93,7 +93,7 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
       options_(options),
       ws_(search),
       report_ws_(report),
-      batch_(search, std::min(std::max(1, options.particles), 64)) {  // chunks of at most 64
+      batch_(search, std::min(std::max(1, options.particles), kMaxChunk)) {
   options_.validate();
   const ConstraintMargins& m = options_.margins;
   tight_ = m.altitude != 0.0 || m.slope != 0.0 || m.turn != 0.0 ||
@@ -162,7 +162,7 @@ namespace {
 // as Problem::BatchWorkspace::waypoints), once per instruction set as the cost kernels are:
 // with AVX2 the terrain lookups are gathers.
 struct MidpointKernels {
-  static constexpr int kLanes = 64;  // a batch's paths at most (Search's chunks)
+  static constexpr int kLanes = Search::kMaxChunk;  // a batch's stride at most
   HHPSO_ALWAYS_INLINE static inline void run(const Terrain& terrain, double h_safe, const double* w, int n, int stride,
                                              int count, double* g4_out) {
     // On the stack, so that the compiler sees they overlap nothing (and the loops vectorize).

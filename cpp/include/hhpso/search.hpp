@@ -52,6 +52,11 @@ class SearchProblems {
 /// One run at a time; each thread uses its own Search (the problems are shared).
 class Search {
  public:
+  /// Populations are evaluated in chunks of at most this many paths (a multiple of
+  /// CostModel::kBatchBlock, so that a chunk's stride is no larger).
+  static constexpr int kMaxChunk = 64;
+  static_assert(kMaxChunk % CostModel::kBatchBlock == 0, "the stride of a chunk must stay within kMaxChunk");
+
   using Clock = std::chrono::steady_clock;
 
   /// Both problems must outlive the Search and have the same sizes.
