@@ -61,6 +61,28 @@ bool circle_meets_rect(double cx, double cy, double r, double x0, double y0, dou
 // makes NoFlyZone::contains_xy agree with Covers and Disjoint for every point of the cell,
 // however it rounds.
 enum class Overlap { Disjoint, Partial, Covers };
+
+// Polygon edge i (vertex i to i + 1, as NoFlyZone::contains_xy takes it) against the corners
+// of the rectangle [x0, x1] × [y0, y1]: the edge vector, the least and greatest cross product
+// ex·(y − v_y) − ey·(x − v_x) over the corners, and `margin` as a cross product (`reach`).
+// The cross product is linear in the point, so over the whole rectangle it lies between the
+// corners' least and greatest.
+struct EdgeSides {
+  double ex, ey, reach, lowest, highest;
+};
+EdgeSides edge_sides(const Eigen::MatrixX2d& v, Eigen::Index i, double x0, double y0, double x1, double y1,
+                     double margin) {
+  const Eigen::Index j = i + 1 == v.rows() ? 0 : i + 1;
+  EdgeSides e{v(j, 0) - v(i, 0), v(j, 1) - v(i, 1), 0.0, kInf, -kInf};
+  e.reach = margin * std::sqrt(e.ex * e.ex + e.ey * e.ey);
+  const double corners[4][2] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
+  for (const auto& c : corners) {
+    const double side = e.ex * (c[1] - v(i, 1)) - e.ey * (c[0] - v(i, 0));
+    e.lowest = std::min(e.lowest, side), e.highest = std::max(e.highest, side);
+  }
+  return e;
+}
+
 Overlap footprint_overlap(const NoFlyZone& zone, double x0, double y0, double x1, double y1, double margin) {
   if (zone.shape() == NoFlyZone::Shape::Cylinder) {
     const double cx = zone.center().x(), cy = zone.center().y(), r = zone.radius();
@@ -74,19 +96,11 @@ Overlap footprint_overlap(const NoFlyZone& zone, double x0, double y0, double x1
   // every edge, and outside when they are all right of one edge (or off the box, which the
   // caller has tested).
   const Eigen::MatrixX2d& v = zone.vertices();
-  const double corners[4][2] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
   bool covers = true;
-  for (Eigen::Index i = 0, k = v.rows(); i < k; ++i) {
-    const Eigen::Index j = i + 1 == k ? 0 : i + 1;
-    const double ex = v(j, 0) - v(i, 0), ey = v(j, 1) - v(i, 1);
-    const double reach = margin * std::sqrt(ex * ex + ey * ey);  // the margin as a cross product
-    double lowest = kInf, highest = -kInf;
-    for (const auto& c : corners) {
-      const double side = ex * (c[1] - v(i, 1)) - ey * (c[0] - v(i, 0));
-      lowest = std::min(lowest, side), highest = std::max(highest, side);
-    }
-    if (highest < -reach) return Overlap::Disjoint;
-    covers = covers && lowest > reach;
+  for (Eigen::Index i = 0; i < v.rows(); ++i) {
+    const EdgeSides e = edge_sides(v, i, x0, y0, x1, y1, margin);
+    if (e.highest < -e.reach) return Overlap::Disjoint;
+    covers = covers && e.lowest > e.reach;
   }
   return covers ? Overlap::Covers : Overlap::Partial;
 }
@@ -107,20 +121,15 @@ CostModel::CellZone CostModel::zone_in_cell(const NoFlyZone& zone, int index, do
     return cz;
   }
   const Eigen::MatrixX2d& v = zone.vertices();
-  const double corners[4][2] = {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
   int kept = 0;
-  for (Eigen::Index i = 0, k = v.rows(); i < k; ++i) {
-    const Eigen::Index j = i + 1 == k ? 0 : i + 1;
-    const double ex = v(j, 0) - v(i, 0), ey = v(j, 1) - v(i, 1);  // as NoFlyZone::contains_xy
-    const double reach = margin * std::sqrt(ex * ex + ey * ey);
-    double lowest = kInf;
-    for (const auto& c : corners) lowest = std::min(lowest, ex * (c[1] - v(i, 1)) - ey * (c[0] - v(i, 0)));
-    if (lowest > reach) continue;
+  for (Eigen::Index i = 0; i < v.rows(); ++i) {
+    const EdgeSides e = edge_sides(v, i, x0, y0, x1, y1, margin);  // ex, ey as contains_xy's
+    if (e.lowest > e.reach) continue;
     if (kept == kCellEdges) {
       cz.whole = true;
       return cz;
     }
-    cz.vx[kept] = v(i, 0), cz.vy[kept] = v(i, 1), cz.ex[kept] = ex, cz.ey[kept] = ey;
+    cz.vx[kept] = v(i, 0), cz.vy[kept] = v(i, 1), cz.ex[kept] = e.ex, cz.ey[kept] = e.ey;
     ++kept;
   }
   return cz;
@@ -266,21 +275,20 @@ void CostModel::build_grid() {
   // An unused slot: d² >= 0 > range², so its term is computed and then dropped (+0.0).
   SiteChunk unused{};
   for (int j = 0; j < kChunk; ++j) unused.range2[j] = -1.0;
-  // The highest point of a site's dome over cell c: at the cell's horizontal distance d from
+  // The highest point of a site's dome over the cell at (rx0, ry0): at its horizontal distance d from
   // the site, the dome (d² + (z − z_s)² <= range²) ends at z_s + sqrt(range² − d²), and cells
   // near the rim lie below much less than z_s + range. With room for rounding: d less
   // `margin` (a point's rounding into its cell), and 1e-6 of the magnitudes above, which
   // puts a point higher than this out of reach by far more than the rounding of its d².
-  auto dome_top = [&](std::size_t c, const Vector3& site, double range) {
-    const double rx0 = gx0_ + static_cast<double>(c % static_cast<std::size_t>(gnx_)) * cell_size_;
-    const double ry0 = gy0_ + static_cast<double>(c / static_cast<std::size_t>(gnx_)) * cell_size_;
+  auto dome_top = [&](double rx0, double ry0, const Vector3& site, double range) {
     const double dx = std::max({0.0, rx0 - site.x(), site.x() - (rx0 + cell_size_)});
     const double dy = std::max({0.0, ry0 - site.y(), site.y() - (ry0 + cell_size_)});
     const double d = std::max(0.0, std::sqrt(dx * dx + dy * dy) - margin);
     const double rise = std::sqrt(std::max(0.0, range * range - d * d));
     return site.z() + rise + 1e-6 * (1.0 + std::abs(site.z()) + range);
   };
-  auto add_sites = [&](const CellLists& lists, std::size_t c, auto site_of, double& top) {
+  // Cell c's sites, its lower corner at (rx0, ry0).
+  auto add_sites = [&](const CellLists& lists, std::size_t c, double rx0, double ry0, auto site_of, double& top) {
     const int first = lists.start[c], count = lists.start[c + 1] - first;
     for (int k = 0; k < count; ++k) {
       if (k % kChunk == 0) chunks_.push_back(unused);
@@ -289,22 +297,22 @@ void CostModel::build_grid() {
       const int j = k % kChunk;
       chunk.x[j] = site.position.x(), chunk.y[j] = site.position.y(), chunk.z[j] = site.position.z();
       chunk.range2[j] = site.range * site.range;
-      top = std::max(top, dome_top(c, site.position, site.range));
+      top = std::max(top, dome_top(rx0, ry0, site.position, site.range));
     }
   };
   for (std::size_t c = 0; c < n_cells; ++c) {
     Cell& cell = cells_[c];
+    const double rx0 = gx0_ + static_cast<double>(c % static_cast<std::size_t>(gnx_)) * cell_size_;
+    const double ry0 = gy0_ + static_cast<double>(c / static_cast<std::size_t>(gnx_)) * cell_size_;
     // Above every dome of the cell no site can reach a point (with room for rounding).
     double top = -kInf;
     cell.radars = static_cast<int>(chunks_.size());
-    add_sites(radars, c, [&](int i) -> const Radar& { return scenario_.radars[i]; }, top);
+    add_sites(radars, c, rx0, ry0, [&](int i) -> const Radar& { return scenario_.radars[i]; }, top);
     cell.missiles = static_cast<int>(chunks_.size());
-    add_sites(missiles, c, [&](int i) -> const Missile& { return scenario_.missiles[i]; }, top);
+    add_sites(missiles, c, rx0, ry0, [&](int i) -> const Missile& { return scenario_.missiles[i]; }, top);
     cell.sites_end = static_cast<int>(chunks_.size());
     cell.sites_top = cell.sites_end > cell.radars ? top : -kInf;
     cell.zones = static_cast<int>(zone_items_.size());
-    const double rx0 = gx0_ + static_cast<double>(c % static_cast<std::size_t>(gnx_)) * cell_size_;
-    const double ry0 = gy0_ + static_cast<double>(c / static_cast<std::size_t>(gnx_)) * cell_size_;
     for (int k = zones.start[c]; k < zones.start[c + 1]; ++k) {
       const int z = zones.items[static_cast<std::size_t>(k)];
       zone_items_.push_back(zone_in_cell(scenario_.no_fly_zones[static_cast<std::size_t>(z)], z, rx0, ry0,

@@ -118,7 +118,8 @@ void Search::evaluate(const double* xi, double& f, double& cv) {
   search_->evaluate(xi, ws_, eval_);
   int cuts = 0;
   double g4 = eval_.g4_altitude;
-  if (tight_ && options_.segment_checks) segment_checks(ws_.waypoints.data(), cuts, g4);
+  // One path is a batch of one: with stride 1 the structure of arrays is the n × 3 array.
+  if (tight_ && options_.segment_checks) segment_checks(ws_.waypoints.data(), 1, 1, &cuts, &g4);
   finish_evaluation(xi, eval_, cuts, g4, f, cv);
 }
 
@@ -129,30 +130,16 @@ void Search::evaluate_batch(const double* xs, int count, double* f, double* cv) 
     const int chunk = std::min(batch_.capacity, count - p0);
     const double* chunk_xs = xs + static_cast<std::size_t>(p0) * dim;
     search_->evaluate_batch(chunk_xs, chunk, batch_);
-    if (checks) segment_checks_batch(chunk);
+    if (checks) {
+      for (int p = 0; p < chunk; ++p) g4_[p] = batch_.evaluations[p].g4_altitude;
+      // From the batch's structure of arrays: no copy of each path's waypoints.
+      segment_checks(batch_.waypoints.data(), batch_.stride, chunk, cuts_.data(), g4_.data());
+    }
     for (int p = 0; p < chunk; ++p) {
       const Evaluation& e = batch_.evaluations[p];
       finish_evaluation(chunk_xs + static_cast<std::size_t>(p) * dim, e, checks ? cuts_[p] : 0,
                         checks ? g4_[p] : e.g4_altitude, f[p0 + p], cv[p0 + p]);
     }
-  }
-}
-
-void Search::segment_checks(const double* w, int& cuts, double& g4) const {
-  const int n = search_->spline().waypoints();
-  // Against the zones as the search sees them: inflated by margins.nfz, so that the segments
-  // between the waypoints keep the margin too, not only the waypoints. (The problems' own
-  // segment tests: built once a plan, shared by its runs and threads.)
-  cuts = search_->cost().segment_test().segments_hit(w, n);
-  // Clearance at the segments' midpoints too: the terrain can rise between waypoints, and a
-  // flown segment must clear it (strict success). The margin covers the rest.
-  const Terrain& terrain = search_->scenario().terrain;
-  const double h_safe = search_->scenario().limits.h_safe;
-  if (terrain.is_flat()) return;
-  for (int i = 0; i + 1 < n; ++i) {
-    const double* a = w + 3 * i;
-    const double x = 0.5 * (a[0] + a[3]), y = 0.5 * (a[1] + a[4]), z = 0.5 * (a[2] + a[5]);
-    g4 = std::max(g4, h_safe - (z - terrain.height(x, y)));
   }
 }
 
@@ -191,14 +178,14 @@ struct MidpointKernels {
 
 }  // namespace
 
-void Search::segment_checks_batch(int count) {
-  // segment_checks for every path of the batch, from its structure of arrays: the same
-  // operations in the same order for each path, so the same numbers, with the loops across
-  // the paths (no copy of each path's waypoints, no branch per segment).
-  const int n = search_->spline().waypoints(), stride = batch_.stride;
-  const double* w = batch_.waypoints.data();
-  search_->cost().segment_test().segments_hit(w, n, stride, count, cuts_.data());
-  for (int p = 0; p < count; ++p) g4_[p] = batch_.evaluations[p].g4_altitude;
+void Search::segment_checks(const double* w, int stride, int count, int* cuts, double* g4) const {
+  const int n = search_->spline().waypoints();
+  // Against the zones as the search sees them: inflated by margins.nfz, so that the segments
+  // between the waypoints keep the margin too, not only the waypoints. (The problems' own
+  // segment tests: built once a plan, shared by its runs and threads.)
+  search_->cost().segment_test().segments_hit(w, n, stride, count, cuts);
+  // Clearance at the segments' midpoints too: the terrain can rise between waypoints, and a
+  // flown segment must clear it (strict success). The margin covers the rest.
   const Terrain& terrain = search_->scenario().terrain;
   const double h_safe = search_->scenario().limits.h_safe;
   if (terrain.is_flat()) return;
@@ -206,9 +193,9 @@ void Search::segment_checks_batch(int count) {
   // are dropped), as in the cost kernel.
   count = std::min(stride, (count + CostModel::kBatchBlock - 1) / CostModel::kBatchBlock * CostModel::kBatchBlock);
 #if defined(HHPSO_X86_DISPATCH)
-  if (active_isa() == Isa::Avx2) return MidpointKernels::avx2(terrain, h_safe, w, n, stride, count, g4_.data());
+  if (active_isa() == Isa::Avx2) return MidpointKernels::avx2(terrain, h_safe, w, n, stride, count, g4);
 #endif
-  MidpointKernels::baseline(terrain, h_safe, w, n, stride, count, g4_.data());
+  MidpointKernels::baseline(terrain, h_safe, w, n, stride, count, g4);
 }
 
 void Search::finish_evaluation(const double* xi, const Evaluation& e, int cuts, double g4, double& f, double& cv) {

@@ -127,7 +127,19 @@ bool SegmentZoneTest::hits(const Zone& z, const double* a, const double* b) cons
   return true;
 }
 
-bool SegmentZoneTest::segment_hits(const double* a, const double* b) const {
+bool SegmentZoneTest::hits_any(unsigned long long zones, const double* a, const double* b) const {
+  for (; zones != 0; zones &= zones - 1)
+    if (hits(zones_[static_cast<std::size_t>(__builtin_ctzll(zones))], a, b)) return true;
+  return false;
+}
+
+bool SegmentZoneTest::segment_hits(const double* ab) const {
+  const double *a = ab, *b = ab + 3;
+  if (!masks_.empty()) {  // the zones of the cells under the segment's box, each once
+    unsigned long long near = 0;
+    near_zones(ab, 1, 1, &near);  // with stride 1 the structure of arrays is the point pair
+    return hits_any(near, a, b);
+  }
   const double lx = std::min(a[0], b[0]), hx = std::max(a[0], b[0]);
   const double ly = std::min(a[1], b[1]), hy = std::max(a[1], b[1]);
   if (hx < gx0_ || lx > gx1_ || hy < gy0_ || ly > gy1_) return false;
@@ -136,14 +148,6 @@ bool SegmentZoneTest::segment_hits(const double* a, const double* b) const {
   const int i1 = std::min(gnx_ - 1, static_cast<int>((hx - gx0_) * inv_cell_));
   const int j0 = std::min(gny_ - 1, std::max(0, static_cast<int>((ly - gy0_) * inv_cell_)));
   const int j1 = std::min(gny_ - 1, static_cast<int>((hy - gy0_) * inv_cell_));
-  if (!masks_.empty() && i1 - i0 <= 1 && j1 - j0 <= 1) {
-    // The (up to) four cells, each zone once; a cell counted twice changes nothing.
-    const std::size_t c00 = static_cast<std::size_t>(j0 * gnx_ + i0), c01 = static_cast<std::size_t>(j0 * gnx_ + i1);
-    const std::size_t c10 = static_cast<std::size_t>(j1 * gnx_ + i0), c11 = static_cast<std::size_t>(j1 * gnx_ + i1);
-    for (unsigned long long mask = masks_[c00] | masks_[c01] | masks_[c10] | masks_[c11]; mask != 0; mask &= mask - 1)
-      if (hits(zones_[static_cast<std::size_t>(__builtin_ctzll(mask))], a, b)) return true;
-    return false;
-  }
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       const int c = j * gnx_ + i;
@@ -156,16 +160,17 @@ bool SegmentZoneTest::segment_hits(const double* a, const double* b) const {
 int SegmentZoneTest::segments_hit(const double* w, int n) const {
   if (zones_.empty()) return 0;
   int count = 0;
-  for (int s = 0; s + 1 < n; ++s) count += segment_hits(w + 3 * s, w + 3 * s + 3);
+  for (int s = 0; s + 1 < n; ++s) count += segment_hits(w + 3 * s);
   return count;
 }
 
-// segment_hits' broad phase for the segments from point s to s + 1 of `lanes` polylines
-// (ax: the x of point s of the first, in the structure of arrays of the given stride): the
-// zones of the (up to) four cells under each segment's box, or all of them when the box spans
-// more cells (rare), none off the grid. The indices are clamped before the conversion, which
-// gives segment_hits' cells wherever it looks them up and no overflow elsewhere. No branch:
-// the loop vectorizes (with gathers for the masks where the CPU has AVX2).
+// The broad phase with the cells' masks (up to kMaskZones zones), for the segments from point
+// s to s + 1 of `lanes` polylines (ax: the x of point s of the first, in the structure of
+// arrays of the given stride; a single segment's point pair is stride 1): the zones of the (up
+// to) four cells under each segment's box, or all of them when the box spans more cells
+// (rare), none off the grid. The indices are clamped before the conversion, which gives the
+// cells the zones were listed in wherever the box is on the grid, and no overflow elsewhere.
+// No branch: across polylines the loop vectorizes.
 HHPSO_ALWAYS_INLINE inline void SegmentZoneTest::near_zones(const double* __restrict ax, int stride, int lanes,
                                                            unsigned long long* __restrict near) const {
   const double *__restrict ay = ax + stride, *__restrict bx = ax + 3 * stride, *__restrict by = ax + 4 * stride;
@@ -208,12 +213,12 @@ void SegmentZoneTest::segments_hit(const double* soa, int n, int stride, int cou
   };
   if (masks_.empty()) {  // many zones: one polyline after the other
     for (int p = 0; p < count; ++p) {
-      double a[3], b[3];
-      point(0, p, b);
+      double ab[6];
+      point(0, p, ab + 3);
       for (int s = 0; s + 1 < n; ++s) {
-        std::copy(b, b + 3, a);
-        point(s + 1, p, b);
-        out[p] += segment_hits(a, b);
+        std::copy(ab + 3, ab + 6, ab);
+        point(s + 1, p, ab + 3);
+        out[p] += segment_hits(ab);
       }
     }
     return;
@@ -238,11 +243,7 @@ void SegmentZoneTest::segments_hit(const double* soa, int n, int stride, int cou
         double a[3], b[3];
         point(s, p0 + p, a);
         point(s + 1, p0 + p, b);
-        for (unsigned long long m = near[p]; m != 0; m &= m - 1)
-          if (hits(zones_[static_cast<std::size_t>(__builtin_ctzll(m))], a, b)) {
-            ++out[p0 + p];
-            break;
-          }
+        out[p0 + p] += hits_any(near[p], a, b);
       }
     }
   }
@@ -251,7 +252,7 @@ void SegmentZoneTest::segments_hit(const double* soa, int n, int stride, int cou
 int SegmentZoneTest::first_segment_hit(const double* w, int n) const {
   if (zones_.empty()) return -1;
   for (int s = 0; s + 1 < n; ++s)
-    if (segment_hits(w + 3 * s, w + 3 * s + 3)) return s;
+    if (segment_hits(w + 3 * s)) return s;
   return -1;
 }
 

@@ -109,11 +109,12 @@ class Search {
   Result choose(const double* best_x, std::uint64_t seed);
 
  private:
-  /// With segment checks, the segments of a path (row-major n × 3) that cut a zone, and g4
-  /// raised by the clearance at the segments' midpoints (`g4` comes in as e.g4_altitude).
-  void segment_checks(const double* waypoints, int& cuts, double& g4) const;
-  /// The same for the first `count` paths of the last batch, into cuts_ and g4_.
-  void segment_checks_batch(int count);
+  /// The segment checks of `count` paths (a structure of arrays of the given stride, as
+  /// Problem::BatchWorkspace::waypoints; one row-major n × 3 path is stride 1): cuts[p], the
+  /// segments of path p that cut a zone, and g4[p] (which comes in as its g4_altitude) raised
+  /// by the clearance at the segments' midpoints. The same operations for each path, across
+  /// the paths in loops that vectorize. g4 needs room for `stride` values.
+  void segment_checks(const double* waypoints, int stride, int count, int* cuts, double* g4) const;
   /// The search's F and CV of ξ from its breakdown (and, with segment checks, their `cuts`
   /// and `g4`), and the feasible archive's update: the shared half of evaluate().
   void finish_evaluation(const double* xi, const Evaluation& e, int cuts, double g4, double& f, double& cv);
@@ -128,7 +129,7 @@ class Search {
   bool tight_ = false;  // the search's CV differs from the report's
   Problem::Workspace ws_, report_ws_;
   Problem::BatchWorkspace batch_;
-  std::vector<int> cuts_;  // segment_checks_batch's results and buffers, one per path of a batch
+  std::vector<int> cuts_;  // segment_checks' results for a batch
   std::vector<double> g4_;
   Evaluation eval_;
   std::mt19937_64 rng_;

@@ -39,8 +39,11 @@ class SegmentZoneTest {
     int first, count;       // vertices (counter-clockwise) in vertices_; count 0: cylinder
   };
   bool hits(const Zone& z, const double* a, const double* b) const;
-  /// Does segment a→b touch any zone (broad phase, then the exact test)?
-  bool segment_hits(const double* a, const double* b) const;
+  /// Does the segment from ab[0..2] to ab[3..5] touch any zone (broad phase, then the exact
+  /// test)?
+  bool segment_hits(const double* ab) const;
+  /// Does segment a→b touch any of the zones whose bits are set?
+  bool hits_any(unsigned long long zones, const double* a, const double* b) const;
   /// The batch's broad phase (segment_zone_test.cpp), once per instruction set.
   void near_zones(const double* ax, int stride, int lanes, unsigned long long* near) const;
   void near_zones_baseline(const double* ax, int stride, int lanes, unsigned long long* near) const;
