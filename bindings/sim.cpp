@@ -111,7 +111,14 @@ new trajectory on from wherever the vehicle is, the way a vehicle in the air tak
 replanned leg or a trajectory received over LCM. Both return (report, history) like
 simulate_flight. `callback(t, state)` is called at `callback_rate` Hz of simulated time
 with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
-returning True ends the flight there (report["stopped"]).)doc")
+returning True ends the flight there (report["stopped"]).
+
+After every step the flight is checked exactly, whatever ODE's hollow meshes see: the body
+touching the terrain or its centre below the terrain surface ends it as "crashed", the body
+touching a zone or its centre entering one as "entered_zone", the centre more than 5 % of
+the map's width beyond its footprint or ceiling as "left_map"; a non-finite state or a
+runaway tracking or attitude error as "diverged". A flight that would start in such a place
+raises ValueError before any step.)doc")
       .def(py::init([](const hhpso::Scenario& scenario, const hhpso::VehicleProfile& vehicle, double scale, double step,
                        double history_rate, const py::object& wind, double settle_time, double goal_tolerance,
                        double gust_intensity, double gust_time_constant, std::uint64_t gust_seed,
@@ -138,6 +145,10 @@ returning True ends the flight there (report["stopped"]).)doc")
           },
           py::arg("trajectory"), py::arg("callback") = py::none(), py::arg("callback_rate") = 50.0,
           "Fly the trajectory on from the current state (no reset). Returns (report, history).")
+      .def(
+          "check_start", [](const Simulator& sim, const hhpso::Vector3& at) { sim.check_start(at); }, py::arg("position"),
+          "ValueError saying why a flight may not start at `position` (vehicle metres): off the map, under the "
+          "terrain, in a zone; what fly() and fly_on() check before any step.")
       .def("state", [](const Simulator& sim) { return state_dict(sim); },
            "The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.")
       .def_property_readonly("scale", &Simulator::scale)
@@ -166,7 +177,8 @@ returning True ends the flight there (report["stopped"]).)doc")
       R"doc(
 Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
 controller section) over the scenario scaled by the trajectory's scale. Returns (report,
-history): the report a dict (outcome completed/crashed/diverged, tracking errors in vehicle
+history): the report a dict (outcome completed/crashed/entered_zone/left_map/diverged, as
+Simulator says; tracking errors in vehicle
 metres, min_clearance_scenario_m, zone_intrusions, saturation_time_s, event ...), the
 history a dict of numpy arrays at history_rate (t, position, velocity, quaternion w x y z,
 body_rates, motor_speeds, reference, tracking_error, wind). goal_tolerance 0: half a scenario

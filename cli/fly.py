@@ -45,7 +45,7 @@ def command(vehicle: str, wind: str | None, gusts: float, gust_time: float,
     """Plan a path (as `hhpso plan`, same options) and fly it on the simulated quadrotor
     (as `hhpso simulate`). The plan keeps the vehicle's collision radius from every
     no-fly zone (--zone-margin). --seed seeds the plan and the gusts. Exit status 1 when
-    the flight crashed or diverged.
+    the flight did not complete (crashed, entered a zone, left the map, diverged).
 
     \b
     Examples:

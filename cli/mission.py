@@ -62,7 +62,7 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
     current speed, so it flies on without hovering. Reports each leg (planning time,
     success, the turn where it joins the flight, tracking, capture) and the mission
     (checkpoints visited in order, total time, crashes). Exit status 1 when a checkpoint
-    was missed or the flight crashed or diverged.
+    was missed or a leg did not complete (crashed, entered a zone, left the map, diverged).
 
     \b
     Examples:

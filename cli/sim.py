@@ -18,6 +18,8 @@ def command() -> None:
 
 
 def _describe(event: dict) -> str:
+    if "trajectory" not in event:  # a message that is not a trajectory (a bad summary)
+        return f"{event['message']}: {event['outcome']}: {event['reason']}"
     n = event["trajectory"]
     plan = ""
     if "algorithm" in event:

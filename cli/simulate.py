@@ -205,7 +205,7 @@ def command(plan_file: str, scenario: str | None, vehicle: str, wind: str | None
     error, the lowest clearance above the terrain, no-fly-zone intrusions of the flown path,
     the radar and missile exposure (f3, f4) of the flown path beside the plan's, motor
     saturation, and any crash or divergence with where and when. Exit status 1 when the
-    flight crashed or diverged.
+    flight did not complete (crashed, entered a zone, left the map, diverged).
 
     \b
     Examples:

@@ -1739,9 +1739,20 @@ class Simulator:
     simulate_flight. `callback(t, state)` is called at `callback_rate` Hz of simulated time
     with the state dict (position, velocity, quaternion w x y z, body_rates, motor_speeds);
     returning True ends the flight there (report["stopped"]).
+    
+    After every step the flight is checked exactly, whatever ODE's hollow meshes see: the body
+    touching the terrain or its centre below the terrain surface ends it as "crashed", the body
+    touching a zone or its centre entering one as "entered_zone", the centre more than 5 % of
+    the map's width beyond its footprint or ceiling as "left_map"; a non-finite state or a
+    runaway tracking or attitude error as "diverged". A flight that would start in such a place
+    raises ValueError before any step.
     """
     def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '') -> None:
         ...
+    def check_start(self, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        """
+        ValueError saying why a flight may not start at `position` (vehicle metres): off the map, under the terrain, in a zone; what fly() and fly_on() check before any step.
+        """
     def fly(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> tuple:
         """
         Fly the trajectory from its start, at rest. Returns (report, history).
@@ -1823,7 +1834,8 @@ def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.Sup
     """
     Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
     controller section) over the scenario scaled by the trajectory's scale. Returns (report,
-    history): the report a dict (outcome completed/crashed/diverged, tracking errors in vehicle
+    history): the report a dict (outcome completed/crashed/entered_zone/left_map/diverged, as
+    Simulator says; tracking errors in vehicle
     metres, min_clearance_scenario_m, zone_intrusions, saturation_time_s, event ...), the
     history a dict of numpy arrays at history_rate (t, position, velocity, quaternion w x y z,
     body_rates, motor_speeds, reference, tracking_error, wind). goal_tolerance 0: half a scenario

@@ -284,8 +284,8 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
     is called after each leg.
 
     The report: ``visited_in_order`` (every checkpoint captured in order and the mission
-    completed), ``checkpoints_visited`` of ``legs_planned``, ``outcome`` (completed, crashed,
-    diverged), ``total_flight_time_s``, ``total_planning_ms`` and ``max_planning_ms``,
+    completed), ``checkpoints_visited`` of ``legs_planned``, ``outcome`` (the first leg's
+    outcome that is not completed, as :func:`pyhhpso.sim.simulate` names them), ``total_flight_time_s``, ``total_planning_ms`` and ``max_planning_ms``,
     ``plans_successful`` and ``plans_strictly_successful``, the RMS and maximum tracking error
     over the whole flight (vehicle metres), ``zone_intrusions``, ``min_clearance_scenario_m``,
     ``final_distance_m`` (to the last checkpoint at the end, vehicle metres) and ``legs``, one

@@ -161,7 +161,8 @@ def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
     time ``gust_time`` (s) to the constant ``wind``; the same ``seed`` gives the same flight,
     bit for bit. ``controller`` is "se3" or "mellinger" (default: the profile's).
 
-    The report: ``outcome`` (completed, crashed, diverged), ``reached_goal`` and
+    The report: ``outcome`` (completed; crashed: the terrain touched or below its surface;
+    entered_zone; left_map; diverged: see ``pyhhpso._core.Simulator``), ``reached_goal`` and
     ``final_distance_m``, ``flight_time_s``, ``rms_tracking_error_m`` and
     ``max_tracking_error_m``, ``min_clearance_scenario_m`` (lowest height above the terrain,
     scenario metres), ``zone_intrusions`` (flown segments at the history rate touching a

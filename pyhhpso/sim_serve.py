@@ -16,9 +16,13 @@ limits. The ``BASE_SUMMARY`` sent just before it names the scenario and the plan
 * A trajectory arriving during a flight replaces the current one: the flight stops at the
   next state callback and the new trajectory is flown on from there.
 * After a crash or a divergence the next trajectory starts afresh from its own start.
+* Whatever arrives on the wire, the server serves on: a message that does not decode, a
+  trajectory with an inconsistent or non-finite field, one for another scenario, or one
+  that starts off the map, under the terrain or in a zone is skipped with a one-line reason
+  (an event), and leaves the vehicle as it was.
 
 Each trajectory ends with one event (a dict) given to ``on_event``: its number, outcome
-(completed, replaced, crashed, diverged, skipped), the connecting leg, the tracking errors,
+(completed, replaced, skipped, or the flight's own: crashed, entered_zone, left_map, diverged), the connecting leg, the tracking errors,
 the final distance and the plan's summary.
 """
 
@@ -56,7 +60,17 @@ def trajectory_from_bspline(message, vehicle: VehicleLike = "generic",
     if len(control) != message.num_control_points:
         raise ValueError(f"lcmt_bspline num_control_points is {message.num_control_points}, "
                          f"got {len(control)} points")
-    return _core.Trajectory(control / message.scale, load_vehicle(vehicle), scale)
+    if message.num_knots != len(control) + DEGREE + 1:
+        raise ValueError(f"lcmt_bspline num_knots must be num_control_points + {DEGREE + 1} = "
+                         f"{len(control) + DEGREE + 1}, got {message.num_knots}")
+    trajectory = _core.Trajectory(control / message.scale, load_vehicle(vehicle), scale)
+    # What is flown is the clamped uniform B-spline of the control points: other knots
+    # would draw another curve than the one flown.
+    knots = np.asarray(message.knots, dtype=np.float64)
+    if not np.allclose(knots, trajectory.knots, rtol=0.0, atol=1e-9):
+        raise ValueError(f"lcmt_bspline knots must be the clamped uniform knots of "
+                         f"{len(control)} control points, got {np.round(knots, 6).tolist()}")
+    return trajectory
 
 
 def bspline_message(trajectory: _core.Trajectory, utime: int = 0):
@@ -149,21 +163,18 @@ class SimServer:
     def _on_summary(self, channel: str, data: bytes) -> None:
         from .lcmtypes import lcmt_plan_summary
 
-        try:
-            self._summary = lcmt_plan_summary.decode(data)
-        except (ValueError, OSError, IndexError):
-            self._summary = None
+        self._summary, reason = _decode(lcmt_plan_summary, data)
+        if reason:
+            self._emit({"message": "lcmt_plan_summary", "outcome": "skipped", "reason": reason})
 
     def _on_bspline(self, channel: str, data: bytes) -> None:
         from .lcmtypes import lcmt_bspline
 
         summary = self._summary
         self._summary = None
-        try:
-            message = lcmt_bspline.decode(data)
-        except (ValueError, OSError, IndexError) as exc:
-            self._emit({"trajectory": self._count, "outcome": "skipped",
-                        "reason": f"undecodable lcmt_bspline: {exc}"})
+        message, reason = _decode(lcmt_bspline, data)
+        if reason:
+            self._emit({"trajectory": self._count, "outcome": "skipped", "reason": reason})
             self._count += 1
             return
         if summary is not None and summary.utime != message.utime:
@@ -186,9 +197,11 @@ class SimServer:
 
     def serve(self, max_trajectories: int | None = None, poll_ms: int = 100) -> list[dict]:
         """Receive and fly trajectories until :meth:`stop` (or ``max_trajectories``
-        events); returns the events."""
+        trajectory events); returns the events (a summary that does not decode is an event
+        without a ``trajectory`` number)."""
         while not self._stop.is_set():
-            if max_trajectories is not None and len(self.events) >= max_trajectories:
+            if max_trajectories is not None and \
+                    sum("trajectory" in e for e in self.events) >= max_trajectories:
                 break
             if self._pending is None:
                 self._wait(poll_ms)
@@ -245,6 +258,8 @@ class SimServer:
         return self._pending is not None or self._stop.is_set()
 
     def _leg(self, fly, trajectory, number: int, connecting: bool) -> dict:
+        """Fly one leg; ValueError (nothing flown, the vehicle as it was) when the simulator
+        refuses its start."""
         self.publisher.begin_leg(number, connecting)
         report, _ = fly(trajectory, self._callback, self.state_rate)
         self.publisher.end_leg(report["flight_time_s"])
@@ -266,6 +281,10 @@ class SimServer:
                                              wind=self.wind)
         sim = self.simulator
         event["connecting"] = None
+        try:  # before any connecting leg: never fly towards a start no flight may have
+            sim.check_start(trajectory.control_points[0])
+        except ValueError as exc:
+            return dict(event, outcome="skipped", reason=str(exc))
         if self._placed:
             here = np.asarray(sim.state()["position"]) / scale
             start = np.asarray(trajectory.control_points[0]) / scale
@@ -275,16 +294,23 @@ class SimServer:
                                                self.seed)
                 except ValueError as exc:
                     return dict(event, outcome="skipped", reason=str(exc))
-                r = self._leg(sim.fly_on, leg, number, True)
+                try:
+                    r = self._leg(sim.fly_on, leg, number, True)
+                except ValueError as exc:
+                    return dict(event, outcome="skipped", reason=str(exc))
                 event["connecting"] = {"kind": kind, "duration_s": leg.duration,
                                        "flight_time_s": r["flight_time_s"],
                                        "max_tracking_error_m": r["max_tracking_error_m"]}
                 if r["outcome"] != "completed" or r.get("stopped"):
                     return dict(event, **self._outcome(r, connecting=True))
-            report = self._leg(sim.fly_on, trajectory, number, False)
+            fly = sim.fly_on
         else:
-            report = self._leg(sim.fly, trajectory, number, False)
-            self._placed = report["outcome"] == "completed"
+            fly = sim.fly
+        try:
+            report = self._leg(fly, trajectory, number, False)
+        except ValueError as exc:
+            return dict(event, outcome="skipped", reason=str(exc))
+        self._placed = report["outcome"] == "completed"
         return dict(event, **self._outcome(report))
 
     def _outcome(self, report: dict, connecting: bool = False) -> dict:
@@ -303,6 +329,17 @@ class SimServer:
         if connecting:
             out["on_connecting_leg"] = True
         return out
+
+
+def _decode(message_type, data: bytes):
+    """(message, None), or (None, a one-line reason) for bytes that do not decode. The bytes
+    come from anyone on the network: whatever the generated decoder raises on them
+    (struct.error on a truncated body, ValueError on a wrong fingerprint, MemoryError on an
+    absurd array length, ...) makes a bad message, never a dead server."""
+    try:
+        return message_type.decode(data), None
+    except Exception as exc:  # noqa: BLE001 - see above
+        return None, f"undecodable {message_type.__name__}: {type(exc).__name__}: {exc}"
 
 
 __all__ = ["START_TOLERANCE", "SimServer", "bspline_message", "connecting_leg",

@@ -2,12 +2,14 @@
 
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
 #include <sstream>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <ode/ode.h>
+#include <ode/threading_impl.h>
 
 #include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
@@ -64,18 +66,26 @@ struct Mesh {
 
 struct Simulator::World {
   dWorldID world = nullptr;
+  // ODE steps a world through a threading implementation; without one of its own, every
+  // world shares a process-wide default whose job lists are not safe across threads (two
+  // simulators in two threads abort in ReleaseAJob). Each world gets its own self-threaded
+  // one: the step runs in the caller's thread, as before.
+  dThreadingImplementationID threading = nullptr;
   dSpaceID space = nullptr;  // the static geoms: terrain and zones
   dBodyID body = nullptr;
   dGeomID body_geom = nullptr;
+  dGeomID probe = nullptr;  // the body's sphere on its own, to ask what a position touches
   std::vector<std::unique_ptr<Mesh>> meshes;
   std::vector<std::string> names;  // per static geom, its data pointer indexes this
   std::vector<int> name_index;
 
   ~World() {
     if (body_geom) dGeomDestroy(body_geom);
+    if (probe) dGeomDestroy(probe);
     if (space) dSpaceDestroy(space);  // destroys its geoms (cleanup mode on)
     meshes.clear();
     if (world) dWorldDestroy(world);
+    if (threading) dThreadingFreeImplementation(threading);
   }
   void name(dGeomID g, const std::string& what) {
     names.push_back(what);
@@ -112,6 +122,8 @@ std::string FlightReport::outcome_name(Outcome o) {
     case Outcome::Completed: return "completed";
     case Outcome::Crashed: return "crashed";
     case Outcome::Diverged: return "diverged";
+    case Outcome::EnteredZone: return "entered_zone";
+    case Outcome::LeftMap: return "left_map";
   }
   return "unknown";
 }
@@ -166,6 +178,8 @@ Simulator::Simulator(const Scenario& scenario, const VehicleProfile& vehicle, do
   world_ = std::make_unique<World>();
   World& w = *world_;
   w.world = dWorldCreate();
+  w.threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(w.world, dThreadingImplementationGetFunctions(w.threading), w.threading);
   dWorldSetGravity(w.world, 0, 0, -Controller::kGravity);
   w.space = dSimpleSpaceCreate(nullptr);
 
@@ -240,6 +254,8 @@ Simulator::Simulator(const Scenario& scenario, const VehicleProfile& vehicle, do
   dBodySetAutoDisableFlag(w.body, 0);
   w.body_geom = dCreateSphere(nullptr, b.collision_radius);
   dGeomSetBody(w.body_geom, w.body);
+  w.probe = dCreateSphere(nullptr, b.collision_radius);
+  zones_ = std::make_unique<SegmentZoneTest>(scenario_.no_fly_zones);
   reset(Vector3(scale_ * scenario_.start), 0.0);
   reset_gusts();
 }
@@ -294,6 +310,9 @@ BodyState Simulator::state() const {
 }
 
 void Simulator::set_state(const BodyState& s) {
+  const std::thread::id flier = flying_in_.load();
+  if (flier != std::thread::id() && flier != std::this_thread::get_id())
+    throw std::logic_error("set_state while this Simulator flies in another thread");
   init_ode();
   // A vehicle placed from rest holds its altitude: rotors at hover speed.
   if (!placed_) motor_speeds_.fill(std::min(hover_rotor_speed(), vehicle_.body.max_rotor_speed));
@@ -330,21 +349,72 @@ void Simulator::apply_forces(const std::array<double, 4>& commanded) {
   dBodyAddForce(body, -b.drag_coefficient * air.x(), -b.drag_coefficient * air.y(), -b.drag_coefficient * air.z());
 }
 
-std::string Simulator::contact() const {
+std::string Simulator::contact(const Vector3& at) const {
   struct Probe {
     const World* world;
     std::string hit;
   } probe{world_.get(), {}};
-  dSpaceCollide2(world_->body_geom, reinterpret_cast<dGeomID>(world_->space), &probe, [](void* data, dGeomID a, dGeomID b) {
+  dGeomSetPosition(world_->probe, at.x(), at.y(), at.z());
+  dSpaceCollide2(world_->probe, reinterpret_cast<dGeomID>(world_->space), &probe, [](void* data, dGeomID a, dGeomID b) {
     auto* p = static_cast<Probe*>(data);
     if (!p->hit.empty()) return;
     dContactGeom c;
     if (dCollide(a, b, 1, &c, sizeof(dContactGeom)) > 0) {
-      dGeomID other = a == p->world->body_geom ? b : a;
+      dGeomID other = a == p->world->probe ? b : a;
       p->hit = p->world->names[static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(dGeomGetData(other)))];
     }
   });
   return probe.hit;
+}
+
+std::pair<FlightReport::Outcome, std::string> Simulator::breach(const Vector3& from, const Vector3& to) const {
+  using Outcome = FlightReport::Outcome;
+  // A non-finite state is the next step's divergence, not a place.
+  if (!from.allFinite() || !to.allFinite()) return {Outcome::Completed, {}};
+  // The map first: it keeps the other tests to coordinates they can take.
+  const Vector3 a = from / scale_, b = to / scale_;
+  const MapBounds& m = scenario_.bounds;
+  const double margin = kMapMargin * std::min(m.x_max - m.x_min, m.y_max - m.y_min);
+  if (b.x() < m.x_min - margin || b.x() > m.x_max + margin || b.y() < m.y_min - margin ||
+      b.y() > m.y_max + margin || b.z() > m.z_max + margin)
+    return {Outcome::LeftMap, "outside the map [" + num(m.x_min) + ", " + num(m.x_max) + "] x [" + num(m.y_min) +
+                                  ", " + num(m.y_max) + "] below " + num(m.z_max) + " (+" + num(margin) + " m)"};
+  const std::string hit = contact(to);
+  if (!hit.empty()) return {hit == "terrain" ? Outcome::Crashed : Outcome::EnteredZone, hit};
+  if (b.z() < scenario_.terrain.height(b.x(), b.y())) return {Outcome::Crashed, "below the terrain surface"};
+  if (!zones_->empty()) {
+    const double segment[6] = {a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
+    if (zones_->first_segment_hit(segment, 2) >= 0)
+      for (int z = 0; z < static_cast<int>(scenario_.no_fly_zones.size()); ++z)
+        if (zones_->hits(z, a, b)) return {Outcome::EnteredZone, "no-fly zone " + std::to_string(z)};
+  }
+  return {Outcome::Completed, {}};
+}
+
+class Simulator::Flying {
+ public:
+  explicit Flying(Simulator& sim) : sim_(sim) {
+    std::thread::id none;
+    if (!sim_.flying_in_.compare_exchange_strong(none, std::this_thread::get_id()))
+      throw std::logic_error("this Simulator is already flying" +
+                             std::string(none == std::this_thread::get_id() ? " (fly called from its own hook)"
+                                                                            : " in another thread") +
+                             ": one Simulator flies one flight at a time; make one per thread");
+  }
+  ~Flying() { sim_.flying_in_.store(std::thread::id()); }
+  Flying(const Flying&) = delete;
+  Flying& operator=(const Flying&) = delete;
+
+ private:
+  Simulator& sim_;
+};
+
+void Simulator::check_start(const Vector3& at) const {
+  if (const auto [outcome, why] = breach(at, at); outcome != FlightReport::Outcome::Completed) {
+    const Vector3 p = at / scale_;
+    throw InvalidInput("the flight cannot start at (" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) +
+                       ") (scenario m): " + FlightReport::outcome_name(outcome) + ", " + why);
+  }
 }
 
 /// The reference a trajectory gives: itself over its duration, then its end at rest (the
@@ -371,7 +441,9 @@ FlightReport Simulator::fly_on(const Trajectory& trajectory, const StepHook& hoo
 FlightReport Simulator::fly(const Reference& reference, double duration, const Vector3& start, double start_yaw,
                             const Vector3& goal, const StepHook& hook) {
   if (!(duration >= 0) || !std::isfinite(duration)) throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
+  const Flying flying(*this);
   init_ode();
+  check_start(start);
   reset(start, start_yaw);
   reset_gusts();
   placed_ = true;
@@ -381,7 +453,9 @@ FlightReport Simulator::fly(const Reference& reference, double duration, const V
 FlightReport Simulator::fly_on(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook) {
   if (!(duration >= 0) || !std::isfinite(duration)) throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
   if (!placed_) throw InvalidInput("fly_on needs a vehicle in the air: fly() or set_state() first");
+  const Flying flying(*this);
   init_ode();
+  check_start(state().position);
   return run(reference, duration, goal, hook);
 }
 
@@ -425,6 +499,11 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
     report.event = why;
   };
 
+  // Height above the terrain of a position in the vehicle's metres, in scenario metres.
+  auto clearance = [&](const Vector3& position) {
+    const Vector3 p = position / scale_;
+    return p.z() - scenario_.terrain.height(p.x(), p.y());
+  };
   double t = 0.0;
   BodyState s = state();
   for (long k = 0;; ++k) {
@@ -440,8 +519,7 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
     sum_sq += error * error;
     ++error_samples;
     report.max_tracking_error = std::max(report.max_tracking_error, error);
-    const Vector3 p = s.position / scale_;
-    report.min_clearance_scenario = std::min(report.min_clearance_scenario, p.z() - scenario_.terrain.height(p.x(), p.y()));
+    report.min_clearance_scenario = std::min(report.min_clearance_scenario, clearance(s.position));
     if (t + 1e-12 >= next_record) {
       record(t, s, ref.position);
       next_record += record_every;
@@ -475,18 +553,20 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
     advance_gusts();
     ++report.steps;
     if (hook) hook(*this, (k + 1) * dt);
-    const std::string hit = contact();
-    if (hit.empty() && stop_requested_) {
+    const Vector3 before = s.position;
+    s = state();
+    const auto [outcome, why] = breach(before, s.position);
+    if (outcome == FlightReport::Outcome::Completed && stop_requested_) {
       t = (k + 1) * dt;
-      s = state();
       report.stopped = true;
       break;
     }
-    if (!hit.empty()) {
+    if (outcome != FlightReport::Outcome::Completed) {
       t = (k + 1) * dt;
-      s = state();
+      if (s.position.allFinite())
+        report.min_clearance_scenario = std::min(report.min_clearance_scenario, clearance(s.position));
       record(t, s, reference(t).position);
-      end_with(FlightReport::Outcome::Crashed, t, s.position, hit);
+      end_with(outcome, t, s.position, why);
       break;
     }
   }
@@ -525,7 +605,7 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   // No-fly-zone intrusions of the flown path: its segments at the history rate, in scenario
   // coordinates, against the zones' exact prisms.
   if (!scenario_.no_fly_zones.empty()) {
-    const SegmentZoneTest zones(scenario_.no_fly_zones);
+    const SegmentZoneTest& zones = *zones_;
     for (std::size_t i = 1; i < n; ++i) {
       const Vector3 a = hp[i - 1] / scale_, b = hp[i] / scale_;
       if (!a.allFinite() || !b.allFinite()) continue;

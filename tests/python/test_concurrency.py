@@ -44,3 +44,49 @@ def test_one_scenario_object_shared_by_many_threads(scenarios):
     with ThreadPoolExecutor(max_workers=8) as pool:
         batches = list(pool.map(lambda _: p.fitness_batch(X), range(8)))
     assert all(np.array_equal(b, expected) for b in batches)
+
+
+def test_simulators_fly_in_parallel_threads_and_one_simulator_refuses_a_second_flight():
+    from pyhhpso import sim
+
+    if not sim.HAVE_SIM:
+        return
+    import threading
+
+    world = pyhhpso.load_scenario("scenario4")  # a trimesh terrain
+    plans = [pyhhpso.plan(world, seed=k) for k in range(4)]
+
+    def flight(k):
+        f = sim.simulate(plans[k], world, "generic", gusts=0.5, seed=k)
+        return f.history["position"].tobytes(), f.report["outcome"]
+
+    alone = [flight(k) for k in range(4)]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        together = list(pool.map(flight, range(4)))
+    assert together == alone and all(outcome == "completed" for _, outcome in alone)
+
+    simulator = pyhhpso._core.Simulator(world, pyhhpso.load_vehicle("generic"), 1.0)
+    trajectory = pyhhpso.make_trajectory(plans[0], "generic")
+    in_flight, tried, seen = threading.Event(), threading.Event(), []
+
+    def second():
+        in_flight.wait(60)
+        try:
+            simulator.fly(trajectory)
+        except RuntimeError as exc:
+            seen.append(str(exc))
+        tried.set()
+
+    other = threading.Thread(target=second)
+    other.start()
+
+    def callback(t, state):
+        if t >= 0.5 and not tried.is_set():
+            in_flight.set()
+            tried.wait(60)
+        return False
+
+    report, _ = simulator.fly(trajectory, callback)
+    other.join(60)
+    assert report["outcome"] == "completed"
+    assert len(seen) == 1 and "already flying in another thread" in seen[0]

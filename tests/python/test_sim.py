@@ -78,13 +78,13 @@ def test_simulator_keeps_the_vehicle_between_flights():
         simulator.fly_on(home, fail)
 
 
-def test_flying_through_a_zone_is_a_crash():
+def test_flying_through_a_zone_enters_it():
     world = pyhhpso.Scenario.from_json(json.dumps({
         "start": [10, 50, 20], "goal": [90, 50, 20],
         "no_fly_zones": [{"shape": "cylinder", "center": [50, 50], "radius": 6}]}))
     control = np.linspace([10.0, 50.0, 20.0], [90.0, 50.0, 20.0], 6)
     r = sim.simulate(control, world, "generic").report
-    assert r["outcome"] == "crashed" and r["event"] == "no-fly zone 0"
+    assert r["outcome"] == "entered_zone" and r["event"] == "no-fly zone 0"
     assert 40 < r["event_position_m"][0] < 44.5 and not r["reached_goal"]
 
 
@@ -230,3 +230,56 @@ def test_nfz_margin_is_the_collision_radius_in_scenario_metres():
     assert sim.nfz_margin("crazyflie") == pytest.approx(0.7)
     m = sim.flight_margins(0.7)
     assert m["nfz"] == 0.7 and m["altitude"] == pyhhpso.planner_options().margins.altitude
+
+
+# --- A flight's outcome tells the truth: every zone shape, under the terrain, off the map.
+
+def _world(tmp_path, name: str, **fields) -> str:
+    doc = {"map": {"x_min": 0, "x_max": 100, "y_min": 0, "y_max": 100, "z_max": 100},
+           "start": [5, 5, 10], "goal": [95, 95, 10]}
+    doc.update(fields)
+    path = tmp_path / f"{name}.json"
+    path.write_text(json.dumps(doc))
+    return str(path)
+
+
+@pytest.mark.parametrize("shape", ["box", "cylinder", "polygon"])
+def test_a_plan_through_a_zone_of_any_shape_ends_in_it(tmp_path, plan_file, shape):
+    waypoints = json.loads(plan_file.read_text())["waypoints"]
+    x, y = waypoints[len(waypoints) // 2][:2]  # a zone about the plan's middle
+    zone = {"box": {"shape": "box", "center": [x, y], "size": [8, 8], "yaw_deg": 30},
+            "cylinder": {"shape": "cylinder", "center": [x, y], "radius": 4},
+            "polygon": {"shape": "polygon", "vertices": [[x - 4, y - 4], [x + 4, y - 3],
+                                                         [x + 3, y + 4], [x - 3, y + 3]]}}[shape]
+    world = _world(tmp_path, "zone", no_fly_zones=[zone])
+    r = run("simulate", plan_file, "--scenario", world, "--json")
+    assert r.code == 1, (r.out, r.err)
+    report = json.loads(r.out)
+    assert report["outcome"] == "entered_zone" and report["event"] == "no-fly zone 0"
+    assert not report["reached_goal"]
+
+
+@pytest.mark.parametrize("fields, outcome", [
+    # the plan's start inside a polygon prism, away from its walls
+    ({"no_fly_zones": [{"shape": "polygon",
+                        "vertices": [[-1, -1], [60, -1], [60, 101], [-1, 101]]}],
+      "start": [95, 5, 10], "goal": [95, 95, 10]}, "entered_zone"),
+    # the plan 30 m under a plateau, and its start half in the ground
+    ({"terrain": {"type": "grid", "x0": 0, "y0": 0, "spacing": 50,
+                  "heights": [[40, 40, 40], [40, 40, 40], [40, 40, 40]]},
+      "start": [5, 5, 50], "goal": [95, 95, 50]}, "crashed"),
+    ({"terrain": {"type": "grid", "x0": 0, "y0": 0, "spacing": 50,
+                  "heights": [[9.8, 9.8, 9.8], [9.8, 9.8, 9.8], [9.8, 9.8, 9.8]]},
+      "start": [5, 5, 20], "goal": [95, 95, 20]}, "crashed"),
+    # the plan 5 km off the map
+    ({"map": {"x_min": 5000, "x_max": 5100, "y_min": 0, "y_max": 100, "z_max": 100},
+      "start": [5005, 5, 10], "goal": [5095, 95, 10]}, "left_map")])
+def test_a_plan_that_starts_where_no_flight_may_is_refused(tmp_path, plan_file, fields,
+                                                          outcome):
+    world = _world(tmp_path, "bad", **fields)
+    csv = tmp_path / "flight.csv"
+    assert_one_line_error(run("simulate", plan_file, "--scenario", world, "-o", csv),
+                          "the flight cannot start", outcome)
+    assert not csv.exists()
+    with pytest.raises(ValueError, match=outcome):
+        sim.simulate(plan_file, world, "generic")

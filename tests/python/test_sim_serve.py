@@ -211,3 +211,79 @@ def test_bad_serve_options_are_one_line(args, fragment):
     r = run_script("sim", "serve", *args)
     assert_one_line_error(r, fragment)
     assert os.environ.get("HHPSO_DEBUG") is None
+
+
+def test_serve_survives_anything_on_the_wire():
+    """Random and mutated messages of every type on the server's channels (truncated,
+    corrupted, inconsistent, non-finite, off the map, under the terrain, in a zone): each is
+    one skipped event, and the server still flies a valid trajectory after all of them, and
+    after an off-map one (which never poisons the next)."""
+    from pyhhpso.lcmtypes import (lcmt_bspline, lcmt_trajectory, lcmt_trajectory_setpoint)
+
+    lc = lcm.LCM("memq://")
+    events = []
+    server = SimServer(lc, "scenario1", "generic", on_event=events.append)
+    result = pyhhpso.plan("scenario1", seed=0)
+    good = bspline_message(pyhhpso.make_trajectory(result, "generic"), 1)
+    rng = np.random.default_rng(7)
+    flown = [0]
+
+    def deliver(channel: str, data: bytes, trajectory: bool = True) -> dict | None:
+        lc.publish(channel, data)
+        if not trajectory:  # a summary: handled with the next trajectory
+            lc.handle_timeout(0)
+            return None
+        flown[0] += 1
+        server.serve(max_trajectories=flown[0], poll_ms=10)
+        return [e for e in events if "trajectory" in e][-1]
+
+    def variant(**fields):
+        m = lcmt_bspline.decode(good.encode())
+        for k, v in fields.items():
+            setattr(m, k, v)
+        return m
+
+    control = np.asarray(good.control_points)
+    bad_messages = [
+        variant(num_knots=-1, knots=[]), variant(num_knots=10**6), variant(degree=2),
+        variant(scale=0.0), variant(scale=float("nan")), variant(scale=1e308),
+        variant(num_control_points=3), variant(knots=list(np.linspace(0, 1, good.num_knots))),
+        variant(control_points=(control + [5000.0, 0, 0]).tolist()),   # 5 km off the map
+        variant(control_points=(control - [0, 0, 30.0]).tolist()),     # 30 m underground
+        variant(control_points=(control * [1, 1, float("nan")]).tolist()),
+        variant(control_points=(control * 1e300).tolist()),
+    ]
+    bad_bytes = []
+    for m in bad_messages:
+        try:
+            bad_bytes.append(m.encode())
+        except Exception:  # noqa: BLE001 - an inconsistent message the encoder refuses
+            continue
+    wire = good.encode()
+    for _ in range(60):  # truncations, flipped bytes, random bodies behind the fingerprint
+        cut = int(rng.integers(0, len(wire)))
+        bad_bytes.append(wire[:cut])
+        flipped = bytearray(wire)
+        for i in rng.integers(0, len(wire), size=int(rng.integers(1, 8))):
+            flipped[i] = int(rng.integers(0, 256))
+        bad_bytes.append(bytes(flipped))
+        bad_bytes.append(wire[:8] + rng.bytes(int(rng.integers(0, 400))))
+    other = [lcmt_trajectory().encode(), lcmt_trajectory_setpoint().encode(),
+             lcmt_vehicle_state().encode(), lcmt_plan_summary().encode(), b"", b"\x00" * 3]
+    bad_bytes += other
+
+    first = deliver("HHPSO_TRAJECTORY_BSPLINE", good.encode())
+    assert first["outcome"] == "completed", first
+    outcomes = set()
+    for data in bad_bytes:
+        e = deliver("HHPSO_TRAJECTORY_BSPLINE", data)
+        outcomes.add(e["outcome"])
+        assert e["outcome"] != "skipped" or "\n" not in e["reason"], e
+        deliver("HHPSO_TRAJECTORY_SUMMARY", rng.bytes(int(rng.integers(0, 64))), trajectory=False)
+    assert "skipped" in outcomes
+    for _ in range(2):  # a valid one after all that, and after an off-map one
+        e = deliver("HHPSO_TRAJECTORY_BSPLINE", good.encode())
+        assert e["outcome"] == "completed" and e["reached_goal"], e
+        e = deliver("HHPSO_TRAJECTORY_BSPLINE", bad_messages[8].encode())
+        assert e["outcome"] == "skipped" and "left_map" in e["reason"], e
+    assert any(e.get("message") == "lcmt_plan_summary" for e in events)

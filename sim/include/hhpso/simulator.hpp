@@ -1,10 +1,13 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
+#include <utility>
 
 #include <random>
 
@@ -14,6 +17,7 @@
 #include "hhpso/rotor_mixer.hpp"
 #include "hhpso/scenario.hpp"
 #include "hhpso/se3_controller.hpp"
+#include "hhpso/segment_zone_test.hpp"
 #include "hhpso/trajectory.hpp"
 #include "hhpso/types.hpp"
 #include "hhpso/vehicle_profile.hpp"
@@ -63,7 +67,12 @@ struct FlightHistory {
 
 /// How a flight went. Positions in the vehicle's metres unless named `_scenario`.
 struct FlightReport {
-  enum class Outcome { Completed, Crashed, Diverged };
+  /// Completed: flown to the end. Crashed: the body touched the terrain or its centre went
+  /// below the terrain surface. EnteredZone: the body touched a no-fly zone or its centre
+  /// entered one. LeftMap: the centre left the map's footprint or rose above its ceiling by
+  /// more than Simulator::kMapMargin. Diverged: a non-finite state or control, a runaway
+  /// tracking error or a lasting attitude error.
+  enum class Outcome { Completed, Crashed, Diverged, EnteredZone, LeftMap };
   Outcome outcome = Outcome::Completed;
   std::string vehicle;
   std::string controller;                ///< "se3" or "mellinger"
@@ -84,7 +93,7 @@ struct FlightReport {
   // The crash or divergence: when, where (vehicle metres), with what / why.
   double event_time = -1.0;
   Vector3 event_position = Vector3::Zero();
-  std::string event;                     ///< "terrain", "no-fly zone 2", "non-finite state", …
+  std::string event;                     ///< "terrain", "no-fly zone 2", "left the map", …
   int steps = 0;
   bool stopped = false;                  ///< ended early by Simulator::stop() (a hook)
   FlightHistory history;
@@ -98,12 +107,31 @@ struct FlightReport {
 /// all scaled to the vehicle's metres: rotor thrust k_f ω² and drag torque k_m ω² at the
 /// rotor positions, first-order motors with speed limits, gravity, linear air drag, a
 /// constant wind and seeded gusts; the profile's controller (SE(3) or Mellinger, or the one
-/// SimOptions::controller names) tracks the reference through the X mixer. A contact
-/// of the body's collision sphere with the terrain or a zone ends the flight (Crashed); a
-/// non-finite state, a tracking error beyond divergence_distance or a lasting attitude error
-/// ends it too (Diverged).
+/// SimOptions::controller names) tracks the reference through the X mixer.
+///
+/// After every step the flight is checked for what ends it, whatever ODE's contacts see:
+/// ODE's trimeshes are hollow surfaces, so a body wholly inside a polygon prism or below the
+/// terrain mesh (or off its edge) touches nothing. A contact of the body's collision sphere
+/// with the terrain, or its centre below the terrain surface (Terrain::height, defined off
+/// the grid too) ends it as Crashed; a contact with a zone, or the centre's move over the
+/// step crossing or entering a zone (the exact segment test of the planner), as
+/// EnteredZone; the centre outside the map by more than kMapMargin as LeftMap; a non-finite
+/// state, a tracking error beyond divergence_distance or a lasting attitude error as
+/// Diverged. A flight whose start is already in such a place is refused (InvalidInput)
+/// before any step.
+///
+/// Simulators are independent: each flies in any thread, in parallel with the others. One
+/// simulator flies one flight at a time: fly() or fly_on() while it flies (from another
+/// thread, or from its own hook), or set_state() from another thread, throws
+/// std::logic_error.
 class Simulator {
  public:
+  /// How far (a fraction of the map's smaller horizontal extent, in every direction but
+  /// down) the centre may stray beyond the map's footprint [x_min, x_max] × [y_min, y_max]
+  /// and ceiling z_max before the flight has left the map: room for tracking errors about a
+  /// path planned along the map's edge, far below any real departure.
+  static constexpr double kMapMargin = 0.05;
+
   using Reference = std::function<TrajectorySample(double t)>;
   /// Called after every step with the flight's time; may change the state through set_state
   /// or end the flight through stop().
@@ -128,6 +156,9 @@ class Simulator {
   /// at 0 with the trajectory's; the first fly() (or set_state) places the vehicle.
   FlightReport fly_on(const Trajectory& trajectory, const StepHook& hook = {});
   FlightReport fly_on(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook = {});
+  /// InvalidInput saying why a flight may not start at `at` (vehicle metres): what fly()
+  /// and fly_on() check before any step.
+  void check_start(const Vector3& at) const;
   /// From a hook: end the current flight after this step. The report's outcome stays
   /// Completed and `stopped` is set; the state is kept for fly_on.
   void stop() { stop_requested_ = true; }
@@ -149,7 +180,11 @@ class Simulator {
   void apply_forces(const std::array<double, 4>& commanded);
   void reset_gusts();    // the gust process from its seed, at its stationary start
   void advance_gusts();  // one step of the gust process
-  std::string contact() const;  // what the body touches, empty if nothing
+  std::string contact(const Vector3& at) const;  // what the body's sphere at `at` touches, empty if nothing
+  /// What ends a flight whose centre moved from `from` to `to` (vehicle metres) over a step
+  /// (the body's sphere at `to`):
+  /// Completed with an empty event when nothing does.
+  std::pair<FlightReport::Outcome, std::string> breach(const Vector3& from, const Vector3& to) const;
 
   Scenario scenario_;
   VehicleProfile vehicle_;
@@ -161,6 +196,9 @@ class Simulator {
   Vector3 gust_ = Vector3::Zero();
   std::array<double, 4> motor_speeds_{};
   std::unique_ptr<World> world_;
+  std::unique_ptr<SegmentZoneTest> zones_;  // the exact zone test, scenario metres
+  class Flying;  // holds flying_in_ for one flight
+  std::atomic<std::thread::id> flying_in_{};  // the thread flying now; none: std::thread::id()
   bool placed_ = false;          // a flight or set_state has placed the vehicle
   bool stop_requested_ = false;  // stop() called during the current flight
 };

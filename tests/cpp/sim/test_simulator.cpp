@@ -2,7 +2,12 @@
 // tracking targets, crashes into a zone's wall and the terrain, an injected NaN.
 #include "hhpso/simulator.hpp"
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -121,7 +126,7 @@ TEST(Simulator, StopFromAHookThenFlyOnContinuesFromTheState) {
   EXPECT_TRUE(second.reached_goal) << second.final_distance;
 }
 
-TEST(Simulator, FlyingIntoAZoneWallIsACrash) {
+TEST(Simulator, FlyingIntoAZoneWallEntersTheZone) {
   for (NoFlyZone zone : {NoFlyZone::box(50, 50, 10, 10, 0.3), NoFlyZone::cylinder(50, 50, 5),
                          NoFlyZone::polygon((Eigen::MatrixX2d(4, 2) << 45, 45, 55, 46, 54, 55, 44, 54).finished())}) {
     Scenario s = open_field();
@@ -130,7 +135,7 @@ TEST(Simulator, FlyingIntoAZoneWallIsACrash) {
     const Trajectory tr(line(Vector3(10, 50, 20), Vector3(90, 50, 20)), v);
     Simulator sim(s, v);
     const FlightReport r = sim.fly(tr);
-    ASSERT_EQ(r.outcome, FlightReport::Outcome::Crashed);
+    ASSERT_EQ(r.outcome, FlightReport::Outcome::EnteredZone);
     EXPECT_EQ(r.event, "no-fly zone 0");
     EXPECT_GT(r.event_position.x(), 40.0);
     EXPECT_LT(r.event_position.x(), 46.0);
@@ -156,6 +161,166 @@ TEST(Simulator, FlyingIntoTheTerrainIsACrash) {
   EXPECT_LT(r.event_position.x(), v.scale * 60);
   // The sphere (0.7 scenario m) touches the 3:1 slope with its centre r·√10 above it.
   EXPECT_LT(r.min_clearance_scenario, 0.7 * std::sqrt(10.0) + 0.1);
+}
+
+Eigen::MatrixX2d quadrilateral() {  // convex about (50, 50), 20 m across
+  return (Eigen::MatrixX2d(4, 2) << 40, 40, 60, 41, 59, 60, 41, 59).finished();
+}
+
+// A hook that moves the vehicle to `to` at t = 1 s, at rest: how a body ends up where ODE's
+// hollow meshes do not see it (inside a prism, below the terrain mesh).
+Simulator::StepHook teleport(const Vector3& to) {
+  return [to](Simulator& s, double t) {
+    if (std::abs(t - 1.0) < 1e-9) {
+      BodyState b = s.state();
+      b.position = to;
+      b.velocity.setZero();
+      s.set_state(b);
+    }
+  };
+}
+
+TEST(Simulator, BeingInsideAnyZoneEndsTheFlightEvenWhereNoWallIsTouched) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  for (NoFlyZone zone : {NoFlyZone::box(50, 50, 20, 20, 0.3), NoFlyZone::cylinder(50, 50, 10),
+                         NoFlyZone::polygon(quadrilateral())}) {
+    Scenario s = open_field();
+    s.no_fly_zones = {zone};
+    Simulator sim(s, v);
+    const Vector3 outside(20, 20, 20), inside(50, 50, 20);  // 10 m from every wall: no contact
+    const FlightReport r = sim.fly([&](double) { return hold(outside); }, 3.0, outside, 0.0, outside, teleport(inside));
+    ASSERT_EQ(r.outcome, FlightReport::Outcome::EnteredZone) << r.event;
+    EXPECT_EQ(r.event, "no-fly zone 0");
+    EXPECT_NEAR(r.event_time, 1.0, 1e-9);
+    EXPECT_FALSE(r.reached_goal);
+    // A flight that starts inside is refused before any step, naming the place.
+    try {
+      sim.fly([&](double) { return hold(inside); }, 1.0, inside, 0.0, inside);
+      FAIL() << "a start inside a zone was flown";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("entered_zone, no-fly zone 0"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Simulator, BelowTheTerrainSurfaceIsACrashWhereTheMeshIsNotTouched) {
+  Scenario s;
+  Eigen::MatrixXd heights = Eigen::MatrixXd::Constant(11, 11, 40.0);  // a plateau 40 m high
+  s.terrain = Terrain::grid(0, 0, 10, heights);
+  s.start = Vector3(5, 5, 50);
+  s.goal = Vector3(95, 95, 50);
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  Simulator sim(s, v);
+  const Vector3 above(50, 50, 60), under(50, 50, 11);  // 29 m under the surface
+  const FlightReport r = sim.fly([&](double) { return hold(above); }, 3.0, above, 0.0, above, teleport(under));
+  ASSERT_EQ(r.outcome, FlightReport::Outcome::Crashed) << r.event;
+  EXPECT_EQ(r.event, "below the terrain surface");
+  EXPECT_NEAR(r.event_time, 1.0, 1e-9);
+  EXPECT_LT(r.min_clearance_scenario, 0.0);
+  for (const Vector3& start : {under, Vector3(50, 50, 39.9)}) {  // under, or half in the ground
+    try {
+      sim.fly([&](double) { return hold(start); }, 1.0, start, 0.0, start);
+      FAIL() << "a start under the terrain was flown";
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("crashed"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Simulator, LeavingTheMapEndsTheFlight) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  Simulator sim(open_field(), v);
+  // Along y = 50 out of the 100 m map: the flight ends 5 m (kMapMargin) past its edge.
+  const Trajectory out(line(Vector3(80, 50, 20), Vector3(130, 50, 20)), v);
+  const FlightReport r = sim.fly(out);
+  ASSERT_EQ(r.outcome, FlightReport::Outcome::LeftMap) << r.event;
+  EXPECT_NEAR(r.event_position.x(), 100 + Simulator::kMapMargin * 100, 0.05);
+  EXPECT_FALSE(r.reached_goal);
+  // Above the ceiling too.
+  const Trajectory up(line(Vector3(50, 50, 90), Vector3(50, 50, 120)), v);
+  EXPECT_EQ(sim.fly(up).outcome, FlightReport::Outcome::LeftMap);
+  // A flight 5 km off the map never starts, and leaves the vehicle where it was.
+  const Trajectory far(line(Vector3(5000, 50, 20), Vector3(5050, 50, 20)), v);
+  const Vector3 before = sim.state().position;
+  EXPECT_THROW(sim.fly(far), InvalidInput);
+  EXPECT_EQ(sim.state().position, before);
+  // Along the map's edge, within the margin, is a flight like any other.
+  const Trajectory edge(line(Vector3(10, 0, 20), Vector3(90, 0, 20)), v);
+  EXPECT_EQ(sim.fly(edge).outcome, FlightReport::Outcome::Completed);
+}
+
+// Flights over a trimesh terrain (as scenario 4's) in gusts: every part of ODE a flight uses.
+FlightReport rugged_flight(int k) {
+  Scenario s;
+  Eigen::MatrixXd heights(11, 11);
+  for (int i = 0; i < 11; ++i)
+    for (int j = 0; j < 11; ++j) heights(i, j) = 3.0 * std::sin(0.7 * i + 0.3 * k) * std::cos(0.5 * j);
+  s.terrain = Terrain::grid(0, 0, 10, heights);
+  const VehicleProfile v = VehicleProfile::builtin(k % 2 ? "crazyflie" : "generic");
+  SimOptions o;
+  o.gust_intensity = 0.5;
+  o.gust_seed = static_cast<std::uint64_t>(k);
+  Simulator sim(s, v, o);
+  return sim.fly(Trajectory(line(Vector3(10, 10 + 5 * k, 20), Vector3(90, 60, 25)), v));
+}
+
+TEST(Simulator, EightSimulatorsInEightThreadsFlyTheirSingleThreadedFlights) {
+  constexpr int kThreads = 8;
+  std::vector<FlightReport> alone, together(kThreads);
+  for (int k = 0; k < kThreads; ++k) alone.push_back(rugged_flight(k));
+  std::vector<std::thread> threads;
+  // Three flights a thread: ODE's shared default stepping aborted in one run of two.
+  for (int k = 0; k < kThreads; ++k)
+    threads.emplace_back([&together, k] {
+      for (int repeat = 0; repeat < 3; ++repeat) together[k] = rugged_flight(k);
+    });
+  for (std::thread& t : threads) t.join();
+  for (int k = 0; k < kThreads; ++k) {
+    ASSERT_EQ(together[k].outcome, FlightReport::Outcome::Completed) << k << ": " << together[k].event;
+    EXPECT_EQ(together[k].steps, alone[k].steps) << k;
+    EXPECT_EQ(together[k].history.position, alone[k].history.position) << k;  // bit for bit
+    EXPECT_EQ(together[k].rms_tracking_error, alone[k].rms_tracking_error) << k;
+  }
+  EXPECT_NE(alone[0].history.position, alone[2].history.position);  // the flights differ
+}
+
+TEST(Simulator, OneSimulatorFromTwoThreadsIsAClearError) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  Simulator sim(open_field(), v);
+  const Trajectory tr(line(Vector3(10, 50, 20), Vector3(90, 50, 20)), v);
+  std::atomic<bool> in_flight{false}, tried{false};
+  std::string second_error, nested_error, state_error;
+  std::thread other([&] {
+    while (!in_flight) std::this_thread::yield();
+    try {
+      sim.fly(tr);
+    } catch (const std::logic_error& e) {
+      second_error = e.what();
+    }
+    try {
+      sim.set_state(BodyState{});
+    } catch (const std::logic_error& e) {
+      state_error = e.what();
+    }
+    tried = true;
+  });
+  const FlightReport r = sim.fly(tr, [&](Simulator& s, double t) {
+    if (t < 0.5 || tried) return;
+    in_flight = true;
+    try {
+      s.fly(tr);  // from its own hook
+    } catch (const std::logic_error& e) {
+      nested_error = e.what();
+    }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!tried && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+  });
+  other.join();
+  EXPECT_EQ(r.outcome, FlightReport::Outcome::Completed) << r.event;  // the first flight is untouched
+  EXPECT_NE(second_error.find("already flying in another thread"), std::string::npos) << second_error;
+  EXPECT_NE(nested_error.find("from its own hook"), std::string::npos) << nested_error;
+  EXPECT_NE(state_error.find("another thread"), std::string::npos) << state_error;
+  EXPECT_EQ(sim.fly(tr).outcome, FlightReport::Outcome::Completed);  // free again after it
 }
 
 TEST(Simulator, InjectedNanIsDivergence) {
