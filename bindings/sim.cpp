@@ -19,6 +19,7 @@ struct GustArgs {
   double intensity = 0.0, time_constant = 2.0;
   std::uint64_t seed = 0;
   std::string controller;
+  std::shared_ptr<hhpso::CancelToken> cancel;
 };
 
 hhpso::SimOptions sim_options(double step, double history_rate, const py::object& wind, double settle_time,
@@ -33,6 +34,7 @@ hhpso::SimOptions sim_options(double step, double history_rate, const py::object
   if (!wind.is_none()) o.wind = to_point(wind, "wind");
   o.settle_time = settle_time;
   o.goal_tolerance = goal_tolerance;
+  o.cancel = extra.cancel;
   return o;
 }
 
@@ -122,15 +124,15 @@ raises ValueError before any step.)doc")
       .def(py::init([](const hhpso::Scenario& scenario, const hhpso::VehicleProfile& vehicle, double scale, double step,
                        double history_rate, const py::object& wind, double settle_time, double goal_tolerance,
                        double gust_intensity, double gust_time_constant, std::uint64_t gust_seed,
-                       const std::string& controller) {
-             const GustArgs extra{gust_intensity, gust_time_constant, gust_seed, controller};
+                       const std::string& controller, std::shared_ptr<hhpso::CancelToken> cancel) {
+             const GustArgs extra{gust_intensity, gust_time_constant, gust_seed, controller, std::move(cancel)};
              return std::make_unique<Simulator>(scenario, vehicle, scale,
                                                 sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra));
            }),
            py::arg("scenario"), py::arg("vehicle"), py::arg("scale"), py::arg("step") = 0.001,
            py::arg("history_rate") = 100.0, py::arg("wind") = py::none(), py::arg("settle_time") = 1.0,
            py::arg("goal_tolerance") = 0.0, py::arg("gust_intensity") = 0.0, py::arg("gust_time_constant") = 2.0,
-           py::arg("gust_seed") = 0, py::arg("controller") = "")
+           py::arg("gust_seed") = 0, py::arg("controller") = "", py::arg("cancel") = nullptr)
       .def(
           "fly",
           [](Simulator& sim, const hhpso::Trajectory& trajectory, const py::object& callback, double callback_rate) {
@@ -159,8 +161,9 @@ raises ValueError before any step.)doc")
       "simulate_flight",
       [](const hhpso::Scenario& scenario, const hhpso::Trajectory& trajectory, double step, double history_rate,
          const py::object& wind, double settle_time, double goal_tolerance, double gust_intensity,
-         double gust_time_constant, std::uint64_t gust_seed, const std::string& controller) {
-        const GustArgs extra{gust_intensity, gust_time_constant, gust_seed, controller};
+         double gust_time_constant, std::uint64_t gust_seed, const std::string& controller,
+         std::shared_ptr<hhpso::CancelToken> cancel) {
+        const GustArgs extra{gust_intensity, gust_time_constant, gust_seed, controller, std::move(cancel)};
         const SimOptions o = sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra);
         FlightReport r;
         {
@@ -173,7 +176,7 @@ raises ValueError before any step.)doc")
       py::arg("scenario"), py::arg("trajectory"), py::arg("step") = 0.001, py::arg("history_rate") = 100.0,
       py::arg("wind") = py::none(), py::arg("settle_time") = 1.0, py::arg("goal_tolerance") = 0.0,
       py::arg("gust_intensity") = 0.0, py::arg("gust_time_constant") = 2.0, py::arg("gust_seed") = 0,
-      py::arg("controller") = "",
+      py::arg("controller") = "", py::arg("cancel") = nullptr,
       R"doc(
 Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
 controller section) over the scenario scaled by the trajectory's scale. Returns (report,
@@ -184,7 +187,8 @@ history a dict of numpy arrays at history_rate (t, position, velocity, quaternio
 body_rates, motor_speeds, reference, tracking_error, wind). goal_tolerance 0: half a scenario
 metre. gust_intensity (m/s, 0: none), gust_time_constant (s) and gust_seed: seeded
 first-order Gauss-Markov gusts on top of wind (the same seed, the same flight). controller:
-"se3", "mellinger" or "" for the profile's.)doc");
+"se3", "mellinger" or "" for the profile's. cancel: a CancelToken whose cancel() (from
+another thread) ends the flight within a step with Cancelled.)doc");
 #else
   m.attr("HAVE_SIM") = false;
 #endif

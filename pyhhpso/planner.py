@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import numbers
-import threading
 from typing import Any, Mapping
 
 from ._core import (CancelToken, Cancelled, CipdeOptions, CipsoOptions, ConstraintMargins,
@@ -18,6 +17,7 @@ from ._core import (CancelToken, Cancelled, CipdeOptions, CipsoOptions, Constrai
                     algorithm_names)
 from ._core import plan as _core_plan
 from .evaluate import as_lead_in
+from .interruptible import run_interruptibly
 from .scenarios import ScenarioLike, load_scenario
 
 #: The algorithm names plan() accepts.
@@ -222,48 +222,19 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
 
 
 def _plan_interruptibly(scenario, options: PlannerOptions) -> Result:
-    """Run the C++ plan so that Ctrl-C stops it: on the main thread the plan runs on a
-    worker thread while the main thread waits where Python can deliver the signal; a
-    KeyboardInterrupt raises the plan's CancelToken, waits for the plan to stop (about one
-    iteration) and is re-raised."""
-    if threading.current_thread() is not threading.main_thread():
-        return _core_plan(scenario, options)
+    """The C++ plan, stopped by Ctrl-C (:func:`pyhhpso.interruptible.run_interruptibly`):
+    with the caller's own CancelToken in ``options.cancel``, or one of its own for the run."""
     own_token = options.cancel is None
-    token = CancelToken() if own_token else options.cancel
-    options.cancel = token
-    box: dict[str, Any] = {}
-    # Waiting is on an Event, not on Thread.join: Python 3.11's join, interrupted by an
-    # exception from a signal handler, releases the running thread's state lock and marks
-    # it stopped (bpo-45274), so a later join would return while the plan still runs.
-    done = threading.Event()
 
-    def work() -> None:
-        try:
-            box["result"] = _core_plan(scenario, options)
-        except BaseException as exc:  # re-raised on the caller's thread
-            box["error"] = exc
-        finally:
-            done.set()
+    def work(token: CancelToken) -> Result:
+        options.cancel = token
+        return _core_plan(scenario, options)
 
-    worker = threading.Thread(target=work, name="pyhhpso-plan", daemon=True)
     try:
-        worker.start()
-        try:
-            while not done.wait(0.05):
-                pass
-        except BaseException:  # KeyboardInterrupt, or the CLI's SIGINT/SIGTERM Interrupted
-            token.cancel()  # the plan stops within about one iteration
-            while not done.wait(0.05):
-                pass
-            raise
+        return run_interruptibly(work, None if own_token else options.cancel)
     finally:
         if own_token:
             options.cancel = None
-    if "error" in box:
-        if isinstance(box["error"], Cancelled) and own_token:
-            raise KeyboardInterrupt from None
-        raise box["error"]
-    return box["result"]
 
 
 __all__ = ["ALGORITHMS", "OPTION_NAMES", "CancelToken", "Cancelled", "CipdeOptions",

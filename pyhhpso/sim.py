@@ -23,6 +23,7 @@ import numpy as np
 
 from . import _core
 from .evaluate import evaluate
+from .interruptible import run_interruptibly
 from .io import PathLike, write_text_atomic
 from .scenarios import load_scenario
 from .trajectory import PlanLike, VehicleLike, load_vehicle, make_trajectory, read_plan
@@ -188,11 +189,15 @@ def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
     physics = dict(step=step, history_rate=history_rate, wind=wind, settle_time=settle_time,
                    gust_intensity=gusts, gust_time_constant=gust_time, gust_seed=int(seed),
                    controller=controller or "")
-    if callback is None:
-        report, history = _core.simulate_flight(world, trajectory, **physics)
-    else:
-        simulator = _core.Simulator(world, trajectory.vehicle, trajectory.scale, **physics)
-        report, history = simulator.fly(trajectory, callback, callback_rate)
+
+    def fly(token):  # Ctrl-C ends the flight within a step
+        if callback is None:
+            return _core.simulate_flight(world, trajectory, cancel=token, **physics)
+        simulator = _core.Simulator(world, trajectory.vehicle, trajectory.scale, cancel=token,
+                                    **physics)
+        return simulator.fly(trajectory, callback, callback_rate)
+
+    report, history = run_interruptibly(fly)
     report["wind_m_s"] = list(wind) if wind is not None else [0.0, 0.0, 0.0]
     report["gust_time_constant_s"] = float(gust_time)
     report["seed"] = int(seed)

@@ -9,6 +9,7 @@
 
 #include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
+#include "hhpso/limits.hpp"
 
 namespace hhpso {
 namespace {
@@ -54,7 +55,9 @@ Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehic
   if (control_points.rows() < BSpline::kDegree + 1)
     throw InvalidInput("control_points must hold at least 4 points, got " + std::to_string(control_points.rows()));
   if (!control_points.allFinite()) throw InvalidInput("control_points must be finite");
-  if (grid_intervals < 16) throw InvalidInput("grid_intervals must be >= 16, got " + std::to_string(grid_intervals));
+  if (grid_intervals < 16 || grid_intervals > Limits::kMaxTrajectoryGridIntervals)
+    throw InvalidInput("grid_intervals must be in [16, " + std::to_string(Limits::kMaxTrajectoryGridIntervals) +
+                       "], got " + std::to_string(grid_intervals));
   if (!(initial_speed >= 0) || !std::isfinite(initial_speed))
     throw InvalidInput("initial_speed must be >= 0 and finite (m/s), got " + num(initial_speed));
 
@@ -230,7 +233,8 @@ TrajectorySamples Trajectory::sample(const Eigen::VectorXd& times) const {
 TrajectorySamples Trajectory::sample_at_rate(double rate_hz) const {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw InvalidInput("rate must be > 0 Hz, got " + num(rate_hz));
   const double steps = duration() * rate_hz;
-  if (steps > 1e7) throw InvalidInput("rate " + num(rate_hz) + " Hz gives more than 10^7 samples");
+  if (steps > Limits::kMaxTrajectorySamples)
+    throw InvalidInput("rate " + num(rate_hz) + " Hz gives more than " + num(Limits::kMaxTrajectorySamples) + " samples");
   // t_i = i / rate while t_i < duration (1e-9 s short of it counts as the end), then the end.
   const Eigen::Index inner = static_cast<Eigen::Index>(std::ceil(steps - 1e-9 * rate_hz));
   Eigen::VectorXd times(inner + 1);

@@ -10,6 +10,7 @@
 
 #include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
+#include "hhpso/limits.hpp"
 #include "json_document.hpp"
 
 namespace hhpso {
@@ -71,44 +72,43 @@ const std::vector<std::string>& ControllerGains::controller_types() {
 }
 
 void VehicleProfile::validate() const {
-  auto positive = [&](const char* field, double v) {
-    if (!(v > 0) || !std::isfinite(v))
-      throw InvalidInput("vehicle '" + name + "': " + field + " must be > 0 and finite, got " + num(v));
+  // Each number in (0, hi] (or [0, hi] where 0 is meaningful, or [lo, hi]): Limits says why
+  // these bounds keep every simulated force, torque and rate finite.
+  auto in_range = [&](const std::string& field, double v, double lo, double hi, bool zero_ok = false) {
+    const bool ok = std::isfinite(v) && v <= hi && (zero_ok ? v >= 0 : v > 0) && (v >= lo || (zero_ok && v == 0));
+    if (!ok)
+      throw InvalidInput("vehicle '" + name + "': " + field + " must be " + (zero_ok ? "in [0, " : "in (0, ") + num(hi) +
+                         "]" + (lo > 0 ? " and at least " + num(lo) : std::string()) + ", got " + num(v));
   };
-  positive("scale", scale);
-  positive("limits.v_max", v_max);
-  positive("limits.a_max", a_max);
-  positive("limits.yaw_rate_max", yaw_rate_max);
+  in_range("scale", scale, Limits::kMinVehicleScale, Limits::kMaxVehicleScale);
+  in_range("limits.v_max", v_max, 0, Limits::kMaxVehicleSpeed);
+  in_range("limits.a_max", a_max, 0, Limits::kMaxVehicleAcceleration);
+  in_range("limits.yaw_rate_max", yaw_rate_max, 0, Limits::kMaxVehicleYawRate);
   if (!has_body) return;
-  positive("body.mass", body.mass);
-  for (int i = 0; i < 3; ++i) positive(("body.inertia[" + std::to_string(i) + "]").c_str(), body.inertia[i]);
-  positive("body.arm_length", body.arm_length);
-  positive("body.k_f", body.k_f);
-  positive("body.k_m", body.k_m);
-  positive("body.motor_time_constant", body.motor_time_constant);
-  positive("body.max_rotor_speed", body.max_rotor_speed);
-  if (!(body.drag_coefficient >= 0) || !std::isfinite(body.drag_coefficient))
-    throw InvalidInput("vehicle '" + name + "': body.drag_coefficient must be >= 0 and finite, got " +
-                       num(body.drag_coefficient));
-  positive("body.collision_radius", body.collision_radius);
-  positive("controller.k_x", controller.k_x);
-  positive("controller.k_v", controller.k_v);
-  positive("controller.k_R", controller.k_R);
-  positive("controller.k_omega", controller.k_omega);
+  in_range("body.mass", body.mass, 0, Limits::kMaxVehicleMass);
+  for (int i = 0; i < 3; ++i)
+    in_range("body.inertia[" + std::to_string(i) + "]", body.inertia[i], Limits::kMinVehicleInertia,
+             Limits::kMaxVehicleInertia);
+  in_range("body.arm_length", body.arm_length, 0, Limits::kMaxVehicleLength);
+  in_range("body.k_f", body.k_f, 0, Limits::kMaxRotorCoefficient);
+  in_range("body.k_m", body.k_m, 0, Limits::kMaxRotorCoefficient);
+  in_range("body.motor_time_constant", body.motor_time_constant, 0, Limits::kMaxMotorTimeConstant);
+  in_range("body.max_rotor_speed", body.max_rotor_speed, 0, Limits::kMaxRotorSpeed);
+  in_range("body.drag_coefficient", body.drag_coefficient, 0, Limits::kMaxDragCoefficient, true);
+  in_range("body.collision_radius", body.collision_radius, 0, Limits::kMaxVehicleLength);
+  in_range("controller.k_x", controller.k_x, 0, Limits::kMaxControllerGain);
+  in_range("controller.k_v", controller.k_v, 0, Limits::kMaxControllerGain);
+  in_range("controller.k_R", controller.k_R, 0, Limits::kMaxControllerGain);
+  in_range("controller.k_omega", controller.k_omega, 0, Limits::kMaxControllerGain);
   const auto& types = ControllerGains::controller_types();
   if (std::find(types.begin(), types.end(), controller.type) == types.end())
     throw InvalidInput("vehicle '" + name + "': controller.type must be se3 or mellinger, got '" + controller.type + "'");
   if (controller.type == "mellinger" && !controller.has_mellinger)
     throw InvalidInput("vehicle '" + name + "': controller.type is mellinger but controller.mellinger (its gains) is missing");
   if (controller.has_mellinger)
-    for (const auto& [key, field] : mellinger_fields()) {
-      const double v = controller.mellinger.*field;
-      const std::string path = std::string("controller.mellinger.") + key;
-      if (mellinger_gain_required_positive(key))
-        positive(path.c_str(), v);
-      else if (!(v >= 0) || !std::isfinite(v))
-        throw InvalidInput("vehicle '" + name + "': " + path + " must be >= 0 and finite, got " + num(v));
-    }
+    for (const auto& [key, field] : mellinger_fields())
+      in_range(std::string("controller.mellinger.") + key, controller.mellinger.*field, 0, Limits::kMaxControllerGain,
+               !mellinger_gain_required_positive(key));
 }
 
 VehicleProfile VehicleProfile::from_json(const std::string& text) {

@@ -13,6 +13,7 @@
 
 #include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
+#include "hhpso/limits.hpp"
 #include "hhpso/random.hpp"
 #include "hhpso/segment_zone_test.hpp"
 
@@ -101,18 +102,30 @@ void SimOptions::validate() const {
     if (!(v >= 0) || !std::isfinite(v))
       throw InvalidInput(std::string(field) + " must be >= 0 and finite, got " + num(v));
   };
+  auto at_most = [](const char* field, double v, double hi, const char* unit) {
+    if (v > hi) throw InvalidInput(std::string(field) + " must be at most " + num(hi) + " " + unit + ", got " + num(v));
+  };
   positive("step", step);
+  if (step < Limits::kMinSimStep || step > Limits::kMaxSimStep)
+    throw InvalidInput("step must be in [" + num(Limits::kMinSimStep) + ", " + num(Limits::kMaxSimStep) +
+                       "] s (finer wastes time, coarser is unstable), got " + num(step));
   positive("history_rate", history_rate);
   for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(wind[i])) throw InvalidInput("wind[" + std::to_string(i) + "] must be finite, got " + num(wind[i]));
+    if (!std::isfinite(wind[i]) || std::abs(wind[i]) > Limits::kMaxWindSpeed)
+      throw InvalidInput("wind[" + std::to_string(i) + "] must be finite and at most " + num(Limits::kMaxWindSpeed) +
+                         " m/s in size, got " + num(wind[i]));
   non_negative("settle_time", settle_time);
+  at_most("settle_time", settle_time, Limits::kMaxSettleTime, "s");
   non_negative("goal_tolerance", goal_tolerance);
   non_negative("divergence_distance", divergence_distance);
   positive("divergence_attitude", divergence_attitude);
   non_negative("divergence_hold", divergence_hold);
-  if (step > 0.05) throw InvalidInput("step must be <= 0.05 s for a stable simulation, got " + num(step));
   non_negative("gust_intensity", gust_intensity);
+  at_most("gust_intensity", gust_intensity, Limits::kMaxGustIntensity, "m/s");
   positive("gust_time_constant", gust_time_constant);
+  if (gust_time_constant < Limits::kMinGustTimeConstant || gust_time_constant > Limits::kMaxGustTimeConstant)
+    throw InvalidInput("gust_time_constant must be in [" + num(Limits::kMinGustTimeConstant) + ", " +
+                       num(Limits::kMaxGustTimeConstant) + "] s, got " + num(gust_time_constant));
   if (!controller.empty() && controller != "se3" && controller != "mellinger")
     throw InvalidInput("controller must be se3 or mellinger, got '" + controller + "'");
 }
@@ -471,7 +484,15 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   report.min_clearance_scenario = std::numeric_limits<double>::infinity();
 
   const double dt = options_.step;
-  const long steps = static_cast<long>(std::ceil((duration + options_.settle_time) / dt - 1e-9));
+  const double step_count = std::ceil((duration + options_.settle_time) / dt - 1e-9);
+  if (step_count > Limits::kMaxFlightSteps)
+    throw InvalidInput("the flight of " + num(duration + options_.settle_time) + " s takes " + num(step_count) +
+                       " steps of " + num(dt) + " s, more than " + num(Limits::kMaxFlightSteps) + ": take a larger step");
+  if ((duration + options_.settle_time) * options_.history_rate > Limits::kMaxHistorySamples)
+    throw InvalidInput("the flight of " + num(duration + options_.settle_time) + " s at history_rate " +
+                       num(options_.history_rate) + " Hz keeps more than " + num(Limits::kMaxHistorySamples) +
+                       " states: take a lower rate");
+  const long steps = static_cast<long>(step_count);
   const double record_every = 1.0 / options_.history_rate;
   std::vector<double> ht;
   std::vector<Vector3> hp, hv, hw, href, hwind;
@@ -509,8 +530,17 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   for (long k = 0;; ++k) {
     t = k * dt;
     s = state();
+    if (options_.cancel && options_.cancel->cancelled()) throw Cancelled();
     if (!s.position.allFinite() || !s.velocity.allFinite() || !s.rotation.allFinite() || !s.body_rates.allFinite()) {
       end_with(FlightReport::Outcome::Diverged, t, s.position, "non-finite state");
+      break;
+    }
+    // Before ODE integrates a rate or speed no vehicle reaches: its quaternion update would
+    // soon overflow (an abort inside ODE, not a report).
+    if (s.body_rates.norm() > Limits::kMaxBodyRate || s.velocity.norm() > Limits::kMaxBodySpeed) {
+      end_with(FlightReport::Outcome::Diverged, t, s.position,
+               "body rate " + num(s.body_rates.norm()) + " rad/s or speed " + num(s.velocity.norm()) +
+                   " m/s beyond " + num(Limits::kMaxBodyRate) + " / " + num(Limits::kMaxBodySpeed));
       break;
     }
     const TrajectorySample ref = reference(t);

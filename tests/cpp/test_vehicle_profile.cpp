@@ -54,13 +54,13 @@ TEST(VehicleProfile, BadInputNamesTheField) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message(R"({"limits": {"v_max": -1, "a_max": 3, "yaw_rate_max": 1}})").find("v_max must be > 0"), std::string::npos);
+  EXPECT_NE(message(R"({"limits": {"v_max": -1, "a_max": 3, "yaw_rate_max": 1}})").find("limits.v_max must be in (0, 1000], got -1"), std::string::npos);
   EXPECT_NE(message(R"({"limits": {"v_max": 1, "a_max": 3}})").find("yaw_rate_max"), std::string::npos);
   EXPECT_NE(message(R"({"limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1, "vmax": 2}})").find("limits.vmax is not a known key"), std::string::npos);
   EXPECT_NE(message(R"({"mass": 1, "limits": {}})").find("mass is not a known key"), std::string::npos);
   EXPECT_NE(message(R"({"limits": {"v_max": "fast", "a_max": 3, "yaw_rate_max": 1}})").find("limits.v_max must be a number"), std::string::npos);
   EXPECT_NE(message("{oops").find("malformed JSON"), std::string::npos);
-  EXPECT_NE(message(R"({"scale": 0, "limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1}})").find("scale must be > 0"), std::string::npos);
+  EXPECT_NE(message(R"({"scale": 0, "limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1}})").find("scale must be in (0, 1000000] and at least 1e-06, got 0"), std::string::npos);
   EXPECT_THROW(VehicleProfile::builtin("jumbo"), InvalidInput);
   EXPECT_THROW(VehicleProfile::named_or_file("/no/such/profile.json"), InvalidInput);
   EXPECT_THROW(VehicleProfile::load("/no/such/profile.json"), InvalidInput);
@@ -103,7 +103,18 @@ TEST(VehicleProfile, BadBodyNamesTheField) {
   EXPECT_NE(message("{" + limits + "," + body + "}").find("together"), std::string::npos);
   std::string bad = body;
   bad.replace(bad.find("\"mass\": 1"), 9, "\"mass\": -1");
-  EXPECT_NE(message("{" + limits + "," + bad + "," + controller + "}").find("body.mass must be > 0"), std::string::npos);
+  EXPECT_NE(message("{" + limits + "," + bad + "," + controller + "}").find("body.mass must be in (0, 10000], got -1"), std::string::npos);
+  // Absurd but finite numbers (1e308) would abort inside ODE: each is refused, named.
+  for (const char* field : {"\"arm_length\": ", "\"k_m\": ", "\"k_f\": ", "\"drag_coefficient\": ",
+                            "\"max_rotor_speed\": ", "\"collision_radius\": "}) {
+    bad = body;
+    const std::size_t at = bad.find(field) + std::string(field).size();
+    bad.replace(at, bad.find_first_of(",}", at) - at, "1e308");
+    const std::string name = std::string(field).substr(1, std::string(field).size() - 4);
+    EXPECT_NE(message("{" + limits + "," + bad + "," + controller + "}").find("body." + name + " must be in "),
+              std::string::npos)
+        << name << ": " << message("{" + limits + "," + bad + "," + controller + "}");
+  }
   bad = body;
   bad.replace(bad.find("[0.01, 0.01, 0.02]"), 18, "[0.01, 0.02]");
   EXPECT_NE(message("{" + limits + "," + bad + "," + controller + "}").find("body.inertia"), std::string::npos);
@@ -145,7 +156,7 @@ TEST(VehicleProfile, ControllerTypeAndMellingerGains) {
             std::string::npos);
   EXPECT_NE(message(with("\"kp_xy\"", "\"kp_xyz\"")).find("controller.mellinger.kp_xyz is not a known key"),
             std::string::npos);
-  EXPECT_NE(message(with("\"ki_z\": ", "\"ki_z\": -")).find("controller.mellinger.ki_z must be >= 0"),
+  EXPECT_NE(message(with("\"ki_z\": ", "\"ki_z\": -")).find("controller.mellinger.ki_z must be in [0, 1000000]"),
             std::string::npos);
   VehicleProfile no_gains = cf;
   no_gains.controller.has_mellinger = false;

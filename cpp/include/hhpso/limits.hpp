@@ -69,6 +69,53 @@ struct Limits {
   /// 24 hours.
   static constexpr double kMaxTimeBudgetMs = 24.0 * 3600.0 * 1000.0;
 
+  // --- vehicle profiles (SI units) -----------------------------------------------------------
+  /// Far beyond any real multirotor (a 27 g Crazyflie to a 100 kg lifter), and small enough
+  /// that every force, torque and rate the simulator computes from them stays finite: with
+  /// every number at its bound, one step's torque over the smallest inertia is ~1e22 rad/s²,
+  /// which the body-rate guard (kMaxBodyRate) ends as a divergence instead of ODE aborting
+  /// on a non-finite quaternion.
+  static constexpr double kMinVehicleScale = 1e-6;
+  static constexpr double kMaxVehicleScale = 1e6;
+  static constexpr double kMaxVehicleSpeed = 1e3;           ///< limits.v_max (m/s)
+  static constexpr double kMaxVehicleAcceleration = 1e4;    ///< limits.a_max (m/s²)
+  static constexpr double kMaxVehicleYawRate = 1e3;         ///< limits.yaw_rate_max (rad/s)
+  static constexpr double kMaxVehicleMass = 1e4;            ///< body.mass (kg)
+  static constexpr double kMinVehicleInertia = 1e-9;        ///< body.inertia (kg m²)
+  static constexpr double kMaxVehicleInertia = 1e5;
+  static constexpr double kMaxVehicleLength = 100.0;        ///< body.arm_length, collision_radius (m)
+  static constexpr double kMaxRotorCoefficient = 1.0;       ///< body.k_f (N/(rad/s)²), k_m (N m/(rad/s)²)
+  static constexpr double kMaxRotorSpeed = 1e5;             ///< body.max_rotor_speed (rad/s)
+  static constexpr double kMaxMotorTimeConstant = 10.0;     ///< body.motor_time_constant (s)
+  static constexpr double kMaxDragCoefficient = 1e4;        ///< body.drag_coefficient (N/(m/s))
+  static constexpr double kMaxControllerGain = 1e6;         ///< every controller gain and integral range
+
+  // --- flights (the simulator's options) ----------------------------------------------------
+  /// The ODE step (s): below 10 µs a flight of minutes takes millions of steps for nothing
+  /// (the rotors' time constants are ≥ 10 ms); above 50 ms the attitude loop is unstable.
+  static constexpr double kMinSimStep = 1e-5;
+  static constexpr double kMaxSimStep = 0.05;
+  /// Steps of one flight (its duration plus the settle time over the step): about ten
+  /// minutes of computing at ~5 µs a step.
+  static constexpr double kMaxFlightSteps = 1e8;
+  /// States kept of one flight (its duration times the history rate), ~200 B each.
+  static constexpr double kMaxHistorySamples = 1e7;
+  static constexpr double kMaxSettleTime = 600.0;           ///< s
+  static constexpr double kMaxWindSpeed = 100.0;            ///< |each component| of the wind (m/s)
+  static constexpr double kMaxGustIntensity = 50.0;         ///< σ of the gusts (m/s)
+  static constexpr double kMinGustTimeConstant = 1e-3;      ///< τ of the gusts (s)
+  static constexpr double kMaxGustTimeConstant = 1e4;
+  /// A body rate (rad/s) or speed (m/s) beyond these ends a flight as diverged before ODE
+  /// steps it: no vehicle gets there, and ODE's integration would soon overflow.
+  static constexpr double kMaxBodyRate = 1e4;
+  static constexpr double kMaxBodySpeed = 1e4;
+
+  // --- trajectories and exports ---------------------------------------------------------------
+  /// Intervals of a trajectory's timing grid (memory and time linear in it).
+  static constexpr int kMaxTrajectoryGridIntervals = 1 << 20;
+  /// Samples of a trajectory at a rate, and samples of any export (Crazyflie fits, CSV).
+  static constexpr double kMaxTrajectorySamples = 1e7;
+
   // --- scenario documents ------------------------------------------------------------------
   /// Nesting of JSON objects and arrays (the scenario format needs 4).
   static constexpr int kMaxJsonDepth = 64;

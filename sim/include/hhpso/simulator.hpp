@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "hhpso/cancel.hpp"
 #include "hhpso/controller.hpp"
 #include "hhpso/rotor_mixer.hpp"
 #include "hhpso/scenario.hpp"
@@ -51,8 +52,13 @@ struct SimOptions {
   /// divergence_hold seconds, the flight has diverged.
   double divergence_attitude = 1.0;
   double divergence_hold = 0.5;
+  /// Raised from another thread (a Ctrl-C handler), it ends the flight within a step:
+  /// fly() and fly_on() throw Cancelled.
+  std::shared_ptr<const CancelToken> cancel;
 
-  void validate() const;  ///< InvalidInput naming the field
+  /// InvalidInput naming the field; the ranges are hhpso::Limits' (step, settle time, wind,
+  /// gusts).
+  void validate() const;
 };
 
 /// The flown states at the history rate: row i of each at time t[i]. Quaternions are

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "hhpso/error.hpp"
+#include "hhpso/limits.hpp"
 
 namespace hhpso {
 namespace {
@@ -321,6 +322,92 @@ TEST(Simulator, OneSimulatorFromTwoThreadsIsAClearError) {
   EXPECT_NE(nested_error.find("from its own hook"), std::string::npos) << nested_error;
   EXPECT_NE(state_error.find("another thread"), std::string::npos) << state_error;
   EXPECT_EQ(sim.fly(tr).outcome, FlightReport::Outcome::Completed);  // free again after it
+}
+
+TEST(Simulator, OptionsBeyondTheLimitsAreRefusedNamingTheField) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  auto message = [&](const SimOptions& o) {
+    try {
+      Simulator sim(open_field(), v, o);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  SimOptions o;
+  o.step = 1e-9;
+  EXPECT_NE(message(o).find("step must be in [1e-05, 0.05] s"), std::string::npos) << message(o);
+  o = SimOptions{};
+  o.gust_intensity = 1e300;
+  EXPECT_NE(message(o).find("gust_intensity must be at most 50 m/s"), std::string::npos) << message(o);
+  o = SimOptions{};
+  o.settle_time = 1e5;
+  EXPECT_NE(message(o).find("settle_time must be at most 600 s"), std::string::npos) << message(o);
+  o = SimOptions{};
+  o.wind.y() = -1e3;
+  EXPECT_NE(message(o).find("wind[1] must be finite and at most 100 m/s"), std::string::npos) << message(o);
+  // A flight of more steps than Limits::kMaxFlightSteps is refused before it starts.
+  Simulator sim(open_field(), v);
+  const Vector3 p(50, 50, 20);
+  try {
+    sim.fly([&](double) { return hold(p); }, 2e5, p, 0.0, p);
+    FAIL() << "a flight of 2e8 steps was flown";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("take a larger step"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Simulator, ACancelTokenEndsTheFlightWithinAStep) {
+  const VehicleProfile v = VehicleProfile::builtin("generic");
+  auto token = std::make_shared<CancelToken>();
+  SimOptions o;
+  o.cancel = token;
+  Simulator sim(open_field(), v, o);
+  const Vector3 p(50, 50, 20);
+  long steps_after = -1;
+  EXPECT_THROW(sim.fly([&](double) { return hold(p); }, 100.0, p, 0.0, p,
+                       [&](Simulator&, double t) {
+                         if (steps_after >= 0) ++steps_after;
+                         if (std::abs(t - 1.0) < 1e-9) {
+                           token->cancel();
+                           steps_after = 0;
+                         }
+                       }),
+               Cancelled);
+  EXPECT_EQ(steps_after, 0);  // not one more step after the token was raised
+}
+
+TEST(Simulator, AbsurdRatesAndExtremeVehiclesDivergeInsteadOfAbortingInOde) {
+  const Vector3 p(50, 50, 20);
+  {
+    Simulator sim(open_field(), VehicleProfile::builtin("generic"));
+    const FlightReport r = sim.fly([&](double) { return hold(p); }, 3.0, p, 0.0, p, [](Simulator& s, double t) {
+      if (std::abs(t - 1.0) < 1e-9) {
+        BodyState b = s.state();
+        b.body_rates = Vector3(1e200, -1e200, 1e200);
+        s.set_state(b);
+      }
+    });
+    ASSERT_EQ(r.outcome, FlightReport::Outcome::Diverged) << r.event;
+    EXPECT_NE(r.event.find("body rate"), std::string::npos) << r.event;
+  }
+  // Every body number at its bound (Limits): whatever happens, a report, not an abort.
+  VehicleProfile v = VehicleProfile::builtin("generic");
+  for (int corner = 0; corner < 4; ++corner) {
+    v.body.arm_length = corner & 1 ? Limits::kMaxVehicleLength : 1e-6;
+    v.body.k_m = corner & 2 ? Limits::kMaxRotorCoefficient : 1e-12;
+    v.body.k_f = Limits::kMaxRotorCoefficient;
+    v.body.max_rotor_speed = Limits::kMaxRotorSpeed;
+    v.body.inertia[0] = v.body.inertia[1] = v.body.inertia[2] = Limits::kMinVehicleInertia;
+    v.body.drag_coefficient = Limits::kMaxDragCoefficient;
+    v.validate();
+    SimOptions o;
+    o.gust_intensity = Limits::kMaxGustIntensity;
+    Simulator sim(open_field(), v, o);
+    const FlightReport r = sim.fly([&](double) { return hold(p); }, 2.0, p, 0.0, p);
+    EXPECT_TRUE(std::isfinite(r.max_tracking_error)) << corner;
+    EXPECT_TRUE(std::isfinite(r.rms_tracking_error)) << corner;
+  }
 }
 
 TEST(Simulator, InjectedNanIsDivergence) {
