@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 import pyhhpso
-from pyhhpso import sim
+from pyhhpso.flight import sim
 
 TARGETS = {"generic": (0.3, 1.0), "crazyflie": (0.03, 0.1)}
 

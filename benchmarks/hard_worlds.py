@@ -3,7 +3,7 @@
 For each family, N worlds (seeds 0..N-1, difficulties spread evenly over [0, 1]) are
 planned with the planner's defaults and with ``time_budget_ms=200`` (planner seed 0), or
 with the ``--settings`` chosen (200 ms with 8 restarts, 200 ms with ``until_strict``).
-Every world has a known strictly feasible path (``pyhhpso.hard_worlds``), so a strict SR
+Every world has a known strictly feasible path (``pyhhpso.bench.hard_worlds``), so a strict SR
 below 100 % is the planner's shortfall, not the world's.
 
     .venv/bin/python benchmarks/hard_worlds.py              # 50 worlds a family
@@ -19,7 +19,7 @@ import statistics
 import time
 
 import pyhhpso
-from pyhhpso.hard_worlds import FAMILIES, generate_world
+from pyhhpso.bench.hard_worlds import FAMILIES, generate_world
 
 #: The settings a row can be planned with (``--settings``).
 SETTINGS = {

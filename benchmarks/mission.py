@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from pyhhpso import mission
+from pyhhpso.flight import mission
 
 CONFIGS = {
     "full": {},

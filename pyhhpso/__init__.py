@@ -2,7 +2,10 @@
 
 The C++ core (``pyhhpso._core``) holds the scenario model, the terrain, the threats, the
 no-fly zones, the B-spline and the cost model; this package adds loading the built-in
-scenarios, checked evaluation of waypoint arrays, file I/O and plots (``pyhhpso.plots``).
+scenarios, checked evaluation of waypoint arrays and planning, and by role the
+subpackages ``io`` (files, Crazyflie, LCM), ``viz`` (plots, text reports, progress),
+``flight`` (the simulated quadrotor, missions, the LCM simulator), ``bench`` (the paper's
+comparison, hard worlds) and ``cli`` (the ``hhpso`` command; ``python -m pyhhpso``).
 
 >>> import numpy as np, pyhhpso
 >>> s = pyhhpso.load_scenario("scenario1")
@@ -40,7 +43,7 @@ from ._core import (
     radar_probability,
     write_file_atomically,
 )
-from . import io, report
+from . import io
 from .evaluate import EVALUATION_KEYS, evaluate, waypoints_from_control_points
 from .scenarios import BUILTIN_NAMES, builtin_path, load_scenario, paper_scenario
 
@@ -49,11 +52,10 @@ from .planner import (ALGORITHMS, CancelToken, Cancelled, ConstraintMargins, Pla
                       PsoOptions, Result, plan, planner_options)
 from .trajectory import Trajectory, VehicleProfile, load_vehicle, make_trajectory, read_plan
 from .planner import CipdeOptions, CipsoOptions, GaOptions, JadeOptions, MwpsOptions
-from .explain import Reason, explain
+from .viz.explain import Reason, explain
 from ._core import AutoSize, AutoSizeScale
 from ._core import RouteSeed
 from ._core import active_isa, best_isa, set_active_isa
-from . import hard_worlds
 
 try:
     from importlib.metadata import version as _version
@@ -63,3 +65,25 @@ except Exception:  # pragma: no cover - not installed as a distribution
     __version__ = "0+unknown"
 
 __all__ = [name for name in dir() if not name.startswith("_")]
+
+# The modules that the README named as pyhhpso.<name> before the package was laid out by
+# role, found at their new homes when asked for (``pyhhpso.sim``, ``from pyhhpso import
+# mission``), so code written against them keeps working; imported only then, since most
+# pull in matplotlib or LCM.
+_MOVED = {
+    "hard_worlds": "pyhhpso.bench.hard_worlds",
+    "lcm_export": "pyhhpso.io.lcm",
+    "lcm_state": "pyhhpso.flight.lcm_state",
+    "mission": "pyhhpso.flight.mission",
+    "plots": "pyhhpso.viz.plots",
+    "sim": "pyhhpso.flight.sim",
+    "sim_serve": "pyhhpso.flight.serve",
+}
+
+
+def __getattr__(name: str):
+    if name in _MOVED:
+        import importlib
+
+        return importlib.import_module(_MOVED[name])
+    raise AttributeError(f"module 'pyhhpso' has no attribute {name!r}")

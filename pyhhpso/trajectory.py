@@ -21,7 +21,7 @@ from typing import Union
 import numpy as np
 
 from ._core import Result, Trajectory, VehicleProfile
-from .io import PathLike
+from .io.files import PathLike
 
 VehicleLike = Union[str, "os.PathLike[str]", VehicleProfile]
 PlanLike = Union[Result, np.ndarray, str, "os.PathLike[str]"]

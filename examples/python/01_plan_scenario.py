@@ -5,7 +5,7 @@
 import sys
 
 import pyhhpso
-import pyhhpso.plots
+from pyhhpso.viz import plots
 
 scenario = pyhhpso.load_scenario("scenario4")
 for algorithm in ("hhpso", "heuristic-pso", "hybrid-pso"):
@@ -16,5 +16,5 @@ for algorithm in ("hhpso", "heuristic-pso", "hybrid-pso"):
 
 best = pyhhpso.plan(scenario, seed=1)
 out = sys.argv[1] if len(sys.argv) > 1 else "plan_scenario4.png"
-pyhhpso.plots.save_plan_plot(scenario, best.waypoints, out, title="HHPSO on scenario 4")
+plots.save_plan_plot(scenario, best.waypoints, out, title="HHPSO on scenario 4")
 print("wrote", out)

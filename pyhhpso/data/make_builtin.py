@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 import pyhhpso
-from pyhhpso.io import write_text_atomic
+from pyhhpso.io.files import write_text_atomic
 
 HERE = Path(__file__).resolve().parent
 

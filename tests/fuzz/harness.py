@@ -30,10 +30,10 @@ if __name__ == "__main__":
     with atheris.instrument_imports(include=["pyhhpso"]):
         import pyhhpso
         import pyhhpso.cli.main  # noqa: F401 - the CLI helpers, instrumented too
-        from pyhhpso import io as hio
+        from pyhhpso.io import files as hio
 else:
     import pyhhpso
-    from pyhhpso import io as hio
+    from pyhhpso.io import files as hio
 
 
 class Finding(AssertionError):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
+from pyhhpso.io.files import read_waypoints
 from clitools import assert_one_line_error, run
 from conftest import minimal_doc
 
@@ -209,7 +210,7 @@ def test_bad_waypoint_files(tmp_path, name, text, fragment):
     path = tmp_path / name
     path.write_text(text)
     with pytest.raises(ValueError) as info:
-        pyhhpso.io.read_waypoints(path)
+        read_waypoints(path)
     assert fragment in str(info.value) and name in str(info.value)
     assert_one_line_error(run("evaluate", "1", path), name, fragment)
     assert_one_line_error(run("scenario", "plot", "1", "--path", path,

@@ -1,4 +1,4 @@
-"""hhpso bench (pyhhpso.bench): the comparison's runs, Table 2, its files, Ray, the peers."""
+"""hhpso bench (pyhhpso.bench.runner): the comparison's runs, Table 2, its files, Ray, the peers."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import sys
 import pytest
 
 import pyhhpso
-import pyhhpso.bench as bench
+from pyhhpso.bench import runner as bench
 from clitools import assert_one_line_error, run, run_script
 from conftest import REPO
 

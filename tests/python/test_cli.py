@@ -9,7 +9,7 @@ import pytest
 
 import pyhhpso
 from clitools import assert_one_line_error, run, run_script
-from pyhhpso.io import read_waypoints, write_waypoints
+from pyhhpso.io.files import read_waypoints, write_waypoints
 
 COMMANDS = [
     ("scenario",), ("scenario", "list"), ("scenario", "show"), ("scenario", "generate"),

@@ -1,4 +1,4 @@
-"""Crazyflie export (pyhhpso.crazyflie): piecewise 7th-degree polynomials in the Crazyflie
+"""Crazyflie export (pyhhpso.io.crazyflie): piecewise 7th-degree polynomials in the Crazyflie
 tools' CSV layout reproduce the trajectory within 1 mm at the exported scale, in at most 31
 pieces, continuous in position, velocity and acceleration at the joints."""
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
-from pyhhpso import crazyflie
+from pyhhpso.io import crazyflie
 
 from clitools import run
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
-from pyhhpso.hard_worlds import FAMILIES, generate_world
+from pyhhpso.bench.hard_worlds import FAMILIES, generate_world
 from clitools import run
 
 CONSTRUCTED = [f for f in FAMILIES if f != "paper"]

@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 
-from pyhhpso import io
+from pyhhpso.io import files as io
 
 
 @pytest.fixture

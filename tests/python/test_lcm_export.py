@@ -1,4 +1,4 @@
-"""LCM export (pyhhpso.lcm_export, C++ hhpso::lcm): a log written by the C++ side decodes in
+"""LCM export (pyhhpso.io.lcm, C++ hhpso::lcm): a log written by the C++ side decodes in
 Python with lcm.EventLog and the generated types, equal to the plan; memq:// and UDP
 multicast round trips; bad URLs give one line and exit 2."""
 
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
-from pyhhpso import lcm_export
+from pyhhpso.io import lcm as lcm_export
 
 from clitools import assert_one_line_error, hhpso_executable, run, run_script
 from conftest import REPO

@@ -1,4 +1,4 @@
-"""The vehicle state on LCM (pyhhpso.lcm_state, lcmt_vehicle_state): a round trip through a
+"""The vehicle state on LCM (pyhhpso.flight.lcm_state, lcmt_vehicle_state): a round trip through a
 real LCM log file; `hhpso simulate --lcm-url file://...` writes states that match the flight
 history; bad live options give one line and exit 2."""
 
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import pyhhpso
-from pyhhpso import sim
-from pyhhpso.lcm_state import StatePublisher, open_lcm, read_state_log, state_message
+from pyhhpso.flight import sim
+from pyhhpso.flight.lcm_state import StatePublisher, open_lcm, read_state_log, state_message
 
 from clitools import assert_one_line_error, run, run_script
 

@@ -1,4 +1,4 @@
-"""pyhhpso.mission and ``hhpso mission``: the replanning mission (section 4.3) flown on the
+"""pyhhpso.flight.mission and ``hhpso mission``: the replanning mission (section 4.3) flown on the
 ODE quadrotor, the lead-in of pyhhpso.plan and the moving start of a trajectory."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
-from pyhhpso import mission, sim
+from pyhhpso.flight import mission, sim
 
 from clitools import assert_one_line_error, run
 

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
+from pyhhpso.bench.hard_worlds import generate_world
 
 TOP_LEVEL_KEYS = {"algorithm", "seed", "scenario", "success", "strict_success", "fitness",
                   "constraint_value", "objectives", "constraints", "waypoints",
@@ -20,7 +21,7 @@ TOP_LEVEL_KEYS = {"algorithm", "seed", "scenario", "success", "strict_success", 
 
 def hhpso_cli(*args, cwd):
     """Run the installed CLI; returns (exit code, stdout, stderr)."""
-    p = subprocess.run([sys.executable, "-m", "pyhhpso.cli", *map(str, args)], cwd=cwd,
+    p = subprocess.run([sys.executable, "-m", "pyhhpso", *map(str, args)], cwd=cwd,
                        capture_output=True, text=True, timeout=120)
     return p.returncode, p.stdout, p.stderr
 
@@ -321,8 +322,8 @@ def test_cli_plans_with_a_baseline(tmp_path):
 def test_auto_size_follows_the_world_and_keeps_35_on_the_papers(scenarios):
     for k in range(1, 5):
         assert pyhhpso.PlannerOptions().sized_problem(scenarios[k]).waypoints == 35
-    small = pyhhpso.hard_worlds.generate_world("large", 0.0, 1).scenario
-    big = pyhhpso.hard_worlds.generate_world("large", 0.3, 1).scenario
+    small = generate_world("large", 0.0, 1).scenario
+    big = generate_world("large", 0.3, 1).scenario
     n_small = pyhhpso.AutoSize.sized(small).waypoints
     n_big = pyhhpso.AutoSize.sized(big).waypoints
     assert 35 <= n_small < n_big <= pyhhpso.AutoSize.MAX_WAYPOINTS
@@ -352,7 +353,7 @@ _UNTIL_STRICT_WORLDS = [("large", 0.0, 0), ("climb", 0.3, 2), ("descent", 0.3, 1
 
 @pytest.mark.parametrize("family,difficulty,seed", _UNTIL_STRICT_WORLDS)
 def test_until_strict_returns_a_strict_plan_within_the_budget(family, difficulty, seed):
-    world = pyhhpso.hard_worlds.generate_world(family, difficulty, seed)
+    world = generate_world(family, difficulty, seed)
     budget = 300.0
     r = pyhhpso.plan(world.scenario, seed=0, time_budget_ms=budget, until_strict=True)
     assert r.strict_success, (family, difficulty, seed)

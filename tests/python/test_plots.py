@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from matplotlib.patches import Circle, Polygon
 
-from pyhhpso import plots
+from pyhhpso.viz import plots
 
 
 def test_top_view_artists(scenarios):

@@ -6,7 +6,7 @@ from __future__ import annotations
 import io
 import time
 
-from pyhhpso.progress import FlightProgress
+from pyhhpso.viz.progress import FlightProgress
 
 
 class Terminal(io.StringIO):

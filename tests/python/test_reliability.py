@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
+from pyhhpso.io.files import Outputs, read_waypoints
 from clitools import assert_one_line_error, hhpso_executable, run, run_script
 from conftest import minimal_doc
 
@@ -243,7 +244,7 @@ def test_csv_header_and_bom(tmp_path):
                        ("bom-header.csv", b"\xef\xbb\xbfx,y,z\n" + rows.encode()),
                        ("header.csv", b" X , Y , Z \n" + rows.encode())):
         (tmp_path / name).write_bytes(data)
-        assert pyhhpso.io.read_waypoints(tmp_path / name).shape == (35, 3), name
+        assert read_waypoints(tmp_path / name).shape == (35, 3), name
 
 
 @pytest.mark.parametrize("data, fragment", [
@@ -342,9 +343,11 @@ def test_cli_signal_gives_one_line_and_exit_code(tmp_path, sig, code, name):
 
 def test_sigterm_removes_staged_outputs(tmp_path):
     code = f"""
-        import time, pyhhpso.io as io
-        with io.handle_signals():
-            with io.Outputs() as out:
+        import time
+        from pyhhpso.cli.signals import handle_signals
+        from pyhhpso.io.files import Outputs
+        with handle_signals():
+            with Outputs() as out:
                 out.write_text({str(tmp_path / 'a.json')!r}, "a")
                 out.write_text({str(tmp_path / 'b.json')!r}, "b")
                 print("staged", flush=True)
@@ -361,13 +364,13 @@ def test_sigterm_removes_staged_outputs(tmp_path):
 
 
 def test_outputs_commit_together_or_not_at_all(tmp_path):
-    with pyhhpso.io.Outputs() as out:
+    with Outputs() as out:
         out.write_text(tmp_path / "a.txt", "a")
         out.write_json(tmp_path / "b.json", {"x": 1})
         assert sorted(os.listdir(tmp_path))[0].startswith(".a.txt.")
     assert sorted(os.listdir(tmp_path)) == ["a.txt", "b.json"]
     with pytest.raises(ValueError, match=r"waypoints\[1\]\[2\]"):
-        with pyhhpso.io.Outputs() as out:
+        with Outputs() as out:
             out.write_text(tmp_path / "c.txt", "c")
             out.write_json(tmp_path / "d.json", {"waypoints": [[0, 0, 0], [1, 1, float("nan")]]})
     assert sorted(os.listdir(tmp_path)) == ["a.txt", "b.json"]

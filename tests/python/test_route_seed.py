@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
-from pyhhpso.hard_worlds import generate_world
+from pyhhpso.bench.hard_worlds import generate_world
 
 
 @pytest.mark.parametrize("family, difficulty, seed, need", [

@@ -1,4 +1,4 @@
-"""pyhhpso.sim and ``hhpso simulate`` / ``hhpso fly``: real ODE flights of real plans."""
+"""pyhhpso.flight.sim and ``hhpso simulate`` / ``hhpso fly``: real ODE flights of real plans."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import pyhhpso
-from pyhhpso import sim
+from pyhhpso.flight import sim
 
 from clitools import assert_one_line_error, run
 

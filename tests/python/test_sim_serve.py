@@ -1,4 +1,4 @@
-"""`hhpso sim serve` (pyhhpso.sim_serve): the exchange in one process over memq:// (the
+"""`hhpso sim serve` (pyhhpso.flight.serve): the exchange in one process over memq:// (the
 server loop in a thread, plans published, states received, a trajectory replacing the one
 in flight, then stopped); the two processes over UDP multicast in a private network
 namespace; SIGTERM / SIGINT end it with 143 / 130 and one line; bad options exit 2."""
@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 import pyhhpso
-from pyhhpso import sim
-from pyhhpso.sim_serve import (SimServer, bspline_message, connecting_leg,
+from pyhhpso.flight import sim
+from pyhhpso.flight.serve import (SimServer, bspline_message, connecting_leg,
                                straight_leg_is_clear, trajectory_from_bspline)
 
 from clitools import assert_one_line_error, hhpso_executable, run_script

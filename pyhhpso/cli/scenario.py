@@ -6,7 +6,8 @@ import click
 from click.core import ParameterSource
 
 import pyhhpso
-from pyhhpso.io import Outputs, dumps_json
+from pyhhpso.io.files import Outputs, dumps_json
+from pyhhpso.viz.report import scenario_summary
 
 SCENARIO_HELP = "a built-in name (1..4, scenario1..scenario4) or a scenario JSON file"
 
@@ -82,7 +83,7 @@ def show(scenario: str, as_json: bool, frozen: bool) -> None:
     if as_json:
         click.echo(s.to_json(frozen))
     else:
-        click.echo(pyhhpso.report.scenario_summary(s))
+        click.echo(scenario_summary(s))
 
 
 _GENERATOR_OPTIONS = ("radars", "missiles", "nfz", "terrain", "seed", "threat_range", "name")
@@ -160,7 +161,7 @@ def generate(ctx: click.Context, radars: int, missiles: int, nfz: int, terrain: 
 
 def _generate_family(ctx: click.Context, family: str, difficulty: float, seed: int,
                      witness: str | None, frozen: bool, out: str | None) -> None:
-    from pyhhpso import hard_worlds
+    from pyhhpso.bench import hard_worlds
 
     if family == "list":
         for name in hard_worlds.FAMILIES:
@@ -227,8 +228,8 @@ def plot(scenario: str, path_file: str | None, title: str | None, out: str) -> N
     Example:
       hhpso scenario plot 4 --path path.json -o scenario4.png
     """
-    from pyhhpso.io import read_waypoints
-    from pyhhpso.plots import image_format, save_scenario_plot
+    from pyhhpso.io.files import read_waypoints
+    from pyhhpso.viz.plots import image_format, save_scenario_plot
 
     image_format(out)  # a bad output name fails before any work
     s = pyhhpso.load_scenario(scenario)

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from ._core import FINAL_PENALTY, SUCCESS_MAX_CONSTRAINT_VALUE, SUCCESS_MIN_CONDITIONS
-from ._core import Evaluation, Scenario
-from .evaluate import as_points
+from .._core import FINAL_PENALTY, SUCCESS_MAX_CONSTRAINT_VALUE, SUCCESS_MIN_CONDITIONS
+from .._core import Evaluation, Scenario
+from ..evaluate import as_points
 
 _OBJECTIVES = (
     ("f1_length", "path length / straight-line distance"),

@@ -7,7 +7,7 @@ import json
 
 import click
 
-from pyhhpso.io import write_text_atomic
+from pyhhpso.io.files import write_text_atomic
 from pyhhpso.trajectory import load_vehicle, make_trajectory, read_plan
 
 FORMATS = ("lcm-log", "crazyflie", "csv")
@@ -72,7 +72,7 @@ def command(plan_file: str, fmt: str, output: str, vehicle: str | None, scale: f
               "scale": trajectory.scale, "duration_s": trajectory.duration,
               "length_m": trajectory.length}
     if fmt == "lcm-log":
-        from pyhhpso.lcm_export import write_log
+        from pyhhpso.io.lcm import write_log
 
         report["events"] = write_log(output, result, trajectory, channel, rate)
         report["channel"] = channel
@@ -80,7 +80,7 @@ def command(plan_file: str, fmt: str, output: str, vehicle: str | None, scale: f
     elif fmt == "crazyflie":
         import numpy as np
 
-        from pyhhpso import crazyflie
+        from pyhhpso.io import crazyflie
 
         poly = crazyflie.fit_polynomials(trajectory)
         t = np.linspace(0.0, trajectory.duration, 20001)
@@ -92,7 +92,7 @@ def command(plan_file: str, fmt: str, output: str, vehicle: str | None, scale: f
         _write_samples_csv(output, trajectory.sample_at_rate(rate))
         report["rate_hz"] = rate
     if plot is not None:
-        from pyhhpso.plots import save_trajectory_plot
+        from pyhhpso.viz.plots import save_trajectory_plot
 
         save_trajectory_plot(trajectory.sample_at_rate(max(rate, 100.0)), profile, plot,
                              title=f"{result.scenario}: {profile.name}, "

@@ -19,9 +19,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ._core import Scenario
-from .evaluate import as_points, evaluate
-from .scenarios import ScenarioLike, load_scenario
+from .._core import Scenario
+from ..evaluate import as_points, evaluate
+from ..scenarios import ScenarioLike, load_scenario
 
 #: Samples per metre of segment when looking for zone cuts between waypoints.
 _ZONE_SAMPLES_PER_M = 4.0

@@ -21,9 +21,9 @@ import os
 import time
 from typing import Any
 
-from . import _core
-from ._core import Result, Trajectory
-from .io import PathLike
+from .. import _core
+from .._core import Result, Trajectory
+from .files import PathLike
 
 DEFAULT_CHANNEL = "HHPSO_TRAJECTORY"
 DEFAULT_RATE_HZ = 50.0
@@ -68,7 +68,7 @@ def read_log(path: PathLike, channel: str = DEFAULT_CHANNEL) -> dict[str, Any]:
     their event ``timestamps`` (µs)."""
     import lcm  # the Python runtime: only needed to read logs
 
-    from .lcmtypes import (lcmt_bspline, lcmt_plan_summary, lcmt_trajectory,
+    from ..lcmtypes import (lcmt_bspline, lcmt_plan_summary, lcmt_trajectory,
                            lcmt_trajectory_setpoint)
 
     names = channels(channel)
@@ -101,6 +101,6 @@ def publish_plan_of(result: Result, url: str, channel: str = DEFAULT_CHANNEL,
                     vehicle="generic", rate_hz: float = DEFAULT_RATE_HZ) -> None:
     """Time ``result`` for ``vehicle`` and publish it on ``url`` (what ``hhpso plan
     --lcm-url`` does)."""
-    from .trajectory import make_trajectory
+    from ..trajectory import make_trajectory
 
     publish_plan(url, result, make_trajectory(result, vehicle), channel, rate_hz)

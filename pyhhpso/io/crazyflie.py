@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._core import Trajectory
-from .io import PathLike, write_text_atomic
+from .._core import Trajectory
+from .files import PathLike, write_text_atomic
 
 DEGREE = 7
 MAX_PIECES = 31          # the firmware's trajectory memory: 4096 B / 132 B a piece

@@ -1,6 +1,6 @@
 """A simulated vehicle driven over LCM (``hhpso sim serve``): it listens on the trajectory
 channels that ``hhpso plan --lcm-url`` publishes, flies each trajectory it receives from
-where it is, and publishes its state (:mod:`pyhhpso.lcm_state`) while it flies.
+where it is, and publishes its state (:mod:`pyhhpso.flight.lcm_state`) while it flies.
 
 What is flown: the B-spline of ``BASE_BSPLINE`` (the exact geometry, in the sender's
 vehicle metres), brought back to scenario metres and timed for the server's own vehicle
@@ -29,12 +29,12 @@ from collections.abc import Callable
 
 import numpy as np
 
-from . import _core
-from .lcm_export import DEFAULT_CHANNEL, channels
+from .. import _core
+from ..io.lcm import DEFAULT_CHANNEL, channels
 from .lcm_state import DEFAULT_STATE_CHANNEL, DEFAULT_STATE_RATE_HZ, StatePublisher, check_rate, \
     open_lcm
-from .scenarios import load_scenario
-from .trajectory import VehicleLike, load_vehicle, make_trajectory
+from ..scenarios import load_scenario
+from ..trajectory import VehicleLike, load_vehicle, make_trajectory
 
 #: Closer than this to a trajectory's start (scenario metres), no connecting leg is flown.
 START_TOLERANCE = 0.5
@@ -61,7 +61,7 @@ def trajectory_from_bspline(message, vehicle: VehicleLike = "generic",
 
 def bspline_message(trajectory: _core.Trajectory, utime: int = 0):
     """The ``lcmt_bspline`` of a trajectory (what ``hhpso plan --lcm-url`` publishes)."""
-    from .lcmtypes import lcmt_bspline
+    from ..lcmtypes import lcmt_bspline
 
     m = lcmt_bspline()
     m.utime, m.degree = int(utime), DEGREE
@@ -92,7 +92,7 @@ def connecting_leg(world: _core.Scenario, a, b, vehicle: VehicleLike, scale: flo
     """A trajectory from a to b (scenario metres) for the vehicle and its kind: "straight"
     when the segment is clear, else "planned" (HHPSO from a to b with ``seed``).
     ValueError when no clear leg is found."""
-    from .planner import plan
+    from ..planner import plan
 
     profile = load_vehicle(vehicle)
     if straight_leg_is_clear(world, a, b):
@@ -147,7 +147,7 @@ class SimServer:
 
     # --- LCM handlers -----------------------------------------------------------------
     def _on_summary(self, channel: str, data: bytes) -> None:
-        from .lcmtypes import lcmt_plan_summary
+        from ..lcmtypes import lcmt_plan_summary
 
         try:
             self._summary = lcmt_plan_summary.decode(data)
@@ -155,7 +155,7 @@ class SimServer:
             self._summary = None
 
     def _on_bspline(self, channel: str, data: bytes) -> None:
-        from .lcmtypes import lcmt_bspline
+        from ..lcmtypes import lcmt_bspline
 
         summary = self._summary
         self._summary = None

@@ -1,7 +1,7 @@
 """The simulated vehicle's state on LCM: ``lcmt_vehicle_state`` messages published during a
 flight (``hhpso simulate/fly --lcm-url``, ``hhpso sim serve``) and read back from log files.
 
->>> from pyhhpso.lcm_state import StatePublisher          # doctest: +SKIP
+>>> from pyhhpso.flight.lcm_state import StatePublisher          # doctest: +SKIP
 >>> publisher = StatePublisher("udpm://239.255.76.67:7667?ttl=0", "generic", scale=1.0)
 >>> flight = sim.simulate(plan, "scenario1", callback=publisher.callback(), callback_rate=50)
 
@@ -68,7 +68,7 @@ def state_message(state: dict, *, t: float, utime: int, sequence: int, vehicle: 
                   scale: float, trajectory: int = 0, connecting: bool = False):
     """An ``lcmt_vehicle_state`` from a simulator state dict (position, velocity,
     quaternion, body_rates, motor_speeds)."""
-    from .lcmtypes import lcmt_vehicle_state
+    from ..lcmtypes import lcmt_vehicle_state
 
     m = lcmt_vehicle_state()
     m.utime, m.sequence, m.vehicle, m.scale = int(utime), int(sequence), str(vehicle), float(scale)
@@ -150,7 +150,7 @@ def read_state_log(path, channel: str = DEFAULT_STATE_CHANNEL) -> tuple[list, li
     timestamps (µs)."""
     import lcm
 
-    from .lcmtypes import lcmt_vehicle_state
+    from ..lcmtypes import lcmt_vehicle_state
 
     name = os.fspath(path)
     if not os.path.isfile(name):

@@ -32,12 +32,12 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
-from .io import PathLike, write_text_atomic
-from .planner import plan
-from .scenarios import ScenarioLike, load_scenario
+from .. import _core
+from ..io.files import PathLike, write_text_atomic
+from ..planner import plan
+from ..scenarios import ScenarioLike, load_scenario
 from .sim import HAVE_SIM, nfz_margin as vehicle_nfz_margin
-from .trajectory import VehicleLike, load_vehicle, make_trajectory
+from ..trajectory import VehicleLike, load_vehicle, make_trajectory
 
 #: Waypoints of the previous plan put in front of the next one (the paper's three).
 LEAD_IN_POINTS = 3
@@ -199,7 +199,7 @@ class Leg:
     result: _core.Result        #: the plan
     planning_ms: float          #: wall-clock planning time
     trajectory: _core.Trajectory
-    report: dict                #: the flight report of the leg (pyhhpso.sim)
+    report: dict                #: the flight report of the leg (pyhhpso.flight.sim)
     history: dict               #: the leg's states, t from the mission's start
     captured: bool              #: came within the capture radius of its checkpoint
     closest_m: float            #: closest approach to the checkpoint (scenario m)
@@ -482,7 +482,7 @@ def plot_mission(mission: Mission, *, title: str | None = None):
     with the replanning instants."""
     from matplotlib.patches import Circle
 
-    from .plots import draw_scenario, new_figure
+    from ..viz.plots import draw_scenario, new_figure
 
     scale = mission.vehicle.scale
     h = mission.history
@@ -543,8 +543,8 @@ def plot_mission(mission: Mission, *, title: str | None = None):
 
 def save_mission_plot(mission: Mission, out: PathLike, *, outputs=None, **kwargs) -> None:
     """:func:`plot_mission`, saved atomically (png, pdf, svg), or staged in ``outputs``
-    (a :class:`pyhhpso.io.Outputs`)."""
-    from .plots import save_figure
+    (a :class:`pyhhpso.io.files.Outputs`)."""
+    from ..viz.plots import save_figure
 
     save_figure(plot_mission(mission, **kwargs), out, outputs=outputs)
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import click
 
 import pyhhpso
-from pyhhpso.io import dumps_json, read_waypoints
-from pyhhpso.report import evaluation_report
+from pyhhpso.io.files import dumps_json, read_waypoints
+from pyhhpso.viz.report import evaluation_report
 
 
 @click.command("evaluate")

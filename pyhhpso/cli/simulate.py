@@ -66,8 +66,8 @@ def live_callback(plan, vehicle: str, lcm_url: str | None = None, state_rate: fl
     ``finish(report)`` ends the bar and returns what to add to the report."""
     import sys
 
-    from pyhhpso.lcm_state import StatePublisher, check_rate
-    from pyhhpso.progress import FlightProgress
+    from pyhhpso.flight.lcm_state import StatePublisher, check_rate
+    from pyhhpso.viz.progress import FlightProgress
     from pyhhpso.trajectory import load_vehicle, make_trajectory
 
     try:
@@ -119,7 +119,7 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
                    controller: str | None = None) -> int:
     """Simulate, write what was asked and print the report; exit status 0 if the flight
     completed, 1 on a crash or a divergence. ``live``: the LIVE_OPTIONS."""
-    from pyhhpso import sim
+    from pyhhpso.flight import sim
 
     if not step > 0:
         raise click.BadParameter(f"must be > 0, got {step}", param_hint="--step")

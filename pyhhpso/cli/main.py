@@ -9,9 +9,9 @@ import sys
 
 import click
 
-from pyhhpso.io import Interrupted, handle_signals
+from .signals import Interrupted, handle_signals
 
-#: One module per command: cli/<name>.py defines ``command`` (a click command or group).
+#: One module per command: <name>.py in this package defines ``command`` (a click command or group).
 #: Register a new command by adding its module name here, one line each.
 COMMANDS = [
     "scenario",

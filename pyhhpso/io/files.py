@@ -17,14 +17,13 @@ import json
 import math
 import os
 import re
-import signal
 import tempfile
 from pathlib import Path
-from typing import Any, Callable, Iterator, Union
+from typing import Any, Iterator, Union
 
 import numpy as np
 
-from .evaluate import MAX_WAYPOINTS, as_points
+from ..evaluate import MAX_WAYPOINTS, as_points
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -49,9 +48,15 @@ def atomic_path(path: PathLike, suffix: str | None = None) -> Iterator[str]:
     _LIVE_TEMPS.discard(tmp)
 
 
-#: Temporary files not yet renamed or removed; a terminating signal removes them
-#: (:func:`handle_signals`).
+#: Temporary files not yet renamed or removed (:func:`remove_live_temps`).
 _LIVE_TEMPS: set[str] = set()
+
+
+def remove_live_temps() -> None:
+    """Remove every temporary file not yet renamed or removed: what a process about to end
+    on a signal (the CLI's SIGINT and SIGTERM handler) leaves tidy."""
+    for tmp in list(_LIVE_TEMPS):
+        _drop_temp(tmp)
 
 
 def _new_temp(target: Path, folder: Path, suffix: str | None) -> str:
@@ -135,49 +140,6 @@ class Outputs:
             self.commit()
         else:
             self.discard()
-
-
-class Interrupted(BaseException):
-    """Raised by :func:`handle_signals` on SIGINT or SIGTERM; ``exit_code`` is 130 or 143.
-
-    A BaseException (like KeyboardInterrupt) so that ``except Exception`` does not swallow
-    it, but not a KeyboardInterrupt, so that click does not turn it into its own Abort.
-    """
-
-    def __init__(self, signum: int) -> None:
-        self.signum = signum
-        self.exit_code = 128 + signum
-        name = "SIGINT" if signum == signal.SIGINT else "SIGTERM" if signum == signal.SIGTERM \
-            else f"signal {signum}"
-        super().__init__(f"interrupted by {name}")
-
-
-@contextlib.contextmanager
-def handle_signals() -> Iterator[None]:
-    """Within the body, SIGINT and SIGTERM remove the live temporary files and raise
-    :class:`Interrupted` (exit code 130 or 143); the previous handlers come back after.
-
-    Only in the main thread (elsewhere it does nothing): signals are delivered there.
-    """
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def on_signal(signum: int, frame: Any) -> None:
-        for tmp in list(_LIVE_TEMPS):
-            _drop_temp(tmp)
-        raise Interrupted(signum)
-
-    previous: dict[int, Callable | int | None] = {}
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        previous[sig] = signal.signal(sig, on_signal)
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
 
 
 def _mode_for(target: Path) -> int:
@@ -408,7 +370,6 @@ def write_waypoints(path: PathLike, waypoints, **extra: Any) -> None:
         write_json_atomic(path, {"waypoints": points.tolist(), **extra})
 
 
-__all__ = ["CSV_HEADER", "Interrupted", "MAX_WAYPOINTS", "Outputs", "atomic_path", "decode_text",
-           "dumps_json", "handle_signals", "parse_waypoints_csv", "parse_waypoints_json",
-           "read_text_file", "read_waypoints", "write_json_atomic", "write_text_atomic",
-           "write_waypoints"]
+__all__ = ["CSV_HEADER", "MAX_WAYPOINTS", "Outputs", "atomic_path", "decode_text", "dumps_json",
+           "parse_waypoints_csv", "parse_waypoints_json", "read_text_file", "read_waypoints",
+           "remove_live_temps", "write_json_atomic", "write_text_atomic", "write_waypoints"]

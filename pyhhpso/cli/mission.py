@@ -8,7 +8,7 @@ import math
 import click
 
 import pyhhpso
-from pyhhpso.io import Outputs
+from pyhhpso.io.files import Outputs
 
 
 @click.command("mission")
@@ -69,7 +69,7 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
       hhpso mission --scenario 1 --checkpoints "30,70,10;75,85,10;85,30,10;45,20,10" --plot mission.png
       hhpso mission --scenario 1 --checkpoints "30,70,10;75,85,10;85,30,10" --loops 2 --vehicle crazyflie --json
     """
-    from pyhhpso import mission, sim
+    from pyhhpso.flight import mission, sim
 
     if not step > 0:
         raise click.BadParameter(f"must be > 0, got {step}", param_hint="--step")
@@ -88,7 +88,7 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
     except ValueError as exc:
         raise click.BadParameter(str(exc), param_hint="--wind") from None
     if plot is not None:  # a bad image name fails before the flight, not after it
-        from pyhhpso.plots import image_format
+        from pyhhpso.viz.plots import image_format
 
         image_format(plot)
     world = pyhhpso.load_scenario(scenario)

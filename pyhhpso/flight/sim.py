@@ -21,11 +21,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _core
-from .evaluate import evaluate
-from .io import PathLike, write_text_atomic
-from .scenarios import load_scenario
-from .trajectory import PlanLike, VehicleLike, load_vehicle, make_trajectory, read_plan
+from .. import _core
+from ..evaluate import evaluate
+from ..io.files import PathLike, write_text_atomic
+from ..scenarios import load_scenario
+from ..trajectory import PlanLike, VehicleLike, load_vehicle, make_trajectory, read_plan
 
 HAVE_SIM: bool = bool(getattr(_core, "HAVE_SIM", False))
 
@@ -88,7 +88,7 @@ def flight_margins(zone_margin: float, algorithm: str = "hhpso", paper: bool = F
     """The planner's constraint margins (``pyhhpso.plan(..., margins=...)``) for ``algorithm``
     (and ``paper``) as they are by default, with the no-fly zones inflated by
     ``zone_margin`` scenario metres (:func:`nfz_margin` for a vehicle)."""
-    from .planner import planner_options
+    from ..planner import planner_options
 
     m = planner_options(algorithm, paper=paper).margins
     return {"altitude": m.altitude, "slope": m.slope, "turn": m.turn, "nfz": float(zone_margin)}
@@ -171,7 +171,7 @@ def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
 
     ``callback(t, state)``, when given, is called at ``callback_rate`` Hz of simulated time
     with the state dict (position, velocity, quaternion, body_rates, motor_speeds); True
-    ends the flight there (e.g. :class:`pyhhpso.lcm_state.StatePublisher` publishes it).
+    ends the flight there (e.g. :class:`pyhhpso.flight.lcm_state.StatePublisher` publishes it).
     """
     if not HAVE_SIM:
         raise ValueError("pyhhpso was built without the simulator (hhpso::sim needs ODE)")
@@ -219,7 +219,7 @@ def write_flight_csv(path: PathLike, flight: Flight) -> None:
 def plot_flight(flight: Flight, *, title: str | None = None):
     """Planned against flown path (top view, altitude against time) and the tracking error
     over time, in scenario metres (positions) and the vehicle's metres (error)."""
-    from .plots import draw_scenario, new_figure
+    from ..viz.plots import draw_scenario, new_figure
 
     scale = flight.trajectory.scale
     h = flight.history
@@ -259,7 +259,7 @@ def plot_flight(flight: Flight, *, title: str | None = None):
 
 def save_flight_plot(flight: Flight, out: PathLike, **kwargs) -> None:
     """:func:`plot_flight`, saved atomically (png, pdf, svg)."""
-    from .plots import save_figure
+    from ..viz.plots import save_figure
 
     save_figure(plot_flight(flight, **kwargs), out)
 

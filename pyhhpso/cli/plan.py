@@ -7,8 +7,8 @@ import json
 import click
 
 import pyhhpso
-from pyhhpso.io import Outputs
-from pyhhpso.report import evaluation_report
+from pyhhpso.io.files import Outputs
+from pyhhpso.viz.report import evaluation_report
 
 
 @click.command("plan")
@@ -73,7 +73,7 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
     """
     s = pyhhpso.load_scenario(scenario)
     if plot is not None:  # a bad image name fails before the plan, not after it
-        from pyhhpso.plots import image_format
+        from pyhhpso.viz.plots import image_format
 
         image_format(plot)
     if until_strict and time_budget_ms is None:
@@ -88,7 +88,7 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
                           threads=threads, **extra)
     text = result.to_json()
     if lcm_url is not None:
-        from pyhhpso.lcm_export import publish_plan_of
+        from pyhhpso.io.lcm import publish_plan_of
 
         publish_plan_of(result, lcm_url, lcm_channel)
     # The command's files land together at the end, or none of them (a failed plot leaves
@@ -99,7 +99,7 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
         if plot is not None:
             title = (f"{s.name}: {algorithm} seed {seed}, fitness {result.fitness:.3f}, "
                      f"{'strict success' if result.strict_success else 'success' if result.success else 'failed'}")
-            from pyhhpso.plots import save_plan_plot  # matplotlib only when plotting
+            from pyhhpso.viz.plots import save_plan_plot  # matplotlib only when plotting
 
             save_plan_plot(s, result.waypoints, plot, title=title, outputs=out)
     reasons = [] if result.strict_success else pyhhpso.explain(s, result)

@@ -9,8 +9,8 @@ from pathlib import Path
 import click
 
 import pyhhpso
-from pyhhpso import bench as _bench
-from pyhhpso.io import dumps_json
+from pyhhpso.bench import runner as _bench
+from pyhhpso.io.files import dumps_json
 
 
 def _positive(ctx, param, value):

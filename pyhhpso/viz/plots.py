@@ -15,9 +15,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
 
-from ._core import Scenario
-from .evaluate import as_points
-from .io import PathLike, atomic_path
+from .._core import Scenario
+from ..evaluate import as_points
+from ..io.files import PathLike, atomic_path
 
 RADAR_COLOR = "tab:orange"
 MISSILE_COLOR = "tab:red"
@@ -131,7 +131,7 @@ def image_format(out: PathLike) -> str:
 def save_figure(fig: Figure, out: PathLike, dpi: int = 120, *, outputs=None) -> None:
     """Save ``fig`` atomically; the format follows the extension of ``out`` (png, pdf, svg).
 
-    With ``outputs`` (a :class:`pyhhpso.io.Outputs`), the image is staged there and lands
+    With ``outputs`` (a :class:`pyhhpso.io.files.Outputs`), the image is staged there and lands
     with the command's other outputs at its commit.
     """
     fmt = image_format(out)
@@ -211,7 +211,7 @@ __all__ = ["draw_profile", "draw_scenario", "image_format", "new_figure", "plot_
 def plot_trajectory_limits(samples: dict, vehicle, *, title: str | None = None) -> Figure:
     """Speed, tangential and normal acceleration and yaw rate of trajectory samples (a dict
     from Trajectory.sample / sample_at_rate) against the vehicle's limits."""
-    from .trajectory import speed_and_accelerations
+    from ..trajectory import speed_and_accelerations
 
     parts = speed_and_accelerations(samples)
     t = np.asarray(samples["t"])

@@ -5,8 +5,8 @@ from __future__ import annotations
 import click
 
 import pyhhpso
-from pyhhpso import sim
-from pyhhpso.io import write_text_atomic
+from pyhhpso.flight import sim
+from pyhhpso.io.files import write_text_atomic
 
 from . import plan as _plan
 from .simulate import LIVE_OPTIONS, fly_and_report, sim_options

@@ -8,7 +8,7 @@ A *mode* is how a plan is configured: ``"paper"`` is the paper-exact configurati
 the wall times), whether it runs in one process, over ``jobs`` processes or on a Ray
 cluster.
 
->>> import pyhhpso.bench as bench
+>>> from pyhhpso.bench import runner as bench
 >>> b = bench.run_bench(bench.load_scenarios("1"), ["hhpso"], ["strict"], runs=2, jobs=1)
 >>> [row["sr_percent"] for row in bench.summarize(b)]
 [100.0]
@@ -32,10 +32,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
-from . import io as _hio
-from ._core import Scenario
-from .planner import ALGORITHMS, plan
-from .scenarios import load_scenario
+from ..io import files as _hio
+from .._core import Scenario
+from ..planner import ALGORITHMS, plan
+from ..scenarios import load_scenario
 
 #: The modes a bench runs: the paper-exact configuration and hhpso's strict defaults.
 MODES = ("paper", "strict")
@@ -531,7 +531,7 @@ def write_outputs(bench: Bench, folder: str | os.PathLike[str],
     put("table.md", table_markdown(rows))
     put("table.csv", _csv_text(TABLE_FIELDS, rows))
     if figures:
-        from .plots import save_figure  # noqa: PLC0415 - matplotlib only when drawing
+        from ..viz.plots import save_figure  # noqa: PLC0415 - matplotlib only when drawing
 
         for label in bench.scenarios:
             save_figure(comparison_figure(bench, label), out / figure_name(label), dpi=90)
@@ -559,7 +559,7 @@ def comparison_figure(bench: Bench, label: str):
     from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: PLC0415
     from matplotlib.figure import Figure  # noqa: PLC0415
 
-    from .plots import draw_scenario  # noqa: PLC0415
+    from ..viz.plots import draw_scenario  # noqa: PLC0415
 
     scenario = bench.scenarios[label]
     colors = colormaps["tab10"]

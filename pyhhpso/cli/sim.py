@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from pyhhpso.io import dumps_json
+from pyhhpso.io.files import dumps_json
 
 
 @click.group("sim")
@@ -82,9 +82,9 @@ def serve(lcm_url: str, scenario: str | None, vehicle: str, channel: str, state_
       # in another terminal:
       hhpso plan --scenario 4 --seed 1 --lcm-url udpm://239.255.76.67:7667?ttl=0
     """
-    from pyhhpso import sim
-    from pyhhpso.lcm_state import check_rate
-    from pyhhpso.sim_serve import SimServer
+    from pyhhpso.flight import sim
+    from pyhhpso.flight.lcm_state import check_rate
+    from pyhhpso.flight.serve import SimServer
 
     try:
         check_rate(state_rate)

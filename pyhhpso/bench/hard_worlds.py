@@ -56,7 +56,7 @@ from typing import Callable
 import numpy as np
 
 import pyhhpso
-from ._core import Scenario
+from .._core import Scenario
 
 #: Fraction of α(z) and |β(z)| the witness's slopes use at most.
 SLOPE_USE = 0.8

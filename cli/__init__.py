@@ -1,1 +1,0 @@
-"""The ``hhpso`` command line (installed as the subpackage ``pyhhpso.cli``)."""
