@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 
 import click
@@ -11,6 +10,7 @@ import click
 import pyhhpso
 from pyhhpso.bench import runner as _bench
 from pyhhpso.io.files import dumps_json
+from pyhhpso.viz.progress import runs_progress
 
 
 def _positive(ctx, param, value):
@@ -84,9 +84,12 @@ def command(scenarios: str, runs: int, algorithms: str, mode: str, seed_base: in
         if as_json:
             result = execute(None)
         else:
-            with click.progressbar(length=total, label=f"bench: {total} runs",
-                                   show_pos=True, show_eta=True, file=sys.stderr) as bar:
-                result = execute(bar.update)
+            bar = runs_progress(total, f"bench: {total} runs", after_s=0.0)
+            bar.advance(0)
+            try:
+                result = execute(bar.advance)
+            finally:
+                bar.close()
     rows = _bench.summarize(result)
     written = _bench.write_outputs(result, output, rows) if output is not None else []
     if as_json:

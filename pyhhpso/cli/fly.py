@@ -38,7 +38,7 @@ def zone_margin(text: str, vehicle: str) -> float:
               "vehicle stays out; 0: plan as `hhpso plan` does.")
 @click.option("--save-plan", "save_plan", type=click.Path(dir_okay=False), default=None,
               metavar="plan.json", help="Also write the plan's result JSON.")
-def command(vehicle: str, wind: str | None, gusts: float, gust_time: float,
+def command(vehicle: str, wind: tuple | None, gusts: float, gust_time: float,
             controller: str | None, step: float, history_rate: float,
             output: str | None, plot: str | None, as_json: bool, zone_margin_text: str,
             save_plan: str | None, **plan_options) -> int:

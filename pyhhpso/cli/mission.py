@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-import json
 import math
 
 import click
 
 import pyhhpso
 from pyhhpso.io.files import Outputs
+
+from .flight import echo_report, flight_options
 
 
 @click.command("mission")
@@ -19,9 +20,6 @@ from pyhhpso.io.files import Outputs
                    "scenario's start.")
 @click.option("--loops", type=int, default=1, show_default=True, metavar="N",
               help="Times through the checkpoints (A after the last one when N > 1).")
-@click.option("--vehicle", default="generic", show_default=True, metavar="NAME|FILE",
-              help="Vehicle profile with a body and controller: generic, crazyflie or a "
-                   "profile JSON file.")
 @click.option("--capture-radius", "capture_radius", type=float, default=3.0,
               show_default=True, metavar="R",
               help="Scenario metres from a checkpoint at which it counts as visited and the "
@@ -40,19 +38,10 @@ from pyhhpso.io.files import Outputs
               help="Leg i is planned with seed N + i: the same seed, the same mission.")
 @click.option("--time-budget-ms", "time_budget_ms", type=float, default=None, metavar="T",
               help="Planning budget per leg (wall-clock ms) instead of the iteration count.")
-@click.option("--wind", default=None, metavar="X,Y,Z",
-              help="Constant wind (m/s, world frame).")
-@click.option("--step", type=float, default=0.001, show_default=True, metavar="S",
-              help="Fixed simulation step (s).")
-@click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
-              metavar="flight.csv", help="Write the whole flight's state history as CSV.")
-@click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
-              metavar="mission.png", help="Draw the whole flight: the plans, the flown path "
-                                          "and the checkpoints, altitude and tracking error.")
-@click.option("--json", "as_json", is_flag=True, help="Print the mission report as JSON.")
+@flight_options
 def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_radius: float,
             turn_margin_deg: float, no_lead_in: bool, from_rest: bool, algorithm: str,
-            seed: int, time_budget_ms: float | None, wind: str | None, step: float,
+            seed: int, time_budget_ms: float | None, wind: tuple | None, step: float,
             output: str | None, plot: str | None, as_json: bool) -> int:
     """Fly start -> A -> B -> ... (--loops times) on the simulated quadrotor with
     replanning in the loop, as in the paper's Crazyflie experiment: when the vehicle comes
@@ -69,10 +58,8 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
       hhpso mission --scenario 1 --checkpoints "30,70,10;75,85,10;85,30,10;45,20,10" --plot mission.png
       hhpso mission --scenario 1 --checkpoints "30,70,10;75,85,10;85,30,10" --loops 2 --vehicle crazyflie --json
     """
-    from pyhhpso.flight import mission, sim
+    from pyhhpso.flight import mission
 
-    if not step > 0:
-        raise click.BadParameter(f"must be > 0, got {step}", param_hint="--step")
     if not (math.isfinite(capture_radius) and capture_radius > 0):
         raise click.BadParameter(f"must be > 0, got {capture_radius}",
                                  param_hint="--capture-radius")
@@ -83,14 +70,6 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
     if not (math.isfinite(turn_margin_deg) and turn_margin_deg >= 0):
         raise click.BadParameter(f"must be >= 0, got {turn_margin_deg}",
                                  param_hint="--turn-margin-deg")
-    try:
-        wind_xyz = None if wind is None else sim.parse_wind(wind)
-    except ValueError as exc:
-        raise click.BadParameter(str(exc), param_hint="--wind") from None
-    if plot is not None:  # a bad image name fails before the flight, not after it
-        from pyhhpso.viz.plots import image_format
-
-        image_format(plot)
     world = pyhhpso.load_scenario(scenario)
     points = mission.parse_checkpoints(checkpoints)
     progress = None
@@ -113,7 +92,7 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
                             capture_radius=capture_radius,
                             turn_margin=math.radians(turn_margin_deg),
                             lead_in_points=0 if no_lead_in else mission.LEAD_IN_POINTS,
-                            moving_start=not from_rest, seed=seed, wind=wind_xyz, step=step,
+                            moving_start=not from_rest, seed=seed, wind=wind, step=step,
                             algorithm=algorithm, time_budget_ms=time_budget_ms,
                             progress=progress)
     report = dict(m.report)
@@ -125,25 +104,12 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
         if plot is not None:
             mission.save_mission_plot(m, plot, outputs=out)
             report["plot"] = plot
-    if as_json:
-        click.echo(json.dumps(report, indent=2))
-    else:
-        r = report
-        unit = "m" if r["scale"] >= 1 else f"m (vehicle, scale {r['scale']:g})"
-        click.echo(
-            f"mission: {r['checkpoints_visited']} of {r['legs_planned']} checkpoints visited "
-            f"in order{' (all)' if r['visited_in_order'] else ''}, {r['outcome']}, "
-            f"{r['crashes']} crashes; flight {r['total_flight_time_s']:.2f} s, planning "
-            f"{r['total_planning_ms']:.1f} ms in all (max {r['max_planning_ms']:.1f} ms a leg)")
-        click.echo(
-            f"  plans: {r['plans_strictly_successful']} of {r['legs_flown']} strictly "
-            f"successful, {r['plans_successful']} successful; tracking RMS "
-            f"{r['rms_tracking_error_m']:.4f}, max {r['max_tracking_error_m']:.4f} {unit}")
-        click.echo(
-            f"  min clearance above terrain {r['min_clearance_scenario_m']:.2f} scenario m; "
-            f"no-fly-zone intrusions {r['zone_intrusions']}; final distance "
-            f"{r['final_distance_m']:.4f} {unit}")
-        for key in ("output", "plot"):
-            if key in report:
-                click.echo(f"wrote {report[key]}", err=True)
+    r = report
+    echo_report(report, as_json, [
+        f"mission: {r['checkpoints_visited']} of {r['legs_planned']} checkpoints visited "
+        f"in order{' (all)' if r['visited_in_order'] else ''}, {r['outcome']}, "
+        f"{r['crashes']} crashes; flight {r['total_flight_time_s']:.2f} s, planning "
+        f"{r['total_planning_ms']:.1f} ms in all (max {r['max_planning_ms']:.1f} ms a leg)",
+        f"  plans: {r['plans_strictly_successful']} of {r['legs_flown']} strictly "
+        f"successful, {r['plans_successful']} successful"])
     return 0 if m.report["visited_in_order"] else 1

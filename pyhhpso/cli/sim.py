@@ -6,6 +6,8 @@ import click
 
 from pyhhpso.io.files import dumps_json
 
+from .flight import vehicle_options
+
 
 @click.group("sim")
 def command() -> None:
@@ -44,9 +46,7 @@ def _describe(event: dict) -> str:
               help="The LCM to listen and publish on, e.g. udpm://239.255.76.67:7667?ttl=0.")
 @click.option("--scenario", "scenario", default=None, metavar="1|2|3|4|FILE",
               help="The world flown in [default: the one the first plan's summary names].")
-@click.option("--vehicle", default="generic", show_default=True, metavar="NAME|FILE",
-              help="Vehicle profile with a body and controller: generic, crazyflie or a "
-                   "profile JSON file. Received paths are timed for it.")
+@vehicle_options
 @click.option("--channel", "channel", default="HHPSO_TRAJECTORY", show_default=True,
               metavar="NAME", help="Base trajectory channel (as hhpso plan --lcm-channel): "
                                    "NAME_BSPLINE is flown, NAME_SUMMARY names the plan.")
@@ -56,20 +56,16 @@ def _describe(event: dict) -> str:
               metavar="HZ", help="States published per second of simulated time.")
 @click.option("--realtime", is_flag=True,
               help="Fly at the wall clock's pace (else as fast as the simulation runs).")
-@click.option("--step", type=float, default=0.001, show_default=True, metavar="S",
-              help="Fixed simulation step (s).")
-@click.option("--wind", default=None, metavar="X,Y,Z",
-              help="Constant wind (m/s, world frame: x east, y north, z up).")
 @click.option("--seed", type=int, default=0, show_default=True, metavar="N",
               help="Seed of the connecting legs planned when a straight one is blocked.")
 @click.option("--json", "as_json", is_flag=True,
               help="Print one JSON object a line per trajectory instead of text.")
 def serve(lcm_url: str, scenario: str | None, vehicle: str, channel: str, state_channel: str,
-          state_rate: float, realtime: bool, step: float, wind: str | None, seed: int,
+          state_rate: float, realtime: bool, step: float, wind: tuple | None, seed: int,
           as_json: bool) -> int:
     """Run a simulated quadrotor that flies every trajectory published on the LCM (by
-    `hhpso plan --lcm-url URL`) and publishes its state while it flies, until SIGINT or
-    SIGTERM (exit 130 / 143).
+    `hhpso plan --lcm-url URL`), timed for --vehicle, and publishes its state while it
+    flies, until SIGINT or SIGTERM (exit 130 / 143).
 
     The first trajectory is flown from its start; each later one from where the vehicle
     is, after a connecting leg to its start (straight when clear, else planned). A
@@ -82,7 +78,6 @@ def serve(lcm_url: str, scenario: str | None, vehicle: str, channel: str, state_
       # in another terminal:
       hhpso plan --scenario 4 --seed 1 --lcm-url udpm://239.255.76.67:7667?ttl=0
     """
-    from pyhhpso.flight import sim
     from pyhhpso.flight.lcm_state import check_rate
     from pyhhpso.flight.serve import SimServer
 
@@ -90,12 +85,6 @@ def serve(lcm_url: str, scenario: str | None, vehicle: str, channel: str, state_
         check_rate(state_rate)
     except ValueError as exc:
         raise click.BadParameter(str(exc), param_hint="--state-rate") from None
-    if not step > 0:
-        raise click.BadParameter(f"must be > 0, got {step}", param_hint="--step")
-    try:
-        wind_xyz = None if wind is None else sim.parse_wind(wind)
-    except ValueError as exc:
-        raise click.BadParameter(str(exc), param_hint="--wind") from None
 
     def on_event(event: dict) -> None:
         click.echo(dumps_json(event, indent=None).strip() if as_json else _describe(event))
@@ -103,7 +92,7 @@ def serve(lcm_url: str, scenario: str | None, vehicle: str, channel: str, state_
     try:
         server = SimServer(lcm_url, scenario, vehicle, channel=channel,
                            state_channel=state_channel, state_rate=state_rate,
-                           realtime=realtime, step=step, wind=wind_xyz, seed=seed,
+                           realtime=realtime, step=step, wind=wind, seed=seed,
                            on_event=on_event)
     except ValueError as exc:
         if "LCM URL" in str(exc):

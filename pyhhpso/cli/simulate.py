@@ -2,17 +2,12 @@
 
 from __future__ import annotations
 
-import json
-
 import click
 
-#: The simulator's options, shared with ``hhpso fly``.
+from .flight import apply_options, echo_report, flight_options, length_unit
+
+#: The simulator's own options beside the flight options, shared with ``hhpso fly``.
 SIM_OPTIONS = [
-    click.option("--vehicle", default="generic", show_default=True, metavar="NAME|FILE",
-                 help="Vehicle profile with a body and controller: generic, crazyflie or a "
-                      "profile JSON file."),
-    click.option("--wind", default=None, metavar="X,Y,Z",
-                 help="Constant wind (m/s, world frame: x east, y north, z up)."),
     click.option("--gusts", "gusts", type=float, default=0.0, show_default=True,
                  metavar="INTENSITY", help="Gusts on top of the wind: seeded first-order "
                  "Gauss-Markov wind, INTENSITY the std of x and y (m/s; z half of it)."),
@@ -20,16 +15,8 @@ SIM_OPTIONS = [
                  metavar="S", help="Correlation time of the gusts (s)."),
     click.option("--controller", "controller", default=None, metavar="se3|mellinger",
                  help="Tracking controller [default: the vehicle profile's]."),
-    click.option("--step", type=float, default=0.001, show_default=True, metavar="S",
-                 help="Fixed simulation step (s)."),
     click.option("--rate", "history_rate", type=float, default=100.0, show_default=True,
                  metavar="HZ", help="States kept per second (history, CSV, zone checks)."),
-    click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
-                 metavar="flight.csv", help="Write the state history as CSV."),
-    click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
-                 metavar="flight.png", help="Draw planned against flown path (top view, "
-                                            "altitude) and the tracking error over time."),
-    click.option("--json", "as_json", is_flag=True, help="Print the flight report as JSON."),
 ] + [
     # Live: the state on LCM during the flight, real-time pacing, a progress bar.
     click.option("--lcm-url", "lcm_url", default=None, metavar="URL",
@@ -53,9 +40,8 @@ LIVE_OPTIONS = ("lcm_url", "state_rate", "state_channel", "realtime", "progress"
 
 
 def sim_options(f):
-    for option in reversed(SIM_OPTIONS):
-        f = option(f)
-    return f
+    """The flight options (:func:`.flight.flight_options`), then :data:`SIM_OPTIONS`."""
+    return flight_options(apply_options(SIM_OPTIONS, f))
 
 
 def live_callback(plan, vehicle: str, lcm_url: str | None = None, state_rate: float = 50.0,
@@ -67,7 +53,7 @@ def live_callback(plan, vehicle: str, lcm_url: str | None = None, state_rate: fl
     import sys
 
     from pyhhpso.flight.lcm_state import StatePublisher, check_rate
-    from pyhhpso.viz.progress import FlightProgress
+    from pyhhpso.viz.progress import flight_progress
     from pyhhpso.trajectory import load_vehicle, make_trajectory
 
     try:
@@ -88,7 +74,7 @@ def live_callback(plan, vehicle: str, lcm_url: str | None = None, state_rate: fl
     bar = None
     if progress or (progress is None and sys.stderr.isatty()):
         total = make_trajectory(plan, profile).duration + settle_time
-        bar = FlightProgress(total, force=bool(progress))
+        bar = flight_progress(total, force=bool(progress))
 
     def finish(report: dict) -> dict:
         if bar is not None:
@@ -112,7 +98,7 @@ def live_callback(plan, vehicle: str, lcm_url: str | None = None, state_rate: fl
     return callback, (rate if publisher is not None else 10.0), finish
 
 
-def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
+def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float,
                    history_rate: float, output: str | None, plot: str | None, as_json: bool,
                    extra: dict | None = None, live: dict | None = None, *,
                    gusts: float = 0.0, gust_time: float = 2.0, seed: int = 0,
@@ -121,8 +107,6 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
     completed, 1 on a crash or a divergence. ``live``: the LIVE_OPTIONS."""
     from pyhhpso.flight import sim
 
-    if not step > 0:
-        raise click.BadParameter(f"must be > 0, got {step}", param_hint="--step")
     if not history_rate > 0:
         raise click.BadParameter(f"must be > 0, got {history_rate}", param_hint="--rate")
     if not gusts >= 0 or gusts == float("inf"):
@@ -136,12 +120,8 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
                                  param_hint="--controller")
     if seed < 0:
         raise click.BadParameter(f"must be >= 0, got {seed}", param_hint="--seed")
-    try:
-        wind_xyz = None if wind is None else sim.parse_wind(wind)
-    except ValueError as exc:
-        raise click.BadParameter(str(exc), param_hint="--wind") from None
     callback, callback_rate, finish = live_callback(plan, vehicle, **(live or {}))
-    flight = sim.simulate(plan, scenario, vehicle, wind=wind_xyz, step=step,
+    flight = sim.simulate(plan, scenario, vehicle, wind=wind, step=step,
                           history_rate=history_rate, gusts=gusts, gust_time=gust_time,
                           seed=seed, controller=controller, callback=callback,
                           callback_rate=callback_rate)
@@ -154,35 +134,24 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
         sim.save_flight_plot(flight, plot, title=(
             f"{flight.scenario.name}: {r['vehicle']} (scale {r['scale']:g}), {r['outcome']}"))
         report["plot"] = plot
-    if as_json:
-        click.echo(json.dumps(report, indent=2))
-    else:
-        r = report
-        unit = "m" if r["scale"] >= 1 else f"m (vehicle, scale {r['scale']:g})"
-        gust_text = (f", gusts {r['gust_intensity_m_s']:g} m/s seed {r['seed']}"
-                     if r["gust_intensity_m_s"] > 0 else "")
-        click.echo(f"{r['vehicle']} ({r['controller']}{gust_text}): {r['outcome']} after "
-                   f"{r['flight_time_s']:.3f} s (trajectory {r['trajectory_duration_s']:.3f} s, "
-                   f"{r['steps']} steps of {r['step_s'] * 1e3:g} ms)")
-        if r["outcome"] != "completed":
-            p = r["event_position_m"]
-            click.echo(f"  {r['outcome']} at t = {r['event_time_s']:.3f} s at "
-                       f"({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) {unit}: {r['event']}")
-        click.echo(f"  goal {'reached' if r['reached_goal'] else 'NOT reached'}: final "
-                   f"distance {r['final_distance_m']:.4f} {unit}")
-        click.echo(f"  tracking error: RMS {r['rms_tracking_error_m']:.4f}, max "
-                   f"{r['max_tracking_error_m']:.4f} {unit}")
-        click.echo(f"  min clearance above terrain {r['min_clearance_scenario_m']:.2f} "
-                   f"scenario m; no-fly-zone intrusions {r['zone_intrusions']}; motor "
-                   f"saturation {r['saturation_time_s']:.3f} s")
-        flown = ("n/a" if r["flown_f3_radar"] is None else
-                 f"{r['flown_f3_radar']:.4f}, missile f4 {r['flown_f4_missile']:.4f}")
-        click.echo(f"  exposure at the plan's {r['exposure_points']} waypoints: radar f3 "
-                   f"{flown} flown; plan radar f3 {r['plan_f3_radar']:.4f}, missile f4 "
-                   f"{r['plan_f4_missile']:.4f}")
-        for key in ("output", "plot"):
-            if key in report:
-                click.echo(f"wrote {report[key]}", err=True)
+    r = report
+    unit = length_unit(r["scale"])
+    gust_text = (f", gusts {r['gust_intensity_m_s']:g} m/s seed {r['seed']}"
+                 if r["gust_intensity_m_s"] > 0 else "")
+    headline = [f"{r['vehicle']} ({r['controller']}{gust_text}): {r['outcome']} after "
+                f"{r['flight_time_s']:.3f} s (trajectory {r['trajectory_duration_s']:.3f} s, "
+                f"{r['steps']} steps of {r['step_s'] * 1e3:g} ms), goal "
+                f"{'reached' if r['reached_goal'] else 'NOT reached'}"]
+    if r["outcome"] != "completed":
+        p = r["event_position_m"]
+        headline.append(f"  {r['outcome']} at t = {r['event_time_s']:.3f} s at "
+                        f"({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) {unit}: {r['event']}")
+    flown = ("n/a" if r["flown_f3_radar"] is None else
+             f"{r['flown_f3_radar']:.4f}, missile f4 {r['flown_f4_missile']:.4f}")
+    echo_report(report, as_json, headline, [
+        f"  motor saturation {r['saturation_time_s']:.3f} s",
+        f"  exposure at the plan's {r['exposure_points']} waypoints: radar f3 {flown} flown; "
+        f"plan radar f3 {r['plan_f3_radar']:.4f}, missile f4 {r['plan_f4_missile']:.4f}"])
     return 0 if flight.report["outcome"] == "completed" else 1
 
 
@@ -194,7 +163,7 @@ def fly_and_report(plan, scenario, vehicle: str, wind: str | None, step: float,
 @click.option("--seed", type=int, default=0, show_default=True, metavar="N",
               help="Seed of the gusts (>= 0); the same seed gives the same flight.")
 @sim_options
-def command(plan_file: str, scenario: str | None, vehicle: str, wind: str | None, gusts: float,
+def command(plan_file: str, scenario: str | None, vehicle: str, wind: tuple | None, gusts: float,
             gust_time: float, controller: str | None, step: float, history_rate: float,
             output: str | None, plot: str | None, as_json: bool, seed: int, **live) -> int:
     """Fly a plan (written by `hhpso plan -o PLAN.json`) on a physically simulated

@@ -482,23 +482,17 @@ def plot_mission(mission: Mission, *, title: str | None = None):
     with the replanning instants."""
     from matplotlib.patches import Circle
 
-    from ..viz.plots import draw_scenario, new_figure
+    from ..viz.plots import flight_figure
 
-    scale = mission.vehicle.scale
-    h = mission.history
-    fig = new_figure((12.0, 7.5))
-    grid = fig.add_gridspec(2, 2, width_ratios=(1.15, 1.0))
-    top = fig.add_subplot(grid[:, 0])
-    draw_scenario(top, mission.scenario, contours=False)
-    colors = [f"C{k % 10}" for k in range(len(mission.legs))]
-    for leg, color in zip(mission.legs, colors):
-        w = np.asarray(leg.result.waypoints)
-        top.plot(w[:, 0], w[:, 1], "--", color=color, lw=2.4, alpha=0.75,
-                 label="plans (dashed, one colour a leg)" if leg.index == 0 else None)
+    crash = next((leg for leg in mission.legs if leg.report["outcome"] != "completed"), None)
+    fig, top, alt, err = flight_figure(
+        mission.scenario, mission.history, mission.vehicle.scale,
+        [leg.result.waypoints for leg in mission.legs], mission.report,
+        plans_label="plans (dashed, one colour a leg)",
+        ended=crash.report if crash is not None else None, size=(12.0, 7.5))
+    for k, leg in enumerate(mission.legs):
         if len(leg.lead_in):
-            top.plot(leg.lead_in[:, 0], leg.lead_in[:, 1], "o", color=color, ms=3)
-    flown = np.asarray(h["position"]) / scale
-    top.plot(flown[:, 0], flown[:, 1], color="k", lw=0.9, label="flown")
+            top.plot(leg.lead_in[:, 0], leg.lead_in[:, 1], "o", color=f"C{k % 10}", ms=3)
     for k, p in enumerate(mission.checkpoints):
         top.add_patch(Circle((p[0], p[1]), mission.capture_radius, facecolor="none",
                              edgecolor="tab:green", lw=1.0))
@@ -508,32 +502,13 @@ def plot_mission(mission: Mission, *, title: str | None = None):
                      xytext=(6, 6), fontsize=10, fontweight="bold")
     for leg in mission.legs[1:]:
         top.plot(leg.start[0], leg.start[1], "|", color="k", ms=9, mew=1.5)
-    crash = next((leg for leg in mission.legs if leg.report["outcome"] != "completed"), None)
-    if crash is not None:
-        p = np.asarray(crash.report["event_position_m"]) / scale
-        top.plot(p[0], p[1], "x", color="tab:red", ms=12, mew=2.5,
-                 label=f"{crash.report['outcome']}: {crash.report['event']}")
-    top.legend(loc="upper left", fontsize=7)
-    top.set_title("top view (scenario m); | = replanned there, dots = lead-in")
-    alt = fig.add_subplot(grid[0, 1])
-    ref = np.asarray(h["reference"]) / scale
-    alt.plot(h["t"], ref[:, 2], "--", color="0.4", lw=1.0, label="planned")
-    alt.plot(h["t"], flown[:, 2], color="k", lw=1.1, label="flown")
-    ground = [mission.scenario.terrain.height(x, y) for x, y in flown[:, :2]]
-    alt.fill_between(h["t"], 0, ground, color="tab:brown", alpha=0.3, label="terrain below")
-    alt.set_ylabel("altitude (scenario m)")
-    alt.legend(fontsize=7)
-    err = fig.add_subplot(grid[1, 1], sharex=alt)
-    err.plot(h["t"], np.asarray(h["tracking_error"]), color="tab:blue", lw=1.0)
-    for leg in mission.legs[1:]:
         t0 = float(leg.history["t"][0])
         for ax in (alt, err):
             ax.axvline(t0, color="tab:green", lw=0.8, ls=":")
+    top.legend(loc="upper left", fontsize=7)
+    top.set_title("top view (scenario m); | = replanned there, dots = lead-in")
     err.set_xlabel("mission time (s); dotted = replanned")
-    err.set_ylabel("tracking error (vehicle m)")
     r = mission.report
-    err.set_title(f"RMS {r['rms_tracking_error_m']:.4g} m, max {r['max_tracking_error_m']:.4g} m",
-                  fontsize=9)
     fig.suptitle(title or (
         f"{r['scenario']}: {r['vehicle']} mission, {r['checkpoints_visited']}/"
         f"{r['legs_planned']} checkpoints in order, {r['outcome']}, "

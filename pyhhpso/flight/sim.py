@@ -219,39 +219,15 @@ def write_flight_csv(path: PathLike, flight: Flight) -> None:
 def plot_flight(flight: Flight, *, title: str | None = None):
     """Planned against flown path (top view, altitude against time) and the tracking error
     over time, in scenario metres (positions) and the vehicle's metres (error)."""
-    from ..viz.plots import draw_scenario, new_figure
+    from ..viz.plots import flight_figure
 
     scale = flight.trajectory.scale
-    h = flight.history
-    planned = flight.trajectory.sample_at_rate(50.0)
-    fig = new_figure((11.0, 7.5))
-    grid = fig.add_gridspec(2, 2, width_ratios=(1.1, 1.0))
-    top = fig.add_subplot(grid[:, 0])
-    draw_scenario(top, flight.scenario, contours=False)
-    plan_xyz = np.asarray(planned["position"]) / scale
-    flown = np.asarray(h["position"]) / scale
-    top.plot(plan_xyz[:, 0], plan_xyz[:, 1], "--", color="k", lw=1.2, label="planned")
-    top.plot(flown[:, 0], flown[:, 1], color="tab:red", lw=1.4, label="flown")
-    if flight.report["outcome"] != "completed":
-        p = np.asarray(flight.report["event_position_m"]) / scale
-        top.plot(p[0], p[1], "x", color="tab:red", ms=10, mew=2,
-                 label=f"{flight.report['outcome']}: {flight.report['event']}")
+    planned = np.asarray(flight.trajectory.sample_at_rate(50.0)["position"]) / scale
+    ended = flight.report if flight.report["outcome"] != "completed" else None
+    fig, top, _, _ = flight_figure(flight.scenario, flight.history, scale, [planned],
+                                   flight.report, plans_label="planned", ended=ended)
     top.legend(loc="upper left", fontsize=7)
     top.set_title("top view (scenario m)")
-    alt = fig.add_subplot(grid[0, 1])
-    alt.plot(planned["t"], plan_xyz[:, 2], "--", color="k", lw=1.2, label="planned")
-    alt.plot(h["t"], flown[:, 2], color="tab:red", lw=1.2, label="flown")
-    ground = [flight.scenario.terrain.height(x, y) for x, y in flown[:, :2]]
-    alt.fill_between(h["t"], 0, ground, color="tab:brown", alpha=0.3, label="terrain below")
-    alt.set_ylabel("altitude (scenario m)")
-    alt.legend(fontsize=7)
-    err = fig.add_subplot(grid[1, 1], sharex=alt)
-    err.plot(h["t"], np.asarray(h["tracking_error"]), color="tab:blue")
-    err.set_xlabel("t (s)")
-    err.set_ylabel("tracking error (vehicle m)")
-    r = flight.report
-    err.set_title(f"RMS {r['rms_tracking_error_m']:.4g} m, max {r['max_tracking_error_m']:.4g} m",
-                  fontsize=9)
     if title:
         fig.suptitle(title)
     return fig

@@ -23,6 +23,7 @@ RADAR_COLOR = "tab:orange"
 MISSILE_COLOR = "tab:red"
 ZONE_COLOR = "tab:purple"
 PATH_COLOR = "tab:blue"
+FLOWN_COLOR = "k"
 
 
 def new_figure(size: tuple[float, float] = (7.0, 6.2)) -> Figure:
@@ -204,8 +205,52 @@ def save_plan_plot(scenario: Scenario, waypoints, out: PathLike, *, outputs=None
     save_figure(plot_plan(scenario, waypoints, **kwargs), out, outputs=outputs)
 
 
-__all__ = ["draw_profile", "draw_scenario", "image_format", "new_figure", "plot_plan", "plot_scenario",
-           "save_figure", "save_plan_plot", "save_scenario_plot"]
+def flight_figure(scenario: Scenario, history: dict, scale: float, plans, report: dict, *,
+                  plans_label: str, ended=None, size: tuple[float, float] = (11.0, 7.5)):
+    """The figure of a flight, a single one or a mission's: the top view (scenario m) with
+    the ``plans`` (arrays of waypoints or samples, dashed, one colour each) and the flown
+    path, altitude against time (the reference flown after, the flown path, the terrain
+    below it), and the tracking error over time with ``report``'s RMS and maximum.
+
+    ``history`` is the flight's state history (positions in the vehicle's metres, divided by
+    ``scale``); ``ended``, the report of a flight that did not complete, marks where and why
+    it ended. Returns the figure and its axes (top, altitude, error), to which a caller adds
+    what is its own before the top view's legend and title.
+    """
+    fig = new_figure(size)
+    grid = fig.add_gridspec(2, 2, width_ratios=(1.1, 1.0))
+    top = fig.add_subplot(grid[:, 0])
+    draw_scenario(top, scenario, contours=False)
+    for k, plan in enumerate(plans):
+        w = np.asarray(plan)
+        top.plot(w[:, 0], w[:, 1], "--", color=f"C{k % 10}", lw=2.4, alpha=0.75,
+                 label=plans_label if k == 0 else None)
+    t = np.asarray(history["t"])
+    flown = np.asarray(history["position"]) / scale
+    top.plot(flown[:, 0], flown[:, 1], color=FLOWN_COLOR, lw=0.9, label="flown")
+    if ended is not None:
+        p = np.asarray(ended["event_position_m"]) / scale
+        top.plot(p[0], p[1], "x", color=MISSILE_COLOR, ms=11, mew=2.2,
+                 label=f"{ended['outcome']}: {ended['event']}")
+    alt = fig.add_subplot(grid[0, 1])
+    reference = np.asarray(history["reference"]) / scale
+    alt.plot(t, reference[:, 2], "--", color="0.4", lw=1.0, label="planned")
+    alt.plot(t, flown[:, 2], color=FLOWN_COLOR, lw=1.1, label="flown")
+    ground = [scenario.terrain.height(x, y) for x, y in flown[:, :2]]
+    alt.fill_between(t, 0, ground, color="tab:brown", alpha=0.3, label="terrain below")
+    alt.set_ylabel("altitude (scenario m)")
+    alt.legend(fontsize=7)
+    err = fig.add_subplot(grid[1, 1], sharex=alt)
+    err.plot(t, np.asarray(history["tracking_error"]), color=PATH_COLOR, lw=1.0)
+    err.set_xlabel("t (s)")
+    err.set_ylabel("tracking error (vehicle m)")
+    err.set_title(f"RMS {report['rms_tracking_error_m']:.4g} m, max "
+                  f"{report['max_tracking_error_m']:.4g} m", fontsize=9)
+    return fig, top, alt, err
+
+
+__all__ = ["draw_profile", "draw_scenario", "flight_figure", "image_format", "new_figure",
+           "plot_plan", "plot_scenario", "save_figure", "save_plan_plot", "save_scenario_plot"]
 
 
 def plot_trajectory_limits(samples: dict, vehicle, *, title: str | None = None) -> Figure:

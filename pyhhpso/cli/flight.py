@@ -1,0 +1,115 @@
+"""What the commands that fly the simulated quadrotor share (``hhpso simulate``, ``fly``,
+``mission``; ``sim serve`` the vehicle's options): the options of a flight, each checked
+once where it is declared, and the form of the flight report."""
+
+from __future__ import annotations
+
+import json
+from typing import Callable, Iterable, Sequence
+
+import click
+
+
+def apply_options(options: Sequence[Callable], f: Callable) -> Callable:
+    """``f`` with the click ``options``, in the order given (the first one shown first)."""
+    for option in reversed(options):
+        f = option(f)
+    return f
+
+
+def _positive(ctx, param, value: float) -> float:
+    if not value > 0:
+        raise click.BadParameter(f"must be > 0, got {value}")
+    return value
+
+
+def _wind(ctx, param, value: str | None):
+    if value is None:
+        return None
+    from pyhhpso.flight.sim import parse_wind
+
+    try:
+        return parse_wind(value)
+    except ValueError as exc:
+        raise click.BadParameter(str(exc)) from None
+
+
+def _image_name(ctx, param, value: str | None) -> str | None:
+    # A bad image name fails before the flight, not after it.
+    if value is not None:
+        from pyhhpso.viz.plots import image_format
+
+        try:
+            image_format(value)
+        except ValueError as exc:
+            raise click.BadParameter(str(exc)) from None
+    return value
+
+
+#: The vehicle and the world it flies in; ``--wind`` reaches the command as (x, y, z) or None.
+VEHICLE_OPTIONS = [
+    click.option("--vehicle", default="generic", show_default=True, metavar="NAME|FILE",
+                 help="Vehicle profile with a body and controller: generic, crazyflie or a "
+                      "profile JSON file."),
+    click.option("--wind", default=None, metavar="X,Y,Z", callback=_wind,
+                 help="Constant wind (m/s, world frame: x east, y north, z up)."),
+    click.option("--step", type=float, default=0.001, show_default=True, metavar="S",
+                 callback=_positive, help="Fixed simulation step (s)."),
+]
+
+#: What a flight command writes: the state history, the figure and the report as JSON.
+OUTPUT_OPTIONS = [
+    click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
+                 metavar="flight.csv", help="Write the state history as CSV."),
+    click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
+                 metavar="flight.png", callback=_image_name,
+                 help="Draw the planned and the flown path (top view, altitude) and the "
+                      "tracking error over time (png, pdf, svg)."),
+    click.option("--json", "as_json", is_flag=True, help="Print the report as JSON."),
+]
+
+
+def vehicle_options(f: Callable) -> Callable:
+    """The decorator of :data:`VEHICLE_OPTIONS`."""
+    return apply_options(VEHICLE_OPTIONS, f)
+
+
+def flight_options(f: Callable) -> Callable:
+    """The decorator of a command that flies: :data:`VEHICLE_OPTIONS` and
+    :data:`OUTPUT_OPTIONS`."""
+    return apply_options(VEHICLE_OPTIONS + OUTPUT_OPTIONS, f)
+
+
+def length_unit(scale: float) -> str:
+    """The unit of the vehicle's lengths in a report: metres, at a scale below 1 the
+    vehicle's metres."""
+    return "m" if scale >= 1 else f"m (vehicle, scale {scale:g})"
+
+
+def echo_report(report: dict, as_json: bool, headline: Iterable[str],
+                details: Iterable[str] = ()) -> None:
+    """Print a flight report (a flight's or a mission's, with the keys they share): as JSON,
+    or the ``headline`` lines, the tracking, final distance, clearance and no-fly-zone
+    lines every flight report has, and the ``details``; the files written (``output``,
+    ``plot``) named on stderr."""
+    if as_json:
+        click.echo(json.dumps(report, indent=2))
+        return
+    r = report
+    unit = length_unit(r["scale"])
+    for line in headline:
+        click.echo(line)
+    click.echo(f"  tracking error: RMS {r['rms_tracking_error_m']:.4f}, max "
+               f"{r['max_tracking_error_m']:.4f} {unit}; final distance "
+               f"{r['final_distance_m']:.4f} {unit}")
+    click.echo(f"  min clearance above terrain {r['min_clearance_scenario_m']:.2f} scenario m; "
+               f"no-fly-zone intrusions {r['zone_intrusions']}")
+    for line in details:
+        click.echo(line)
+    for key in ("output", "plot"):
+        if key in report:
+            click.echo(f"wrote {report[key]}", err=True)
+
+
+__all__ = ["OUTPUT_OPTIONS", "VEHICLE_OPTIONS", "apply_options", "echo_report",
+           "flight_options", "length_unit", "vehicle_options"]
