@@ -116,20 +116,17 @@ def _path_reasons(s: Scenario, w: np.ndarray) -> list[Reason]:
     slope = d[:, 2] / horizontal
     alpha = np.array([lim.max_climb(float(z)) for z in w[:-1, 2]])
     beta = np.array([lim.min_glide(float(z)) for z in w[:-1, 2]])
-    over = slope - alpha
-    if over.max() > 0:
-        i = int(np.argmax(over))
-        reasons.append(Reason(
-            "climb", f"segment {i} climbs at slope {slope[i]:.3f} > α(z) = {alpha[i]:.3f} "
-                     f"at z = {w[i, 2]:.1f} m ({int((over > 0).sum())} segment(s) too steep)",
-            i, float(over[i])))
-    under = beta - slope
-    if under.max() > 0:
-        i = int(np.argmax(under))
-        reasons.append(Reason(
-            "glide", f"segment {i} descends at slope {slope[i]:.3f} < β(z) = {beta[i]:.3f} "
-                     f"at z = {w[i, 2]:.1f} m ({int((under > 0).sum())} segment(s) too steep)",
-            i, float(under[i])))
+    # The steepest climb above α(z) and the steepest descent below β(z), each named once.
+    for kind, excess, says in (
+            ("climb", slope - alpha, lambda i: f"climbs at slope {slope[i]:.3f} > α(z) = "
+                                               f"{alpha[i]:.3f}"),
+            ("glide", beta - slope, lambda i: f"descends at slope {slope[i]:.3f} < β(z) = "
+                                              f"{beta[i]:.3f}")):
+        if excess.max() > 0:
+            i = int(np.argmax(excess))
+            reasons.append(Reason(
+                kind, f"segment {i} {says(i)} at z = {w[i, 2]:.1f} m "
+                      f"({int((excess > 0).sum())} segment(s) too steep)", i, float(excess[i])))
     if n >= 3:
         turn = _turn_angles(w) - lim.theta_max
         if turn.max() > 0:

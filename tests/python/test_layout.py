@@ -4,6 +4,7 @@ CLI."""
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 import tempfile
@@ -13,25 +14,27 @@ import pytest
 import pyhhpso
 import pyhhpso.io
 from pyhhpso.io import files
-
-OLD_NAMES = {
-    "hard_worlds": "pyhhpso.bench.hard_worlds",
-    "lcm_export": "pyhhpso.io.lcm",
-    "lcm_state": "pyhhpso.flight.lcm_state",
-    "mission": "pyhhpso.flight.mission",
-    "plots": "pyhhpso.viz.plots",
-    "sim": "pyhhpso.flight.sim",
-    "sim_serve": "pyhhpso.flight.serve",
-}
+from conftest import REPO
 
 
-@pytest.mark.parametrize("old, new", sorted(OLD_NAMES.items()))
-def test_old_module_names_lead_to_the_new_homes(old, new):
+
+@pytest.mark.parametrize("old", sorted(pyhhpso._MOVED))
+def test_old_module_names_lead_to_the_new_homes(old):
     module = getattr(pyhhpso, old)
+    new = pyhhpso._MOVED[old]
     assert module is sys.modules[new] and module.__name__ == new
     namespace: dict = {}
     exec(f"from pyhhpso import {old}", namespace)
     assert namespace[old] is module
+
+
+def test_the_old_names_are_the_ones_the_readme_promises():
+    text = " ".join((REPO / "README.md").read_text(encoding="utf-8").split())
+    promise = re.search(r"the module names of earlier versions \(([^)]*)\)", text)
+    assert promise, "README: the sentence on the module names of earlier versions"
+    names = {name.strip("`. ").removeprefix("pyhhpso.") for name in promise.group(1).split(",")}
+    assert names == set(pyhhpso._MOVED)
+    assert {"sim", "mission", "plots"} <= names
 
 
 def test_unknown_names_are_still_attribute_errors():
