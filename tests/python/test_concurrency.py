@@ -47,7 +47,7 @@ def test_one_scenario_object_shared_by_many_threads(scenarios):
 
 
 def test_simulators_fly_in_parallel_threads_and_one_simulator_refuses_a_second_flight():
-    from pyhhpso import sim
+    from pyhhpso.flight import sim
 
     if not sim.HAVE_SIM:
         return
