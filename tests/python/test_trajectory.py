@@ -56,7 +56,7 @@ def test_bad_vehicles_and_plans(tmp_path):
         pyhhpso.load_vehicle("jumbo")
     bad = tmp_path / "v.json"
     bad.write_text('{"limits": {"v_max": 1, "a_max": -2, "yaw_rate_max": 1}}')
-    with pytest.raises(ValueError, match="a_max must be > 0"):
+    with pytest.raises(ValueError, match=r"a_max must be in \(0, 10000\], got -2"):
         pyhhpso.load_vehicle(bad)
     with pytest.raises(ValueError, match="control_points"):
         pyhhpso.make_trajectory(np.zeros((3, 3)))
