@@ -41,6 +41,19 @@ void bind_isa(py::module_& m);
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+/// A seed from a Python integer in [0, 2^64), or ValueError naming `name` (pybind11's own
+/// conversion would raise TypeError for -1 or 2^64).
+inline std::uint64_t as_seed(const py::handle& value, const char* name) {
+  if (!py::isinstance<py::int_>(value) || py::isinstance<py::bool_>(value))
+    throw py::value_error(std::string(name) + " must be an integer in [0, 2**64), got " +
+                          py::repr(value).cast<std::string>());
+  const py::int_ v = py::reinterpret_borrow<py::int_>(value);
+  if (v < py::int_(0) || v >= py::int_(py::module_::import("builtins").attr("pow")(2, 64)))
+    throw py::value_error(std::string(name) + " must be an integer in [0, 2**64), got " +
+                          py::repr(value).cast<std::string>());
+  return v.cast<std::uint64_t>();
+}
+
 inline std::string shape_str(const py::array& a) {
   std::ostringstream s;
   s << "(";

@@ -173,7 +173,10 @@ budget.
       .def_readwrite("particles", &PlannerOptions::particles)
       .def_readwrite("iterations", &PlannerOptions::iterations)
       .def_readwrite("problem", &PlannerOptions::problem, "the sizes: waypoints, control_points")
-      .def_readwrite("seed", &PlannerOptions::seed)
+      .def_property(
+          "seed", [](const PlannerOptions& o) { return o.seed; },
+          [](PlannerOptions& o, const py::object& seed) { o.seed = as_seed(seed, "seed"); },
+          "the run's seed, an integer in [0, 2**64)")
       .def_readwrite("time_budget_ms", &PlannerOptions::time_budget_ms)
       .def_readwrite("restarts", &PlannerOptions::restarts)
       .def_readwrite("threads", &PlannerOptions::threads)

@@ -69,7 +69,15 @@ to change them, e.g. ``s.radars = s.radars + [Radar([50, 50, 0], 10)]``.
       .def_readwrite("no_fly_zones", &Scenario::no_fly_zones)
       .def_readwrite("limits", &Scenario::limits)
       .def_readwrite("radar_model", &Scenario::radar_model)
-      .def_readwrite("weights", &Scenario::weights, "objective weights w1..w5 (eq. 7)")
+      .def_property(
+          "weights", [](const Scenario& s) { return s.weights; },
+          [](Scenario& s, const py::handle& w) {
+            const Array a = as_array(w, "weights");
+            if (a.ndim() != 1 || a.shape(0) != 5)
+              throw py::value_error("weights must be 5 numbers (w1..w5), got shape " + shape_str(a));
+            for (int i = 0; i < 5; ++i) s.weights[static_cast<std::size_t>(i)] = a.at(i);
+          },
+          "objective weights w1..w5 (eq. 7)")
       .def("validate", &Scenario::validate,
            "Raise ValueError (InvalidInput) naming the first bad field.")
       .def_static(

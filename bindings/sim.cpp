@@ -123,9 +123,10 @@ runaway tracking or attitude error as "diverged". A flight that would start in s
 raises ValueError before any step.)doc")
       .def(py::init([](const hhpso::Scenario& scenario, const hhpso::VehicleProfile& vehicle, double scale, double step,
                        double history_rate, const py::object& wind, double settle_time, double goal_tolerance,
-                       double gust_intensity, double gust_time_constant, std::uint64_t gust_seed,
+                       double gust_intensity, double gust_time_constant, const py::object& gust_seed,
                        const std::string& controller, std::shared_ptr<hhpso::CancelToken> cancel) {
-             const GustArgs extra{gust_intensity, gust_time_constant, gust_seed, controller, std::move(cancel)};
+             const GustArgs extra{gust_intensity, gust_time_constant, as_seed(gust_seed, "gust_seed"), controller,
+                                  std::move(cancel)};
              return std::make_unique<Simulator>(scenario, vehicle, scale,
                                                 sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra));
            }),
@@ -161,9 +162,10 @@ raises ValueError before any step.)doc")
       "simulate_flight",
       [](const hhpso::Scenario& scenario, const hhpso::Trajectory& trajectory, double step, double history_rate,
          const py::object& wind, double settle_time, double goal_tolerance, double gust_intensity,
-         double gust_time_constant, std::uint64_t gust_seed, const std::string& controller,
+         double gust_time_constant, const py::object& gust_seed, const std::string& controller,
          std::shared_ptr<hhpso::CancelToken> cancel) {
-        const GustArgs extra{gust_intensity, gust_time_constant, gust_seed, controller, std::move(cancel)};
+        const GustArgs extra{gust_intensity, gust_time_constant, as_seed(gust_seed, "gust_seed"), controller,
+                             std::move(cancel)};
         const SimOptions o = sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra);
         FlightReport r;
         {

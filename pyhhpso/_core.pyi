@@ -574,7 +574,7 @@ class Scenario:
         objective weights w1..w5 (eq. 7)
         """
     @weights.setter
-    def weights(self, arg0: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(5)"]) -> None:
+    def weights(self, arg1: typing.Any) -> None:
         ...
 class GeneratorOptions:
     """
@@ -1486,9 +1486,11 @@ class PlannerOptions:
         ...
     @property
     def seed(self) -> int:
-        ...
+        """
+        the run's seed, an integer in [0, 2**64)
+        """
     @seed.setter
-    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def seed(self, arg1: typing.Any) -> None:
         ...
     @property
     def threads(self) -> int:
@@ -1747,7 +1749,7 @@ class Simulator:
     runaway tracking or attitude error as "diverged". A flight that would start in such a place
     raises ValueError before any step.
     """
-    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '', cancel: CancelToken = None) -> None:
+    def __init__(self, scenario: Scenario, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.Any = 0, controller: str = '', cancel: CancelToken = None) -> None:
         ...
     def check_start(self, position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         """
@@ -1830,7 +1832,7 @@ def set_active_isa(name: str) -> None:
     """
     Choose the batch kernels' instruction set, 'baseline' or 'avx2' (process-wide). Raises ValueError for an unknown name or one this CPU lacks.
     """
-def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.SupportsInt | typing.SupportsIndex = 0, controller: str = '', cancel: CancelToken = None) -> tuple:
+def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.Any = 0, controller: str = '', cancel: CancelToken = None) -> tuple:
     """
     Fly a trajectory on the ODE-simulated quadrotor of its vehicle (which needs a body and
     controller section) over the scenario scaled by the trajectory's scale. Returns (report,
@@ -1855,6 +1857,6 @@ def write_file_atomically(path: str, text: str) -> None:
 FINAL_PENALTY: float = 10.0
 HAVE_LCM: bool = True
 HAVE_SIM: bool = True
-LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_lead_in': 8, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'min_vehicle_scale': 1e-06, 'max_vehicle_scale': 1000000.0, 'max_vehicle_speed': 1000.0, 'max_vehicle_acceleration': 10000.0, 'max_vehicle_yaw_rate': 1000.0, 'max_vehicle_mass': 10000.0, 'min_vehicle_inertia': 1e-09, 'max_vehicle_inertia': 100000.0, 'max_vehicle_length': 100.0, 'max_rotor_coefficient': 1.0, 'max_rotor_speed': 100000.0, 'max_motor_time_constant': 10.0, 'max_drag_coefficient': 10000.0, 'max_controller_gain': 1000000.0, 'min_sim_step': 1e-05, 'max_sim_step': 0.05, 'max_flight_steps': 100000000.0, 'max_history_samples': 10000000.0, 'max_settle_time': 600.0, 'max_wind_speed': 100.0, 'max_gust_intensity': 50.0, 'min_gust_time_constant': 0.001, 'max_gust_time_constant': 10000.0, 'max_body_rate': 10000.0, 'max_body_speed': 10000.0, 'max_trajectory_grid_intervals': 1048576, 'max_trajectory_samples': 10000000.0, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
+LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_lead_in': 8, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'min_vehicle_scale': 1e-06, 'max_vehicle_scale': 1000000.0, 'max_vehicle_speed': 1000.0, 'max_vehicle_acceleration': 10000.0, 'max_vehicle_yaw_rate': 1000.0, 'max_vehicle_mass': 10000.0, 'min_vehicle_inertia': 1e-09, 'max_vehicle_inertia': 100000.0, 'max_vehicle_length': 100.0, 'max_rotor_coefficient': 1.0, 'max_rotor_speed': 100000.0, 'max_motor_time_constant': 10.0, 'max_drag_coefficient': 10000.0, 'max_controller_gain': 1000000.0, 'min_sim_step': 1e-05, 'max_sim_step': 0.05, 'max_flight_steps': 100000000.0, 'max_history_samples': 10000000.0, 'max_settle_time': 600.0, 'max_wind_speed': 100.0, 'max_gust_intensity': 50.0, 'min_gust_time_constant': 0.001, 'max_gust_time_constant': 10000.0, 'max_body_rate': 10000.0, 'max_body_speed': 10000.0, 'max_trajectory_grid_intervals': 1048576, 'max_trajectory_samples': 10000000.0, 'max_bench_runs': 1000000, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
 SUCCESS_MAX_CONSTRAINT_VALUE: float = 0.1
 SUCCESS_MIN_CONDITIONS: int = 3

@@ -55,12 +55,12 @@ OPTION_NAMES = tuple(sorted(_INT_OPTIONS + _SIZE_OPTIONS + _BOOL_OPTIONS + _PSO_
 _INT_MIN, _INT_MAX = -(2**31), 2**31 - 1
 
 
-def _integer(name: str, value: Any) -> int:
+def _integer(name: str, value: Any, low: int = _INT_MIN, high: int = _INT_MAX) -> int:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise ValueError(f"{name} must be an integer, got {value!r}")
     value = int(value)
-    if not _INT_MIN <= value <= _INT_MAX:  # before pybind11 sees it: a named error
-        raise ValueError(f"{name} must be at most {_INT_MAX}, got {value}")
+    if not low <= value <= high:  # before pybind11 sees it: a named error
+        raise ValueError(f"{name} must be an integer in [{low}, {high}], got {value}")
     return value
 
 
@@ -121,10 +121,7 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
         raise ValueError(f"algorithm must be one of {', '.join(ALGORITHMS)}, got {algorithm!r}")
     o = PlannerOptions.paper(algorithm) if _flag("paper", paper) else PlannerOptions()
     o.algorithm = algorithm
-    seed = _integer("seed", seed)
-    if not 0 <= seed < 2**64:
-        raise ValueError(f"seed must be an integer in [0, 2**64), got {seed}")
-    o.seed = seed
+    o.seed = _integer("seed", seed, 0, 2**64 - 1)
     if time_budget_ms is not None:
         budget = _number("time_budget_ms", time_budget_ms)
         if budget <= 0:

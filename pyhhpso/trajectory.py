@@ -14,6 +14,7 @@ quadrotor at the scenario's own scale) and ``crazyflie`` (a Crazyflie 2.1, scena
 
 from __future__ import annotations
 
+import numbers
 import os
 from pathlib import Path
 from typing import Union
@@ -54,7 +55,10 @@ def control_points_of(plan: PlanLike) -> np.ndarray:
         return np.asarray(plan.control_points)
     if isinstance(plan, (str, os.PathLike)):
         return np.asarray(read_plan(plan).control_points)
-    return np.asarray(plan, dtype=np.float64)
+    points = np.asarray(plan)
+    if points.dtype.kind not in "fiu":  # complex, bool, strings, objects: never cast
+        raise ValueError(f"control points must be real numbers, got an array of {points.dtype}")
+    return points.astype(np.float64)
 
 
 def make_trajectory(plan: PlanLike, vehicle: VehicleLike = "generic",
@@ -62,6 +66,9 @@ def make_trajectory(plan: PlanLike, vehicle: VehicleLike = "generic",
     """The time-optimal :class:`Trajectory` of a plan for a vehicle, its control points
     scaled by ``scale`` (default: the vehicle's scale), starting at rest or at the path
     speed ``initial_speed`` (vehicle m/s, clamped to what the limits allow there)."""
+    for name, value in (("scale", scale), ("initial_speed", initial_speed)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
+            raise ValueError(f"{name} must be a number, got {value!r}")
     return Trajectory(control_points_of(plan), load_vehicle(vehicle), scale,
                       initial_speed=initial_speed)
 

@@ -23,6 +23,8 @@ import io as _io
 import math
 import multiprocessing
 import os
+import shutil
+import signal
 import socket
 import statistics
 import sys
@@ -220,20 +222,48 @@ class LocalExecutor:
         fork = sys.platform.startswith("linux") and \
             "fork" in multiprocessing.get_all_start_methods()
         context = multiprocessing.get_context("fork" if fork else "spawn")
-        with concurrent.futures.ProcessPoolExecutor(self.jobs, mp_context=context) as pool:
+        pool = concurrent.futures.ProcessPoolExecutor(self.jobs, mp_context=context,
+                                                      initializer=_worker_signals)
+        try:
             futures = [pool.submit(run_chunk, texts, chunk)
                        for chunk in _chunks(tasks, self.jobs)]
-            try:
-                for f in concurrent.futures.as_completed(futures):
-                    done = f.result()
-                    results.extend(done)
-                    if progress:
-                        progress(len(done))
-            except BaseException:
-                for f in futures:
-                    f.cancel()
-                raise
+            for f in concurrent.futures.as_completed(futures):
+                done = f.result()
+                results.extend(done)
+                if progress:
+                    progress(len(done))
+        except BaseException:
+            _stop_pool(pool)
+            raise
+        pool.shutdown(wait=True)
         return results
+
+
+def _worker_signals() -> None:
+    """In each worker: a Ctrl-C at the terminal reaches the whole process group, but only
+    the parent acts on it (it stops the workers); SIGTERM ends a worker at once (forked
+    workers would otherwise inherit the CLI's handlers and print their own tracebacks)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _stop_pool(pool: concurrent.futures.ProcessPoolExecutor) -> None:
+    """Stop a pool's workers now, mid-plan: cancel what has not started, terminate the
+    processes (a plan in progress cannot be asked to stop across processes) and reap them,
+    so that no orphan is left."""
+    processes = list(getattr(pool, "_processes", {}).values())  # no public handle (3.9-3.13)
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in processes:
+        if p.is_alive():
+            p.terminate()
+    for p in processes:
+        p.join(2.0)
+        if p.is_alive():
+            p.kill()
+            p.join()
+    # Then wait for the pool's manager thread, which closes its wake-up pipe: exiting while
+    # it does makes concurrent.futures' exit hook write to a closed pipe (a traceback).
+    pool.shutdown(wait=True)
 
 
 def _check_reachable(address: str, timeout_s: float = 3.0) -> None:
@@ -512,31 +542,49 @@ def figure_name(label: str) -> str:
     return f"figure4_{safe}.png"
 
 
+def check_output_folder(folder: str | os.PathLike[str]) -> Path:
+    """The output folder ``folder`` as a Path, checked before any run: ValueError for an
+    empty name or a path that is not a folder (it is created when the results are
+    written, so a bench that fails or is interrupted leaves none behind)."""
+    if not os.fspath(folder):
+        raise ValueError("the output folder must be named, got ''")
+    out = Path(folder)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"output folder {os.fspath(folder)} exists and is not a folder")
+    return out
+
+
 def write_outputs(bench: Bench, folder: str | os.PathLike[str],
                   rows: Sequence[dict[str, Any]] | None = None,
                   figures: bool = True) -> list[Path]:
     """Write runs.csv, runs.json, table.md, table.csv and one Figure 4 analogue per
-    scenario into ``folder`` (created if missing); each file whole or not at all."""
-    out = Path(folder)
+    scenario into ``folder`` (created if missing), all of them or none: each is staged
+    and all are renamed into place at the end; a folder this call created is removed
+    again when anything fails."""
+    out = check_output_folder(folder)
+    created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
     rows = list(rows if rows is not None else summarize(bench))
-    written = []
+    names = ["runs.csv", "runs.json", "table.md", "table.csv"]
+    try:
+        with _hio.Outputs() as staged:
+            staged.write_text(out / "runs.csv", _csv_text(RUN_FIELDS, bench.runs))
+            staged.write_text(out / "runs.json", _hio.dumps_json(runs_document(bench), indent=1))
+            staged.write_text(out / "table.md", table_markdown(rows))
+            staged.write_text(out / "table.csv", _csv_text(TABLE_FIELDS, rows))
+            if figures:
+                from ..viz.plots import save_figure  # noqa: PLC0415 - matplotlib only here
 
-    def put(name: str, text: str) -> None:
-        _hio.write_text_atomic(out / name, text)
-        written.append(out / name)
-
-    put("runs.csv", _csv_text(RUN_FIELDS, bench.runs))
-    put("runs.json", _hio.dumps_json(runs_document(bench), indent=1))
-    put("table.md", table_markdown(rows))
-    put("table.csv", _csv_text(TABLE_FIELDS, rows))
-    if figures:
-        from ..viz.plots import save_figure  # noqa: PLC0415 - matplotlib only when drawing
-
-        for label in bench.scenarios:
-            save_figure(comparison_figure(bench, label), out / figure_name(label), dpi=90)
-            written.append(out / figure_name(label))
-    return written
+                for label in bench.scenarios:
+                    name = figure_name(label)
+                    save_figure(comparison_figure(bench, label), out / name, dpi=90,
+                                outputs=staged)
+                    names.append(name)
+    except BaseException:
+        if created:
+            shutil.rmtree(out, ignore_errors=True)
+        raise
+    return [out / name for name in names]
 
 
 # --- Figure 4 ------------------------------------------------------------------------------

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import click
 
@@ -13,17 +12,24 @@ from pyhhpso.io.files import dumps_json
 from pyhhpso.viz.progress import runs_progress
 
 
-def _positive(ctx, param, value):
-    if value is not None and value < 1:
-        raise click.BadParameter(f"must be >= 1, got {value}")
-    return value
+def _count(limit: str):
+    """A click callback: an integer in [1, LIMITS[limit]] (or None)."""
+    high = int(pyhhpso.LIMITS[limit])
+
+    def check(ctx, param, value):
+        if value is not None and not 1 <= value <= high:
+            raise click.BadParameter(f"must be in [1, {high}], got {value}")
+        return value
+
+    return check
 
 
 @click.command("bench")
 @click.option("--scenarios", default="1,2,3,4", show_default=True, metavar="1,2,3,4|FILES",
               help="Comma-separated built-in scenarios (1..4) or scenario JSON files.")
 @click.option("--runs", type=int, default=100, show_default=True, metavar="N",
-              callback=_positive, help="Seeded runs per scenario, algorithm and mode.")
+              callback=_count("max_bench_runs"),
+              help="Seeded runs per scenario, algorithm and mode.")
 @click.option("--algorithms", default="all", show_default=True, metavar="all|LIST",
               help="all, or a comma-separated list of: " + ", ".join(pyhhpso.ALGORITHMS) + ".")
 @click.option("--mode", type=click.Choice(["paper", "strict", "both"]), default="both",
@@ -32,7 +38,7 @@ def _positive(ctx, param, value):
                    "hhpso's defaults; both: each run in both.")
 @click.option("--seed-base", "seed_base", type=click.IntRange(min=0), default=0,
               show_default=True, metavar="N", help="Seeds N .. N+runs-1.")
-@click.option("--jobs", type=int, default=None, callback=_positive, metavar="N",
+@click.option("--jobs", type=int, default=None, callback=_count("max_threads"), metavar="N",
               help="Local worker processes (or the CPUs of a local Ray instance) "
                    "[default: the CPU count].")
 @click.option("--ray", "ray_address", is_flag=False, flag_value="", default=None,
@@ -71,9 +77,16 @@ def command(scenarios: str, runs: int, algorithms: str, mode: str, seed_base: in
     modes = _bench.parse_modes(mode)
     jobs = jobs or os.cpu_count() or 1
     total = len(loaded) * len(chosen) * len(modes) * runs
+    if total > pyhhpso.LIMITS["max_bench_runs"]:
+        raise click.BadParameter(f"{total} runs in all (scenarios x algorithms x modes x runs) "
+                                 f"is more than {pyhhpso.LIMITS['max_bench_runs']}",
+                                 param_hint="'--runs'")
+    if seed_base + runs > 2**64:
+        raise click.BadParameter(f"seeds {seed_base} .. {seed_base + runs - 1} go beyond 2**64 - 1",
+                                 param_hint="'--seed-base'")
     use_ray = ray_address is not None
     if output is not None:  # before the runs, not after them
-        Path(output).mkdir(parents=True, exist_ok=True)
+        _bench.check_output_folder(output)
 
     # Connect (or start Ray) before the progress bar, so a failure is one line alone.
     with _bench.make_executor(jobs, use_ray, ray_address) as executor:

@@ -9,6 +9,12 @@ from typing import Callable, Iterable, Sequence
 
 import click
 
+from pyhhpso._core import LIMITS
+
+#: The simulation step's range (s): finer only costs time (the rotors' time constants are
+#: 10 ms and more), coarser is unstable.
+STEP_RANGE = (LIMITS["min_sim_step"], LIMITS["max_sim_step"])
+
 
 def apply_options(options: Sequence[Callable], f: Callable) -> Callable:
     """``f`` with the click ``options``, in the order given (the first one shown first)."""
@@ -17,9 +23,10 @@ def apply_options(options: Sequence[Callable], f: Callable) -> Callable:
     return f
 
 
-def _positive(ctx, param, value: float) -> float:
-    if not value > 0:
-        raise click.BadParameter(f"must be > 0, got {value}")
+def _step(ctx, param, value: float) -> float:
+    low, high = STEP_RANGE
+    if not low <= value <= high:
+        raise click.BadParameter(f"must be in [{low:g}, {high:g}] s, got {value}")
     return value
 
 
@@ -54,7 +61,9 @@ VEHICLE_OPTIONS = [
     click.option("--wind", default=None, metavar="X,Y,Z", callback=_wind,
                  help="Constant wind (m/s, world frame: x east, y north, z up)."),
     click.option("--step", type=float, default=0.001, show_default=True, metavar="S",
-                 callback=_positive, help="Fixed simulation step (s)."),
+                 callback=_step,
+                 help=f"Fixed simulation step (s), in [{STEP_RANGE[0]:g}, {STEP_RANGE[1]:g}]: "
+                      "finer only costs time, coarser is unstable."),
 ]
 
 #: What a flight command writes: the state history, the figure and the report as JSON.

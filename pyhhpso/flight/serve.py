@@ -137,8 +137,9 @@ class SimServer:
         if not isinstance(channel, str) or not channel:
             raise ValueError(f"trajectory channel must be a non-empty name, got {channel!r}")
         self.state_rate = check_rate(state_rate)
-        if not (step > 0 and np.isfinite(step)):
-            raise ValueError(f"step must be > 0 (s), got {step}")
+        low, high = _core.LIMITS["min_sim_step"], _core.LIMITS["max_sim_step"]
+        if not (low <= step <= high):
+            raise ValueError(f"step must be in [{low:g}, {high:g}] s, got {step}")
         self.profile = load_vehicle(vehicle)
         self.world = None if scenario is None else (
             scenario if isinstance(scenario, _core.Scenario) else load_scenario(scenario))

@@ -116,6 +116,11 @@ struct Limits {
   /// Samples of a trajectory at a rate, and samples of any export (Crazyflie fits, CSV).
   static constexpr double kMaxTrajectorySamples = 1e7;
 
+  // --- the bench (pyhhpso.bench, `hhpso bench`) ------------------------------------------------
+  /// Plans of one bench (scenarios × algorithms × modes × runs): each keeps its result (about
+  /// a kilobyte) until the tables are written. Its worker processes: kMaxThreads.
+  static constexpr std::int64_t kMaxBenchRuns = 1000000;
+
   // --- scenario documents ------------------------------------------------------------------
   /// Nesting of JSON objects and arrays (the scenario format needs 4).
   static constexpr int kMaxJsonDepth = 64;
