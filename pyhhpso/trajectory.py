@@ -21,7 +21,7 @@ from typing import Union
 
 import numpy as np
 
-from ._core import Result, Trajectory, VehicleProfile
+from ._core import LIMITS, Result, Trajectory, VehicleProfile
 from .io.files import PathLike
 
 VehicleLike = Union[str, "os.PathLike[str]", VehicleProfile]
@@ -40,9 +40,10 @@ def load_vehicle(vehicle: VehicleLike = "generic") -> VehicleProfile:
 
 def read_plan(path: PathLike) -> Result:
     """The :class:`Result` in a plan file written by ``hhpso plan -o plan.json``."""
+    from .io.files import read_text_file
+
     name = os.fspath(path)
-    with open(name, encoding="utf-8") as f:
-        text = f.read()
+    text = read_text_file(name, int(LIMITS["max_document_bytes"]))
     try:
         return Result.from_json(text)
     except ValueError as exc:

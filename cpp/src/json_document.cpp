@@ -1,6 +1,9 @@
 #include "json_document.hpp"
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -217,6 +220,24 @@ Json parse_json_document(const std::string& text, const std::string& what, std::
     throw InvalidInput("malformed JSON" + (field.empty() ? std::string() : " at " + field) + ": " + sax.message);
   }
   return doc;
+}
+
+std::string read_document_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InvalidInput("cannot read " + what + " '" + printable(path) + "'");
+  if (!std::filesystem::is_regular_file(status))
+    throw InvalidInput(printable(path) + ": " + what + " is not a regular file (a FIFO or a device is never read)");
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InvalidInput("cannot read " + what + " '" + printable(path) + "'");
+  const std::streamoff size = in.tellg();
+  if (size > static_cast<std::streamoff>(Limits::kMaxDocumentBytes))
+    throw InvalidInput(printable(path) + ": " + what + " is " + std::to_string(size) + " bytes, more than the limit " +
+                       std::to_string(Limits::kMaxDocumentBytes));
+  in.seekg(0);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
 }
 
 }  // namespace hhpso::detail

@@ -17,6 +17,12 @@ namespace hhpso::detail {
 nlohmann::json parse_json_document(const std::string& text, const std::string& what,
                                    std::size_t max_list_items = Limits::kMaxJsonArrayItems);
 
+/// The whole content of a document file (scenario, vehicle profile), at most
+/// Limits::kMaxDocumentBytes long. InvalidInput naming the file (as `what`, e.g. "scenario
+/// file") when it cannot be read or is not a regular file: a FIFO or a device would block
+/// or never end.
+std::string read_document_file(const std::string& path, const std::string& what);
+
 /// `message` with control characters shown as \uXXXX: an error quoting the input (a key,
 /// a token) stays on one line.
 std::string printable(const std::string& message);

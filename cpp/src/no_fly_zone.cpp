@@ -90,6 +90,11 @@ NoFlyZone NoFlyZone::polygon(const Eigen::MatrixX2d& vertices, double z_min, dou
                            "] must be finite and within +-" + num(Limits::kMaxCoordinate) + ", got " +
                            num(vertices(i, d)));
   check_z(z_min, z_max);
+  for (Eigen::Index i = 0; i < k; ++i)
+    if (vertices.row(i) == vertices.row((i + 1) % k))
+      throw InvalidInput("no-fly zone vertices[" + std::to_string((i + 1) % k) + "] repeats vertices[" +
+                         std::to_string(i) + "] (" + num(vertices(i, 0)) + ", " + num(vertices(i, 1)) +
+                         "): a polygon's consecutive vertices must differ");
   // Signed area fixes the winding; every turn must then have the same sign (convexity).
   double area2 = 0;
   for (Eigen::Index i = 0; i < k; ++i) {

@@ -454,17 +454,9 @@ Scenario Scenario::parse(const std::string& text) {
 }
 
 Scenario Scenario::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InvalidInput("cannot read scenario file '" + path + "'");
-  const std::streamoff size = in.tellg();
-  if (size > static_cast<std::streamoff>(Limits::kMaxDocumentBytes))
-    throw InvalidInput(path + ": scenario file is " + std::to_string(size) + " bytes, more than the limit " +
-                       std::to_string(Limits::kMaxDocumentBytes));
-  in.seekg(0);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  const std::string text = detail::read_document_file(path, "scenario file");
   try {
-    return from_json(buffer.str());
+    return from_json(text);
   } catch (const InvalidInput& e) {
     throw InvalidInput(printable(path) + ": " + e.what());
   }

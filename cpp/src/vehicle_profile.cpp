@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -195,12 +196,9 @@ VehicleProfile VehicleProfile::from_json(const std::string& text) {
 }
 
 VehicleProfile VehicleProfile::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput("cannot read vehicle profile file '" + path + "'");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  const std::string text = detail::read_document_file(path, "vehicle profile file");
   try {
-    return from_json(buffer.str());
+    return from_json(text);
   } catch (const InvalidInput& e) {
     throw InvalidInput(path + ": " + e.what());
   }
@@ -224,8 +222,8 @@ VehicleProfile VehicleProfile::builtin(const std::string& name) {
 VehicleProfile VehicleProfile::named_or_file(const std::string& name_or_path) {
   for (const auto& [n, text] : builtin_vehicle_profiles())
     if (n == name_or_path) return from_json(text);
-  std::ifstream probe(name_or_path);
-  if (!probe) return builtin(name_or_path);  // the error lists the built-in names
+  std::error_code ec;  // not opened: a FIFO would block the probe
+  if (!std::filesystem::exists(name_or_path, ec)) return builtin(name_or_path);  // the error lists the built-in names
   return load(name_or_path);
 }
 

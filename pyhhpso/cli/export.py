@@ -7,20 +7,22 @@ import json
 
 import click
 
-from pyhhpso.io.files import write_text_atomic
+from pyhhpso.io.files import Outputs
 from pyhhpso.trajectory import load_vehicle, make_trajectory, read_plan
+
+from .outputs import image_file, output_file
 
 FORMATS = ("lcm-log", "crazyflie", "csv")
 
 
-def _write_samples_csv(path: str, samples: dict) -> None:
+def _samples_csv(samples: dict) -> str:
     buf = _io.StringIO()
     buf.write("t,x,y,z,vx,vy,vz,ax,ay,az,yaw\n")
     for i, t in enumerate(samples["t"]):
         row = [t, *samples["position"][i], *samples["velocity"][i],
                *samples["acceleration"][i], samples["yaw"][i]]
         buf.write(",".join(repr(float(v)) for v in row) + "\n")
-    write_text_atomic(path, buf.getvalue())
+    return buf.getvalue()
 
 
 @click.command("export")
@@ -30,7 +32,7 @@ def _write_samples_csv(path: str, samples: dict) -> None:
                    "firmware's piecewise 7th-degree polynomials (CSV); csv: samples "
                    "t,x,y,z,vx,vy,vz,ax,ay,az,yaw at --rate.")
 @click.option("-o", "--output", "output", type=click.Path(dir_okay=False), required=True,
-              metavar="FILE", help="The file to write (whole or not at all).")
+              metavar="FILE", callback=output_file, help="The file to write (whole or not at all).")
 @click.option("--vehicle", default=None, metavar="NAME|FILE",
               help="Vehicle profile: generic, crazyflie or a profile JSON file "
                    "[default: crazyflie for --format crazyflie, else generic].")
@@ -43,7 +45,7 @@ def _write_samples_csv(path: str, samples: dict) -> None:
               help="Base LCM channel (lcm-log): NAME, NAME_SUMMARY, NAME_BSPLINE, "
                    "NAME_SETPOINT.")
 @click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
-              metavar="FILE.png", help="Draw speed, accelerations and yaw rate against "
+              metavar="FILE.png", callback=image_file, help="Draw speed, accelerations and yaw rate against "
                                        "the vehicle's limits.")
 @click.option("--json", "as_json", is_flag=True, help="Print what was written as JSON.")
 def command(plan_file: str, fmt: str, output: str, vehicle: str | None, scale: float | None,
@@ -65,39 +67,46 @@ def command(plan_file: str, fmt: str, output: str, vehicle: str | None, scale: f
         raise click.BadParameter(f"must be > 0, got {scale}", param_hint="--scale")
     if not rate > 0:
         raise click.BadParameter(f"must be > 0, got {rate}", param_hint="--rate")
+    if fmt == "lcm-log":
+        from pyhhpso.io.lcm import check_channel
+
+        check_channel(channel)
     profile = load_vehicle(vehicle)
     result = read_plan(plan_file)
     trajectory = make_trajectory(result, profile, scale)
     report = {"format": fmt, "output": output, "vehicle": profile.name,
               "scale": trajectory.scale, "duration_s": trajectory.duration,
               "length_m": trajectory.length}
-    if fmt == "lcm-log":
-        from pyhhpso.io.lcm import write_log
+    # The command's files land together at the end, or none of them.
+    with Outputs() as out:
+        if fmt == "lcm-log":
+            from pyhhpso.io.lcm import write_log
 
-        report["events"] = write_log(output, result, trajectory, channel, rate)
-        report["channel"] = channel
-        report["rate_hz"] = rate
-    elif fmt == "crazyflie":
-        import numpy as np
+            report["events"] = write_log(out.path(output), result, trajectory, channel, rate)
+            report["channel"] = channel
+            report["rate_hz"] = rate
+        elif fmt == "crazyflie":
+            import numpy as np
 
-        from pyhhpso.io import crazyflie
+            from pyhhpso.io import crazyflie
 
-        poly = crazyflie.fit_polynomials(trajectory)
-        t = np.linspace(0.0, trajectory.duration, 20001)
-        error = np.linalg.norm(poly.evaluate(t)[:, :3] - trajectory.sample(t)["position"], axis=1)
-        crazyflie.write_csv(output, poly)
-        report["pieces"] = poly.pieces
-        report["max_error_m"] = float(error.max())
-    else:
-        _write_samples_csv(output, trajectory.sample_at_rate(rate))
-        report["rate_hz"] = rate
-    if plot is not None:
-        from pyhhpso.viz.plots import save_trajectory_plot
+            poly = crazyflie.fit_polynomials(trajectory)
+            t = np.linspace(0.0, trajectory.duration, 20001)
+            error = np.linalg.norm(poly.evaluate(t)[:, :3] - trajectory.sample(t)["position"],
+                                   axis=1)
+            out.write_text(output, poly.to_csv())
+            report["pieces"] = poly.pieces
+            report["max_error_m"] = float(error.max())
+        else:
+            out.write_text(output, _samples_csv(trajectory.sample_at_rate(rate)))
+            report["rate_hz"] = rate
+        if plot is not None:
+            from pyhhpso.viz.plots import save_trajectory_plot
 
-        save_trajectory_plot(trajectory.sample_at_rate(max(rate, 100.0)), profile, plot,
-                             title=f"{result.scenario}: {profile.name}, "
-                                   f"{trajectory.duration:.2f} s")
-        report["plot"] = plot
+            save_trajectory_plot(trajectory.sample_at_rate(max(rate, 100.0)), profile, plot,
+                                 title=f"{result.scenario}: {profile.name}, "
+                                       f"{trajectory.duration:.2f} s", outputs=out)
+            report["plot"] = plot
     if as_json:
         click.echo(json.dumps(report, indent=2))
         return

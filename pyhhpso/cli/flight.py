@@ -11,6 +11,8 @@ import click
 
 from pyhhpso._core import LIMITS
 
+from .outputs import image_file, output_file
+
 #: The simulation step's range (s): finer only costs time (the rotors' time constants are
 #: 10 ms and more), coarser is unstable.
 STEP_RANGE = (LIMITS["min_sim_step"], LIMITS["max_sim_step"])
@@ -41,18 +43,6 @@ def _wind(ctx, param, value: str | None):
         raise click.BadParameter(str(exc)) from None
 
 
-def _image_name(ctx, param, value: str | None) -> str | None:
-    # A bad image name fails before the flight, not after it.
-    if value is not None:
-        from pyhhpso.viz.plots import image_format
-
-        try:
-            image_format(value)
-        except ValueError as exc:
-            raise click.BadParameter(str(exc)) from None
-    return value
-
-
 #: The vehicle and the world it flies in; ``--wind`` reaches the command as (x, y, z) or None.
 VEHICLE_OPTIONS = [
     click.option("--vehicle", default="generic", show_default=True, metavar="NAME|FILE",
@@ -69,9 +59,9 @@ VEHICLE_OPTIONS = [
 #: What a flight command writes: the state history, the figure and the report as JSON.
 OUTPUT_OPTIONS = [
     click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
-                 metavar="flight.csv", help="Write the state history as CSV."),
+                 metavar="flight.csv", callback=output_file, help="Write the state history as CSV."),
     click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
-                 metavar="flight.png", callback=_image_name,
+                 metavar="flight.png", callback=image_file,
                  help="Draw the planned and the flown path (top view, altitude) and the "
                       "tracking error over time (png, pdf, svg)."),
     click.option("--json", "as_json", is_flag=True, help="Print the report as JSON."),

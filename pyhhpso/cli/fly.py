@@ -6,9 +6,9 @@ import click
 
 import pyhhpso
 from pyhhpso.flight import sim
-from pyhhpso.io.files import write_text_atomic
 
 from . import plan as _plan
+from .outputs import output_file
 from .simulate import LIVE_OPTIONS, fly_and_report, sim_options
 
 #: The planning options taken over from ``hhpso plan`` (its outputs are this command's own).
@@ -37,6 +37,7 @@ def zone_margin(text: str, vehicle: str) -> float:
               "metres; 'vehicle': the vehicle's collision radius / scale, so the whole "
               "vehicle stays out; 0: plan as `hhpso plan` does.")
 @click.option("--save-plan", "save_plan", type=click.Path(dir_okay=False), default=None,
+              callback=output_file,
               metavar="plan.json", help="Also write the plan's result JSON.")
 def command(vehicle: str, wind: tuple | None, gusts: float, gust_time: float,
             controller: str | None, step: float, history_rate: float,
@@ -67,18 +68,17 @@ def command(vehicle: str, wind: tuple | None, gusts: float, gust_time: float,
         plan_options["margins"] = sim.flight_margins(margin, algorithm, paper)
     result = pyhhpso.plan(s, algorithm, seed, paper=paper, time_budget_ms=time_budget_ms,
                           **plan_options)
-    if save_plan is not None:
-        write_text_atomic(save_plan, result.to_json() + "\n")
     extra = {"scenario": s.name, "algorithm": algorithm, "seed": seed,
              "plan_success": bool(result.success),
              "plan_strict_success": bool(result.strict_success), "zone_margin_m": margin}
-    if not as_json:
-        click.echo(f"{s.name}: {algorithm} seed {seed}: plan "
-                   f"{'strict success' if result.strict_success else 'success' if result.success else 'failed'}"
-                   f", fitness {result.fitness:.4f}, zone margin {margin:g} m")
+    verdict = ("strict success" if result.strict_success else
+               "success" if result.success else "failed")
     return fly_and_report(result, s, vehicle, wind, step, history_rate, output, plot, as_json,
                           extra, live, gusts=gusts, gust_time=gust_time, seed=seed,
-                          controller=controller)
+                          controller=controller,
+                          files={save_plan: result.to_json() + "\n"} if save_plan else None,
+                          preamble=(f"{s.name}: {algorithm} seed {seed}: plan {verdict}, "
+                                    f"fitness {result.fitness:.4f}, zone margin {margin:g} m",))
 
 
 # The planning options, the very ones of `hhpso plan`.

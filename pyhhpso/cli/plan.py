@@ -10,6 +10,8 @@ import pyhhpso
 from pyhhpso.io.files import Outputs
 from pyhhpso.viz.report import evaluation_report
 
+from .outputs import image_file, output_file
+
 
 @click.command("plan")
 @click.option("--scenario", "scenario", default="4", show_default=True, metavar="1|2|3|4|FILE",
@@ -40,9 +42,9 @@ from pyhhpso.viz.report import evaluation_report
               help="The paper-exact configuration: no margins, pure penalty, no segment "
                    "checks, no archives, no repair.")
 @click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
-              metavar="plan.json", help="Write the result JSON to this file.")
+              metavar="plan.json", callback=output_file, help="Write the result JSON to this file.")
 @click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
-              metavar="plan.png", help="Draw the path over the top view and its altitude "
+              metavar="plan.png", callback=image_file, help="Draw the path over the top view and its altitude "
                                        "profile against the terrain (png, pdf, svg).")
 @click.option("--json", "as_json", is_flag=True, help="Print the result JSON.")
 @click.option("--lcm-url", "lcm_url", default=None, metavar="URL",
@@ -72,10 +74,6 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
       hhpso plan --scenario climb.json --time-budget-ms 200 --until-strict
     """
     s = pyhhpso.load_scenario(scenario)
-    if plot is not None:  # a bad image name fails before the plan, not after it
-        from pyhhpso.viz.plots import image_format
-
-        image_format(plot)
     if until_strict and time_budget_ms is None:
         raise click.UsageError("--until-strict needs --time-budget-ms")
     extra = {name: value for name, value in (("waypoints", waypoints),

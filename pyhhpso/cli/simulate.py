@@ -4,19 +4,42 @@ from __future__ import annotations
 
 import click
 
-from .flight import apply_options, echo_report, flight_options, length_unit
+from pyhhpso._core import LIMITS
 
-#: The simulator's own options beside the flight options, shared with ``hhpso fly``.
+from .flight import apply_options, echo_report, flight_options, length_unit
+from .outputs import output_file
+
+#: The controllers the simulator has (pyhhpso.flight.sim.CONTROLLERS, without importing it).
+CONTROLLERS = ("se3", "mellinger")
+
+
+def _within(low: float, high: float, unit: str, low_open: bool = False):
+    """A click callback: a number in [low, high] ((low, high] with ``low_open``)."""
+    def check(ctx, param, value: float) -> float:
+        if not ((value > low if low_open else value >= low) and value <= high):
+            raise click.BadParameter(f"must be in {'(' if low_open else '['}{low:g}, {high:g}] "
+                                     f"{unit}, got {value}")
+        return value
+
+    return check
+
+
+#: The simulator's own options beside the flight options, shared with ``hhpso fly``; each
+#: checked here, before any plan or flight, against the limits of the C++ core.
 SIM_OPTIONS = [
     click.option("--gusts", "gusts", type=float, default=0.0, show_default=True,
-                 metavar="INTENSITY", help="Gusts on top of the wind: seeded first-order "
-                 "Gauss-Markov wind, INTENSITY the std of x and y (m/s; z half of it)."),
+                 metavar="INTENSITY", callback=_within(0, LIMITS["max_gust_intensity"], "m/s"),
+                 help="Gusts on top of the wind: seeded first-order Gauss-Markov wind, "
+                      "INTENSITY the std of x and y (m/s; z half of it)."),
     click.option("--gust-time", "gust_time", type=float, default=2.0, show_default=True,
-                 metavar="S", help="Correlation time of the gusts (s)."),
-    click.option("--controller", "controller", default=None, metavar="se3|mellinger",
+                 metavar="S", callback=_within(LIMITS["min_gust_time_constant"],
+                                               LIMITS["max_gust_time_constant"], "s"),
+                 help="Correlation time of the gusts (s)."),
+    click.option("--controller", "controller", default=None, type=click.Choice(CONTROLLERS),
                  help="Tracking controller [default: the vehicle profile's]."),
     click.option("--rate", "history_rate", type=float, default=100.0, show_default=True,
-                 metavar="HZ", help="States kept per second (history, CSV, zone checks)."),
+                 metavar="HZ", callback=_within(0, 1.0 / LIMITS["min_sim_step"], "Hz", True),
+                 help="States kept per second (history, CSV, zone checks)."),
 ] + [
     # Live: the state on LCM during the flight, real-time pacing, a progress bar.
     click.option("--lcm-url", "lcm_url", default=None, metavar="URL",
@@ -102,38 +125,36 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
                    history_rate: float, output: str | None, plot: str | None, as_json: bool,
                    extra: dict | None = None, live: dict | None = None, *,
                    gusts: float = 0.0, gust_time: float = 2.0, seed: int = 0,
-                   controller: str | None = None) -> int:
+                   controller: str | None = None, files: dict | None = None,
+                   preamble: tuple[str, ...] = ()) -> int:
     """Simulate, write what was asked and print the report; exit status 0 if the flight
-    completed, 1 on a crash or a divergence. ``live``: the LIVE_OPTIONS."""
+    completed, 1 if it did not. ``live``: the LIVE_OPTIONS; ``files``: more outputs (path:
+    text) written with the flight's, all of them at the end or none; ``preamble``: lines
+    printed before the report."""
     from pyhhpso.flight import sim
+    from pyhhpso.io.files import Outputs
 
-    if not history_rate > 0:
-        raise click.BadParameter(f"must be > 0, got {history_rate}", param_hint="--rate")
-    if not gusts >= 0 or gusts == float("inf"):
-        raise click.BadParameter(f"must be >= 0 and finite (m/s), got {gusts}",
-                                 param_hint="--gusts")
-    if not gust_time > 0 or gust_time == float("inf"):
-        raise click.BadParameter(f"must be > 0 and finite (s), got {gust_time}",
-                                 param_hint="--gust-time")
-    if controller is not None and controller not in sim.CONTROLLERS:
-        raise click.BadParameter(f"must be se3 or mellinger, got {controller!r}",
-                                 param_hint="--controller")
-    if seed < 0:
-        raise click.BadParameter(f"must be >= 0, got {seed}", param_hint="--seed")
     callback, callback_rate, finish = live_callback(plan, vehicle, **(live or {}))
     flight = sim.simulate(plan, scenario, vehicle, wind=wind, step=step,
                           history_rate=history_rate, gusts=gusts, gust_time=gust_time,
                           seed=seed, controller=controller, callback=callback,
                           callback_rate=callback_rate)
     report = dict(extra or {}, **flight.report, **finish(flight.report))
-    if output is not None:
-        sim.write_flight_csv(output, flight)
-        report["output"] = output
-    if plot is not None:
-        r = flight.report
-        sim.save_flight_plot(flight, plot, title=(
-            f"{flight.scenario.name}: {r['vehicle']} (scale {r['scale']:g}), {r['outcome']}"))
-        report["plot"] = plot
+    with Outputs() as out:
+        for path, text in (files or {}).items():
+            out.write_text(path, text)
+        if output is not None:
+            sim.write_flight_csv(out.path(output), flight)
+            report["output"] = output
+        if plot is not None:
+            r = flight.report
+            sim.save_flight_plot(flight, plot, outputs=out, title=(
+                f"{flight.scenario.name}: {r['vehicle']} (scale {r['scale']:g}), "
+                f"{r['outcome']}"))
+            report["plot"] = plot
+    if not as_json:
+        for line in preamble:
+            click.echo(line)
     r = report
     unit = length_unit(r["scale"])
     gust_text = (f", gusts {r['gust_intensity_m_s']:g} m/s seed {r['seed']}"
@@ -160,7 +181,8 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
 @click.option("--scenario", "scenario", default=None, metavar="1|2|3|4|FILE",
               help="The scenario the plan was made for [default: the plan's own, when it "
                    "is a built-in one].")
-@click.option("--seed", type=int, default=0, show_default=True, metavar="N",
+@click.option("--seed", type=click.IntRange(0, 2**64 - 1), default=0, show_default=True,
+              metavar="N",
               help="Seed of the gusts (>= 0); the same seed gives the same flight.")
 @sim_options
 def command(plan_file: str, scenario: str | None, vehicle: str, wind: tuple | None, gusts: float,

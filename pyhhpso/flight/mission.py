@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from ..io.files import PathLike, write_text_atomic
+from ..io.files import PathLike, parse_number, write_text_atomic
 from ..planner import plan
 from ..scenarios import ScenarioLike, load_scenario
 from .sim import HAVE_SIM, nfz_margin as vehicle_nfz_margin
@@ -67,12 +67,11 @@ def parse_checkpoints(text: str) -> np.ndarray:
         raise ValueError(f"checkpoints must be x,y,z;x,y,z;... (at least one), got {text!r}")
     points = []
     for k, item in enumerate(items):
-        parts = [p.strip() for p in item.split(",")]
         try:
-            values = [float(p) for p in parts]
+            values = [parse_number(p) for p in item.split(",")]
         except ValueError:
             values = []
-        if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        if len(values) != 3:
             raise ValueError(f"checkpoint {checkpoint_label(k)} must be x,y,z (three finite "
                              f"numbers), got {item!r}")
         points.append(values)

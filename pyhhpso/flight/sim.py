@@ -24,7 +24,7 @@ import numpy as np
 from .. import _core
 from ..evaluate import evaluate
 from ..interruptible import run_interruptibly
-from ..io.files import PathLike, write_text_atomic
+from ..io.files import PathLike, parse_number, write_text_atomic
 from ..scenarios import load_scenario
 from ..trajectory import PlanLike, VehicleLike, load_vehicle, make_trajectory, read_plan
 
@@ -50,12 +50,11 @@ class Flight:
 
 def parse_wind(text: str) -> tuple[float, float, float]:
     """``"X,Y,Z"`` (m/s) as three finite floats; ValueError naming the text otherwise."""
-    parts = [p.strip() for p in str(text).split(",")]
     try:
-        values = tuple(float(p) for p in parts)
+        values = tuple(parse_number(p) for p in str(text).split(","))
     except ValueError:
         values = ()
-    if len(values) != 3 or not all(np.isfinite(values)):
+    if len(values) != 3:
         raise ValueError(f"wind must be X,Y,Z (three finite numbers, m/s), got {text!r}")
     return values  # type: ignore[return-value]
 
@@ -239,11 +238,12 @@ def plot_flight(flight: Flight, *, title: str | None = None):
     return fig
 
 
-def save_flight_plot(flight: Flight, out: PathLike, **kwargs) -> None:
-    """:func:`plot_flight`, saved atomically (png, pdf, svg)."""
+def save_flight_plot(flight: Flight, out: PathLike, *, outputs=None, **kwargs) -> None:
+    """:func:`plot_flight`, saved atomically (png, pdf, svg), or staged in ``outputs``
+    (:class:`pyhhpso.io.files.Outputs`)."""
     from ..viz.plots import save_figure
 
-    save_figure(plot_flight(flight, **kwargs), out)
+    save_figure(plot_flight(flight, **kwargs), out, outputs=outputs)
 
 
 __all__ = ["CONTROLLERS", "HAVE_SIM", "Flight", "exposure", "parse_wind", "plan_waypoints_of",

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._core import Trajectory
+from .._core import LIMITS, Trajectory
 from .files import PathLike, write_text_atomic
 
 DEGREE = 7
@@ -134,6 +134,11 @@ def fit_polynomials(trajectory: Trajectory, *, max_pieces: int = MAX_PIECES,
     if not 1 <= max_pieces <= MAX_PIECES:
         raise ValueError(f"max_pieces must be in 1..{MAX_PIECES}, got {max_pieces}")
     total = trajectory.duration
+    cap = LIMITS["max_trajectory_samples"]
+    if total * samples_per_second > cap:
+        raise ValueError(f"a trajectory of {total:.6g} s takes more than {cap:g} samples to fit "
+                         f"at {samples_per_second:g} Hz: too long for Crazyflie polynomials "
+                         "(a smaller --scale?)")
     n = max(4000, int(total * samples_per_second))
     t = np.linspace(0.0, total, n)
     s = trajectory.sample(t)

@@ -60,7 +60,10 @@ def remove_live_temps() -> None:
 
 
 def _new_temp(target: Path, folder: Path, suffix: str | None) -> str:
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix or ".tmp", dir=folder)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix or ".tmp", dir=folder)
+    except OSError as exc:  # the message names the output, not the temporary file
+        raise OSError(exc.errno, f"cannot write {target}: {exc.strerror}") from None
     os.close(fd)
     _LIVE_TEMPS.add(tmp)
     return tmp
@@ -72,11 +75,29 @@ def _drop_temp(tmp: str) -> None:
     _LIVE_TEMPS.discard(tmp)
 
 
+def check_output(path: PathLike) -> None:
+    """ValueError or OSError, naming ``path``, when an output cannot be written there: an
+    empty name, a missing or unwritable folder, a folder or a special file (a device, a
+    FIFO: never replaced by a regular file) in its place. Commands call it for each output
+    before their work, so a bad path fails at once, not after the work."""
+    _folder_of(path)
+
+
 def _folder_of(path: PathLike) -> tuple[Path, Path]:
-    target = Path(os.fspath(path))
+    name = os.fspath(path)
+    if not name:
+        raise ValueError("an output file must be named, got ''")
+    target = Path(name)
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
-        raise FileNotFoundError(f"cannot write {os.fspath(path)}: no such directory {folder}")
+        raise FileNotFoundError(f"cannot write {name}: no such directory {folder}")
+    if target.is_dir():
+        raise IsADirectoryError(f"cannot write {name}: it is a folder")
+    if target.exists() and not target.is_file():
+        raise ValueError(f"cannot write {name}: it is not a regular file (a device, FIFO or "
+                         "socket is never replaced)")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise PermissionError(f"cannot write {name}: folder {folder} is not writable")
     return target, folder
 
 
@@ -213,6 +234,18 @@ CSV_HEADER = ("x", "y", "z")
 _NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
 
 
+def parse_number(text: str) -> float:
+    """A decimal number as people and programs write it (``-3``, ``2.5e1``), or ValueError:
+    unlike float(), no underscores (``3_0``), no hex, no inf or nan, no surrounding junk."""
+    token = str(text).strip()
+    if not _NUMBER.fullmatch(token):
+        raise ValueError(f"not a decimal number: {text!r}")
+    value = float(token)
+    if not math.isfinite(value):
+        raise ValueError(f"not a finite number: {text!r}")
+    return value
+
+
 def _reject_constant(token: str) -> float:
     raise ValueError(f"non-finite number {token} is not allowed")
 
@@ -336,6 +369,8 @@ def read_text_file(path: PathLike, max_bytes: int = MAX_WAYPOINT_FILE_BYTES) -> 
     """The UTF-8 text of a file (see :func:`decode_text`), at most ``max_bytes`` long;
     errors name the file."""
     name = os.fspath(path)
+    if os.path.exists(name) and not os.path.isfile(name):  # a FIFO or a device never ends
+        raise ValueError(f"{name}: not a regular file (a FIFO or a device is never read)")
     with open(name, "rb") as f:
         data = f.read(max_bytes + 1)
     if len(data) > max_bytes:
@@ -370,6 +405,6 @@ def write_waypoints(path: PathLike, waypoints, **extra: Any) -> None:
         write_json_atomic(path, {"waypoints": points.tolist(), **extra})
 
 
-__all__ = ["CSV_HEADER", "MAX_WAYPOINTS", "Outputs", "atomic_path", "decode_text", "dumps_json",
+__all__ = ["check_output", "parse_number", "CSV_HEADER", "MAX_WAYPOINTS", "Outputs", "atomic_path", "decode_text", "dumps_json",
            "parse_waypoints_csv", "parse_waypoints_json", "read_text_file", "read_waypoints",
            "remove_live_temps", "write_json_atomic", "write_text_atomic", "write_waypoints"]

@@ -35,8 +35,26 @@ def _require_lcm() -> None:
                          "then reinstall hhpso)")
 
 
+#: The suffixes of the message types' channels after the base name.
+_SUFFIXES = ("", "_SUMMARY", "_BSPLINE", "_SETPOINT")
+#: LCM's longest channel name (LCM_MAX_CHANNEL_NAME_LENGTH).
+MAX_CHANNEL_LENGTH = 63
+
+
+def check_channel(base: str) -> str:
+    """``base`` if it names channels LCM and its tools take (printable ASCII without spaces,
+    short enough for every suffix), else ValueError naming it."""
+    longest = MAX_CHANNEL_LENGTH - max(len(s) for s in _SUFFIXES)
+    if not isinstance(base, str) or not base or len(base) > longest or \
+            not all("!" <= c <= "~" for c in base):
+        raise ValueError(f"LCM channel must be 1 to {longest} printable ASCII characters "
+                         f"without spaces, got {base!r}")
+    return base
+
+
 def channels(base: str = DEFAULT_CHANNEL) -> dict[str, str]:
-    """The channel of each message type for a base channel name."""
+    """The channel of each message type for a base channel name (checked)."""
+    check_channel(base)
     return {"trajectory": base, "summary": f"{base}_SUMMARY", "bspline": f"{base}_BSPLINE",
             "setpoint": f"{base}_SETPOINT"}
 
@@ -47,7 +65,7 @@ def publish_plan(url: str, result: Result, trajectory: Trajectory,
     ``udpm://239.255.76.67:7667?ttl=0``). ValueError with one line for a malformed or
     unreachable URL."""
     _require_lcm()
-    _core.lcm_publish_plan(url, channel, result, trajectory, float(rate_hz))
+    _core.lcm_publish_plan(url, check_channel(channel), result, trajectory, float(rate_hz))
 
 
 def write_log(path: PathLike, result: Result, trajectory: Trajectory,
@@ -58,8 +76,8 @@ def write_log(path: PathLike, result: Result, trajectory: Trajectory,
     _require_lcm()
     if start_utime is None:
         start_utime = int(time.time() * 1e6)
-    return _core.lcm_write_log(os.fspath(path), channel, result, trajectory, float(rate_hz),
-                               int(start_utime))
+    return _core.lcm_write_log(os.fspath(path), check_channel(channel), result, trajectory,
+                               float(rate_hz), int(start_utime))
 
 
 def read_log(path: PathLike, channel: str = DEFAULT_CHANNEL) -> dict[str, Any]:
@@ -93,7 +111,7 @@ def read_log(path: PathLike, channel: str = DEFAULT_CHANNEL) -> dict[str, Any]:
     return out
 
 
-__all__ = ["DEFAULT_CHANNEL", "DEFAULT_RATE_HZ", "channels", "publish_plan", "publish_plan_of", "read_log",
+__all__ = ["DEFAULT_CHANNEL", "DEFAULT_RATE_HZ", "MAX_CHANNEL_LENGTH", "channels", "check_channel", "publish_plan", "publish_plan_of", "read_log",
            "write_log"]
 
 

@@ -287,6 +287,8 @@ def plot_trajectory_limits(samples: dict, vehicle, *, title: str | None = None) 
     return fig
 
 
-def save_trajectory_plot(samples: dict, vehicle, out: PathLike, **kwargs: Any) -> None:
-    """Draw :func:`plot_trajectory_limits` into ``out`` (png, pdf, svg; atomically)."""
-    save_figure(plot_trajectory_limits(samples, vehicle, **kwargs), out)
+def save_trajectory_plot(samples: dict, vehicle, out: PathLike, *, outputs=None,
+                         **kwargs: Any) -> None:
+    """Draw :func:`plot_trajectory_limits` into ``out`` (png, pdf, svg; atomically, or staged
+    in ``outputs`` as :func:`save_figure` does)."""
+    save_figure(plot_trajectory_limits(samples, vehicle, **kwargs), out, outputs=outputs)

@@ -59,7 +59,9 @@ def scenario_summary(scenario: Scenario) -> str:
     for k, z in enumerate(s.no_fly_zones):
         c = z.center
         if z.shape_name == "box":
-            shape = (f"box {z.length:.1f} x {z.width:.1f} m, yaw {math.degrees(z.yaw):.0f} deg")
+            # The yaw as the geometry sees it: any finite angle, shown in (-180, 180].
+            yaw = math.degrees(math.remainder(z.yaw, 2 * math.pi))
+            shape = f"box {z.length:.1f} x {z.width:.1f} m, yaw {yaw:.0f} deg"
         elif z.shape_name == "cylinder":
             shape = f"cylinder radius {z.radius:.1f} m"
         else:

@@ -115,3 +115,76 @@ def test_ctrl_c_stops_bench_and_its_workers_and_leaves_no_output(tmp_path, to_gr
     assert err.strip().splitlines() == ["Error: interrupted by SIGINT"]
     assert not [w for w in workers if _alive(w)]
     assert not out.exists()
+
+
+@pytest.fixture(scope="module")
+def plan_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("plan") / "plan.json"
+    assert run("plan", "--scenario", "1", "-o", path).code == 0
+    return path
+
+
+# Each command with one good output and one bad option: exit 2, one line, nothing written,
+# nothing on stdout (no result line), whatever the bad option is.
+@pytest.mark.parametrize("command, bad", [
+    (("plan", "--scenario", "1", "-o", "{ok}"), ("--plot", "x.txt")),
+    (("plan", "--scenario", "1", "--plot", "{ok}.png"), ("-o", "")),
+    (("export", "{plan}", "--format", "csv", "-o", "{ok}"), ("--plot", "x.txt")),
+    (("export", "{plan}", "--format", "lcm-log", "-o", "{ok}"), ("--channel", "bad\nchan")),
+    (("export", "{plan}", "--format", "crazyflie", "-o", "{ok}"), ("--scale", "1e5")),
+    (("simulate", "{plan}", "-o", "{ok}"), ("--plot", "x.txt")),
+    (("simulate", "{plan}", "--plot", "{ok}.png"), ("-o", "/nonexistent/x.csv")),
+    (("fly", "--scenario", "1", "--save-plan", "{ok}"), ("--step", "0")),
+    (("fly", "--scenario", "1", "--save-plan", "{ok}"), ("--wind", "1,2")),
+    (("fly", "--scenario", "1", "--save-plan", "{ok}"), ("--gusts", "1e300")),
+    (("fly", "--scenario", "1", "--save-plan", "{ok}"), ("--controller", "pid")),
+    (("fly", "--scenario", "1", "--save-plan", "{ok}"), ("--plot", "x.txt")),
+    (("fly", "--scenario", "1", "--save-plan", "{ok}"), ("-o", "/nonexistent/x.csv")),
+    (("mission", "--scenario", "1", "--checkpoints", "30,70,10", "--plot", "{ok}.png"),
+     ("-o", "/nonexistent/x.csv")),
+    (("mission", "--scenario", "1", "--checkpoints", "30,70,10", "-o", "{ok}"),
+     ("--plot", "x.txt")),
+], ids=lambda v: " ".join(v).replace("{", "").replace("}", ""))
+def test_a_failed_command_writes_nothing_and_prints_no_result(tmp_path, plan_file, command, bad):
+    ok = tmp_path / "out"
+    args = [a.format(ok=ok, plan=plan_file) for a in command] + list(bad)
+    r = run(*args)
+    assert r.code == 2, (r.code, r.out, r.err)
+    assert r.out == "" and len(r.err.strip().splitlines()) == 1, (r.out, r.err)
+    assert not list(tmp_path.iterdir()), list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (("mission", "--scenario", "1", "--checkpoints", "3_0,70,10"), "3_0"),
+    (("simulate", "{plan}", "--wind", "1_0,0,0"), "1_0"),
+    (("plan", "--scenario", "1", "-o", "/dev/null"), "not a regular file"),
+    (("plan", "--scenario", "1", "-o", "/proc/version"), "/proc/version"),
+])
+def test_messages_name_what_was_given(plan_file, args, fragment):
+    r = run(*[a.format(plan=plan_file) for a in args])
+    assert_one_line_error(r, fragment)
+    assert ".tmp" not in r.err  # never an internal temporary file
+
+
+def test_a_fifo_is_refused_instead_of_blocking(tmp_path, plan_file):
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    for args in (("export", fifo, "--format", "csv", "-o", tmp_path / "x.csv"),
+                 ("simulate", fifo), ("simulate", plan_file, "--vehicle", fifo),
+                 ("plan", "--scenario", fifo)):
+        r = run(*args)
+        assert r.code == 2, (args, r.err)
+        assert "regular file" in r.err or "no such file" in r.err, r.err
+
+
+def test_a_polygon_with_a_repeated_vertex_is_named_as_such():
+    with pytest.raises(ValueError, match=r"vertices\[2\] repeats vertices\[1\]"):
+        pyhhpso.NoFlyZone.polygon(np.array([[40, 40], [60, 40], [60, 40], [60, 60], [40, 60.0]]))
+
+
+def test_an_absurd_yaw_shows_as_the_geometry_sees_it(tmp_path):
+    path = tmp_path / "yaw.json"
+    path.write_text('{"start": [5, 5, 10], "goal": [95, 95, 10], "no_fly_zones": '
+                    '[{"shape": "box", "center": [50, 50], "size": [4, 4], "yaw": 1e308}]}')
+    r = run("scenario", "show", path)
+    assert r.code == 0 and "inf" not in r.out and "yaw" in r.out

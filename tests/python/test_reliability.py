@@ -316,29 +316,24 @@ def test_path_file_integers_too_large(tmp_path):
 @pytest.mark.parametrize("sig, code, name", [(signal.SIGINT, 130, "SIGINT"),
                                              (signal.SIGTERM, 143, "SIGTERM")])
 def test_cli_signal_gives_one_line_and_exit_code(tmp_path, sig, code, name):
-    fifo = tmp_path / "fifo.csv"
-    os.mkfifo(fifo)  # opening it blocks: the command is busy when the signal comes
-    p = subprocess.Popen([hhpso_executable(), "evaluate", "1", str(fifo)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    # Wait until the command opens the FIFO (its signal handlers are in place by then: a
-    # fixed sleep raced the interpreter's start on a loaded machine): a non-blocking writer
-    # can open it only once a reader has. Holding it open, the command blocks reading.
-    deadline = time.monotonic() + TIMEOUT
-    writer = None
-    while writer is None:
-        try:
-            writer = os.open(fifo, os.O_WRONLY | os.O_NONBLOCK)
-        except OSError:
-            assert p.poll() is None and time.monotonic() < deadline, "the command never opened the FIFO"
-            time.sleep(0.02)
+    plan = tmp_path / "plan.json"
+    assert run("plan", "--scenario", "1", "-o", plan).code == 0
+    # A flight of millions of steps with a progress bar: once the bar shows (the signal
+    # handlers are in place and the flight is under way), the signal comes.
+    p = subprocess.Popen([hhpso_executable(), "simulate", str(plan), "--step", "1e-5",
+                          "--progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
     try:
-        time.sleep(0.2)
+        first = p.stderr.read(1)
+        assert first, "the flight never started"
         p.send_signal(sig)
         out, err = p.communicate(timeout=TIMEOUT)
     finally:
-        os.close(writer)
+        if p.poll() is None:
+            p.kill()
     assert p.returncode == code, (p.returncode, err)
-    assert err.strip().splitlines() == [f"Error: interrupted by {name}"]
+    assert (first + err).strip().splitlines()[-1] == f"Error: interrupted by {name}"
+    assert out == ""
 
 
 def test_sigterm_removes_staged_outputs(tmp_path):
