@@ -65,6 +65,7 @@ void bind_limits(py::module_& m) {
   d["max_trajectory_grid_intervals"] = Limits::kMaxTrajectoryGridIntervals;
   d["max_trajectory_samples"] = Limits::kMaxTrajectorySamples;
   d["max_bench_runs"] = Limits::kMaxBenchRuns;
+  d["ray_connect_seconds"] = Limits::kRayConnectSeconds;
   d["max_json_depth"] = Limits::kMaxJsonDepth;
   d["max_json_array_items"] = Limits::kMaxJsonArrayItems;
   d["max_json_values"] = Limits::kMaxJsonValues;

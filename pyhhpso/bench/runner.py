@@ -17,6 +17,7 @@ cluster.
 from __future__ import annotations
 
 import concurrent.futures
+import contextlib
 import csv
 import hashlib
 import io as _io
@@ -35,7 +36,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
 from ..io import files as _hio
-from .._core import Scenario
+from .._core import LIMITS, Scenario
 from ..planner import ALGORITHMS, plan
 from ..scenarios import load_scenario
 
@@ -266,6 +267,43 @@ def _stop_pool(pool: concurrent.futures.ProcessPoolExecutor) -> None:
     pool.shutdown(wait=True)
 
 
+@contextlib.contextmanager
+def _captured_stderr():
+    """Send what is written to file descriptor 2 (C++ code included) to a temporary file
+    for the body; yields the list of its non-empty lines, filled when the body ends."""
+    lines: list[str] = []
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield lines
+        finally:
+            sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            lines.extend(line for line in sink.read().decode(errors="replace").splitlines()
+                         if line.strip())
+
+
+#: What an HTTP/2 client sends first (RFC 9113, 3.4), then an empty SETTINGS frame.
+_HTTP2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + b"\x00\x00\x00\x04\x00\x00\x00\x00\x00"
+
+
+def _answers_http2(conn: socket.socket) -> bool:
+    """Whether the peer answers an HTTP/2 preface with a SETTINGS frame, as every gRPC
+    server (Ray's GCS and its client server) does; a plain HTTP/1 server does not."""
+    conn.sendall(_HTTP2_PREFACE)
+    header = b""
+    while len(header) < 9:
+        chunk = conn.recv(9 - len(header))
+        if not chunk:
+            return False
+        header += chunk
+    return header[3] == 0x04  # the frame type: SETTINGS
+
+
 def _check_reachable(address: str, timeout_s: float = 3.0) -> None:
     """Fail fast with one line if a host:port Ray address does not answer (ray.init would
     otherwise retry for a long time)."""
@@ -282,11 +320,13 @@ def _check_reachable(address: str, timeout_s: float = 3.0) -> None:
         raise ValueError(f"Ray address must be HOST:PORT, ray://HOST:PORT or auto, got "
                          f"{address!r}") from None
     try:
-        with socket.create_connection((host, port_number), timeout=timeout_s):
-            pass
+        with socket.create_connection((host, port_number), timeout=timeout_s) as conn:
+            speaks_grpc = _answers_http2(conn)
     except OSError as exc:
         reason = exc.strerror or str(exc) or type(exc).__name__
         raise ValueError(f"cannot reach the Ray cluster at {address}: {reason}") from None
+    if not speaks_grpc:  # Ray would wait on it for minutes
+        raise ValueError(f"{address} answers, but not as a Ray cluster (no gRPC there)")
 
 
 class RayExecutor:
@@ -308,8 +348,10 @@ class RayExecutor:
     def __enter__(self) -> "RayExecutor":
         if self.address:
             _check_reachable(self.address)
-        # Quiet: no usage-stats notice, no INFO logs, no worker output.
+        # Quiet: no usage-stats notice, no INFO logs, no worker output; and a join that
+        # gives up after LIMITS' seconds (Ray retries about once a second).
         os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+        os.environ.setdefault("RAY_NUM_REDIS_GET_RETRIES", str(int(LIMITS["ray_connect_seconds"])))
         try:
             import ray  # noqa: PLC0415 - optional dependency
         except ImportError:
@@ -330,12 +372,14 @@ class RayExecutor:
             here = os.getcwd()
             try:
                 os.chdir(tempfile.gettempdir())
-                ray.init(**kwargs)
+                with _captured_stderr() as noise:  # Ray's C++ core logs each retry there
+                    ray.init(**kwargs)
             except Exception as exc:  # noqa: BLE001 - ray raises many kinds; one line
                 where = f" at {self.address}" if self.address else ""
-                raise ValueError(f"cannot start or join Ray{where}: "
-                                 f"{' '.join(str(exc).split()) or type(exc).__name__}") \
-                    from None
+                last = noise[-1].split("] ", 1)[-1] if noise else ""
+                reason = " ".join(str(exc).split()) or type(exc).__name__
+                raise ValueError(f"cannot start or join Ray{where}: {reason}"
+                                 + (f" ({last})" if last else "")) from None
             finally:
                 os.chdir(here)
             self._started = True

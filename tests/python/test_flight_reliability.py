@@ -188,3 +188,23 @@ def test_an_absurd_yaw_shows_as_the_geometry_sees_it(tmp_path):
                     '[{"shape": "box", "center": [50, 50], "size": [4, 4], "yaw": 1e308}]}')
     r = run("scenario", "show", path)
     assert r.code == 0 and "inf" not in r.out and "yaw" in r.out
+
+
+def test_ray_at_an_address_that_is_not_ray_fails_in_one_line():
+    pytest.importorskip("ray")
+    import http.server
+    import threading
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), http.server.BaseHTTPRequestHandler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        address = f"127.0.0.1:{server.server_address[1]}"
+        p = subprocess.run([hhpso_executable(), "bench", "--runs", "1", "--scenarios", "1",
+                            "--algorithms", "hhpso", "--mode", "strict", "--ray", address],
+                           capture_output=True, text=True, timeout=120)  # a hang fails here
+    finally:
+        server.shutdown()
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and address in lines[0], p.stderr

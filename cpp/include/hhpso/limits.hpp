@@ -120,6 +120,9 @@ struct Limits {
   /// Plans of one bench (scenarios × algorithms × modes × runs): each keeps its result (about
   /// a kilobyte) until the tables are written. Its worker processes: kMaxThreads.
   static constexpr std::int64_t kMaxBenchRuns = 1000000;
+  /// Seconds `hhpso bench --ray ADDRESS` tries to join a cluster (Ray's own default is 20:
+  /// a wrong address should fail in one line, soon).
+  static constexpr int kRayConnectSeconds = 5;
 
   // --- scenario documents ------------------------------------------------------------------
   /// Nesting of JSON objects and arrays (the scenario format needs 4).
