@@ -9,6 +9,8 @@ from typing import Callable, Iterable, Sequence
 
 import click
 
+from .view import VIEW_OPTION
+
 
 def apply_options(options: Sequence[Callable], f: Callable) -> Callable:
     """``f`` with the click ``options``, in the order given (the first one shown first)."""
@@ -65,6 +67,7 @@ OUTPUT_OPTIONS = [
                  metavar="flight.png", callback=_image_name,
                  help="Draw the planned and the flown path (top view, altitude) and the "
                       "tracking error over time (png, pdf, svg)."),
+    VIEW_OPTION,
     click.option("--json", "as_json", is_flag=True, help="Print the report as JSON."),
 ]
 
@@ -91,7 +94,7 @@ def echo_report(report: dict, as_json: bool, headline: Iterable[str],
     """Print a flight report (a flight's or a mission's, with the keys they share): as JSON,
     or the ``headline`` lines, the tracking, final distance, clearance and no-fly-zone
     lines every flight report has, and the ``details``; the files written (``output``,
-    ``plot``) named on stderr."""
+    ``plot``, ``view``) named on stderr."""
     if as_json:
         click.echo(json.dumps(report, indent=2))
         return
@@ -106,7 +109,7 @@ def echo_report(report: dict, as_json: bool, headline: Iterable[str],
                f"no-fly-zone intrusions {r['zone_intrusions']}")
     for line in details:
         click.echo(line)
-    for key in ("output", "plot"):
+    for key in ("output", "plot", "view"):
         if key in report:
             click.echo(f"wrote {report[key]}", err=True)
 

@@ -40,7 +40,8 @@ def zone_margin(text: str, vehicle: str) -> float:
               metavar="plan.json", help="Also write the plan's result JSON.")
 def command(vehicle: str, wind: tuple | None, gusts: float, gust_time: float,
             controller: str | None, step: float, history_rate: float,
-            output: str | None, plot: str | None, as_json: bool, zone_margin_text: str,
+            output: str | None, plot: str | None, view: str | None, as_json: bool,
+            zone_margin_text: str,
             save_plan: str | None, **plan_options) -> int:
     """Plan a path (as `hhpso plan`, same options) and fly it on the simulated quadrotor
     (as `hhpso simulate`). The plan keeps the vehicle's collision radius from every
@@ -78,7 +79,7 @@ def command(vehicle: str, wind: tuple | None, gusts: float, gust_time: float,
                    f", fitness {result.fitness:.4f}, zone margin {margin:g} m")
     return fly_and_report(result, s, vehicle, wind, step, history_rate, output, plot, as_json,
                           extra, live, gusts=gusts, gust_time=gust_time, seed=seed,
-                          controller=controller)
+                          controller=controller, view=view)
 
 
 # The planning options, the very ones of `hhpso plan`.

@@ -23,6 +23,7 @@ COMMANDS = [
     "fly",
     "sim",
     "mission",
+    "view",
 ]
 
 

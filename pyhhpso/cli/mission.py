@@ -42,7 +42,7 @@ from .flight import echo_report, flight_options
 def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_radius: float,
             turn_margin_deg: float, no_lead_in: bool, from_rest: bool, algorithm: str,
             seed: int, time_budget_ms: float | None, wind: tuple | None, step: float,
-            output: str | None, plot: str | None, as_json: bool) -> int:
+            output: str | None, plot: str | None, view: str | None, as_json: bool) -> int:
     """Fly start -> A -> B -> ... (--loops times) on the simulated quadrotor with
     replanning in the loop, as in the paper's Crazyflie experiment: when the vehicle comes
     within the capture radius of the checkpoint it flies to, a new leg is planned from its
@@ -104,6 +104,11 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
         if plot is not None:
             mission.save_mission_plot(m, plot, outputs=out)
             report["plot"] = plot
+        if view is not None:
+            from pyhhpso.viz.view3d import write_view
+
+            write_view(view, world, mission=m, outputs=out)
+            report["view"] = view
     r = report
     echo_report(report, as_json, [
         f"mission: {r['checkpoints_visited']} of {r['legs_planned']} checkpoints visited "

@@ -10,6 +10,8 @@ import pyhhpso
 from pyhhpso.io.files import Outputs
 from pyhhpso.viz.report import evaluation_report
 
+from .view import VIEW_OPTION
+
 
 @click.command("plan")
 @click.option("--scenario", "scenario", default="4", show_default=True, metavar="1|2|3|4|FILE",
@@ -44,6 +46,7 @@ from pyhhpso.viz.report import evaluation_report
 @click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
               metavar="plan.png", help="Draw the path over the top view and its altitude "
                                        "profile against the terrain (png, pdf, svg).")
+@VIEW_OPTION
 @click.option("--json", "as_json", is_flag=True, help="Print the result JSON.")
 @click.option("--lcm-url", "lcm_url", default=None, metavar="URL",
               help="Publish the plan summary, B-spline and sampled trajectory (generic "
@@ -53,7 +56,7 @@ from pyhhpso.viz.report import evaluation_report
 def command(scenario: str, algorithm: str, seed: int, particles: int, iterations: int,
             waypoints: int | None, control_points: int | None, time_budget_ms: float | None,
             until_strict: bool, restarts: int, threads: int, paper: bool, output: str | None, plot: str | None,
-            as_json: bool, lcm_url: str | None = None,
+            view: str | None, as_json: bool, lcm_url: str | None = None,
             lcm_channel: str = "HHPSO_TRAJECTORY") -> None:
     """Plan a path from start to goal in a scenario.
 
@@ -102,6 +105,10 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
             from pyhhpso.viz.plots import save_plan_plot  # matplotlib only when plotting
 
             save_plan_plot(s, result.waypoints, plot, title=title, outputs=out)
+        if view is not None:
+            from pyhhpso.viz.view3d import write_view
+
+            write_view(view, s, plan=result, outputs=out)
     reasons = [] if result.strict_success else pyhhpso.explain(s, result)
     if as_json:
         if reasons:  # a key of its own, next to the result's
@@ -123,6 +130,6 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
         click.echo("not strict because:")
         for r in reasons:
             click.echo(f"  - {r.message}")
-    for path, what in ((output, "result"), (plot, "plot")):
+    for path, what in ((output, "result"), (plot, "plot"), (view, "view")):
         if path is not None:
             click.echo(f"wrote {what} {path}", err=True)

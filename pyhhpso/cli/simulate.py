@@ -102,10 +102,13 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
                    history_rate: float, output: str | None, plot: str | None, as_json: bool,
                    extra: dict | None = None, live: dict | None = None, *,
                    gusts: float = 0.0, gust_time: float = 2.0, seed: int = 0,
-                   controller: str | None = None) -> int:
+                   controller: str | None = None, view: str | None = None) -> int:
     """Simulate, write what was asked and print the report; exit status 0 if the flight
     completed, 1 on a crash or a divergence. ``live``: the LIVE_OPTIONS."""
     from pyhhpso.flight import sim
+    from pyhhpso.io.files import Outputs
+    from pyhhpso.viz.plots import image_format
+    from pyhhpso.viz.view3d import write_view
 
     if not history_rate > 0:
         raise click.BadParameter(f"must be > 0, got {history_rate}", param_hint="--rate")
@@ -126,14 +129,18 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
                           seed=seed, controller=controller, callback=callback,
                           callback_rate=callback_rate)
     report = dict(extra or {}, **flight.report, **finish(flight.report))
-    if output is not None:
-        sim.write_flight_csv(output, flight)
-        report["output"] = output
-    if plot is not None:
-        r = flight.report
-        sim.save_flight_plot(flight, plot, title=(
-            f"{flight.scenario.name}: {r['vehicle']} (scale {r['scale']:g}), {r['outcome']}"))
-        report["plot"] = plot
+    with Outputs() as out:  # the command's files land together at the end, or none of them
+        if output is not None:
+            sim.write_flight_csv(out.path(output), flight)
+            report["output"] = output
+        if plot is not None:
+            r = flight.report
+            sim.save_flight_plot(flight, out.path(plot, suffix="." + image_format(plot)), title=(
+                f"{flight.scenario.name}: {r['vehicle']} (scale {r['scale']:g}), {r['outcome']}"))
+            report["plot"] = plot
+        if view is not None:
+            write_view(view, flight.scenario, plan=plan, flight=flight, outputs=out)
+            report["view"] = view
     r = report
     unit = length_unit(r["scale"])
     gust_text = (f", gusts {r['gust_intensity_m_s']:g} m/s seed {r['seed']}"
@@ -165,7 +172,8 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
 @sim_options
 def command(plan_file: str, scenario: str | None, vehicle: str, wind: tuple | None, gusts: float,
             gust_time: float, controller: str | None, step: float, history_rate: float,
-            output: str | None, plot: str | None, as_json: bool, seed: int, **live) -> int:
+            output: str | None, plot: str | None, view: str | None, as_json: bool, seed: int,
+            **live) -> int:
     """Fly a plan (written by `hhpso plan -o PLAN.json`) on a physically simulated
     quadrotor (ODE): the plan timed for the vehicle as by `hhpso export`, tracked by the
     profile's controller (geometric SE(3), or the Crazyflie firmware's Mellinger one),
@@ -189,4 +197,4 @@ def command(plan_file: str, scenario: str | None, vehicle: str, wind: tuple | No
     result = read_plan(plan_file)
     return fly_and_report(result, scenario, vehicle, wind, step, history_rate, output, plot,
                           as_json, live=live, gusts=gusts, gust_time=gust_time, seed=seed,
-                          controller=controller)
+                          controller=controller, view=view)

@@ -19,7 +19,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .._core import Scenario
+from .._core import CostModel, Scenario
 from ..evaluate import as_points, evaluate
 from ..scenarios import ScenarioLike, load_scenario
 
@@ -233,4 +233,83 @@ def explain(scenario: ScenarioLike, result) -> list[Reason]:
     return reasons
 
 
-__all__ = ["Reason", "explain"]
+#: The constraints a waypoint is measured against (:func:`explain_waypoints`): what each
+#: is called in words, and the unit of its value g (<= 0 holds).
+_WAYPOINT_CONSTRAINTS = {"g1_climb": ("climb slope", ""), "g2_glide": ("glide slope", ""),
+                         "g3_turn": ("turn", " rad"), "g4_altitude": ("height above terrain", " m"),
+                         "h1_nfz": ("no-fly zone", "")}
+
+
+@dataclass
+class WaypointMargin:
+    """How close one waypoint of a path comes to breaking each constraint.
+
+    ``constraints`` maps the names of :class:`Evaluation` (g1_climb, g2_glide: the segment
+    from this waypoint, the goal's the one into it; g3_turn, g4_altitude, h1_nfz: at the
+    interior waypoints only, which they constrain) to the core's value for this waypoint,
+    <= 0 when it holds. ``headroom`` is the share of each limit left (g over the limit:
+    α(z), |β(z)|, θ_max, H_safe; < 0 broken; -1 inside a zone), ``closest`` the constraint
+    with the least of it."""
+
+    index: int
+    altitude: float
+    clearance: float
+    constraints: dict
+    headroom: dict
+    closest: str
+    end: str | None = None
+
+    @property
+    def broken(self) -> bool:
+        return self.headroom[self.closest] < 0
+
+    def describe(self) -> list[str]:
+        """The waypoint in words, one line each: which, where, the closest constraint."""
+        name = self.closest
+        label, unit = _WAYPOINT_CONSTRAINTS[name]
+        g = self.constraints[name]
+        if name == "h1_nfz" and g > 0:
+            closest = "breaks it: inside a no-fly zone (h1_nfz = 1)"
+        elif self.broken:
+            closest = f"breaks the {label}: {name} = {g:.3g}{unit} > 0"
+        else:
+            closest = (f"closest to breaking: the {label}, {name} = {g:.3g}{unit} "
+                       f"({100 * self.headroom[name]:.0f} % of the limit left)")
+        return [f"waypoint {self.index}" + (f" ({self.end})" if self.end else ""),
+                f"altitude {self.altitude:.1f} m, clearance {self.clearance:.1f} m above terrain",
+                closest]
+
+
+def explain_waypoints(scenario: ScenarioLike, waypoints) -> list[WaypointMargin]:
+    """One :class:`WaypointMargin` per waypoint of a path: the core's evaluation
+    (:func:`pyhhpso.evaluate`) of the segment that leaves the waypoint (slopes) and of the
+    waypoint between its neighbours (turn, clearance, zones), so each number is the one the
+    planner's constraints see there."""
+    s = load_scenario(scenario)
+    w = as_points(getattr(waypoints, "waypoints", waypoints))
+    model = CostModel(s)
+    lim = s.limits
+    clearance = w[:, 2] - np.asarray(s.terrain.heights(w)).ravel()
+    n = len(w)
+    out = []
+    for i in range(n):
+        a = min(i, n - 2)
+        segment = evaluate(model, w[a:a + 2], strict=False)
+        g = {"g1_climb": segment.g1_climb, "g2_glide": segment.g2_glide}
+        limit = {"g1_climb": lim.max_climb(float(w[a, 2])),
+                 "g2_glide": -lim.min_glide(float(w[a, 2]))}
+        if 0 < i < n - 1:
+            here = evaluate(model, w[i - 1:i + 2], strict=False)
+            g.update(g3_turn=here.g3_turn, g4_altitude=here.g4_altitude, h1_nfz=here.h1_nfz)
+            limit.update(g3_turn=lim.theta_max, g4_altitude=lim.h_safe)
+        headroom = {k: -float(g[k]) / max(abs(v), 1e-12) for k, v in limit.items()}
+        if "h1_nfz" in g:
+            headroom["h1_nfz"] = -1.0 if g["h1_nfz"] > 0 else math.inf
+        closest = min(headroom, key=headroom.get)
+        out.append(WaypointMargin(i, float(w[i, 2]), float(clearance[i]),
+                                  {k: float(v) for k, v in g.items()}, headroom, closest,
+                                  "start" if i == 0 else "goal" if i == n - 1 else None))
+    return out
+
+
+__all__ = ["Reason", "WaypointMargin", "explain", "explain_waypoints"]

@@ -24,6 +24,8 @@ MISSILE_COLOR = "tab:red"
 ZONE_COLOR = "tab:purple"
 PATH_COLOR = "tab:blue"
 FLOWN_COLOR = "k"
+#: The terrain's colormap (the 3D view takes it too).
+TERRAIN_CMAP = "terrain"
 
 
 def new_figure(size: tuple[float, float] = (7.0, 6.2)) -> Figure:
@@ -48,7 +50,7 @@ def draw_scenario(ax, scenario: Scenario, path=None, *, path_label: str = "path"
     if not t.is_flat:
         extent = (t.x0, t.x0 + t.width, t.y0, t.y0 + t.depth)
         grid = t.grid
-        image = ax.imshow(grid, origin="lower", extent=extent, cmap="terrain",
+        image = ax.imshow(grid, origin="lower", extent=extent, cmap=TERRAIN_CMAP,
                           interpolation="bilinear", alpha=0.85, zorder=0)
         artists["terrain"].append(image)
         if contours and grid.max() > grid.min():
