@@ -286,22 +286,25 @@ def mission_view_of(mission, scenario: Scenario, checkpoints=None,
                     capture_radius: float = 3.0) -> MissionView:
     """A :class:`pyhhpso.flight.mission.Mission`, or a mission CSV with the ``checkpoints``
     it flew to (scenario m) and its capture radius, as a :class:`MissionView`."""
-    if isinstance(mission, (str, os.PathLike)):
-        from ..flight.mission import checkpoint_label
+    from ..flight.mission import checkpoint_label
 
+    if isinstance(mission, (str, os.PathLike)):
         flown = read_flight_csv(mission, scenario, mission=True)
         points = np.zeros((0, 3)) if checkpoints is None else np.asarray(checkpoints, float)
-        return MissionView(flown, [], points.reshape(-1, 3),
-                           [checkpoint_label(k) for k in range(len(points))], capture_radius)
-    return MissionView(flown_path_of(mission), [leg.result.waypoints for leg in mission.legs],
-                       np.asarray(mission.checkpoints), list(mission.labels),
-                       float(mission.capture_radius))
+        plans, radius = [], capture_radius
+    else:
+        flown, points = flown_path_of(mission), np.asarray(mission.checkpoints)
+        plans, radius = [leg.result.waypoints for leg in mission.legs], mission.capture_radius
+    points = points.reshape(-1, 3)
+    return MissionView(flown, plans, points, [checkpoint_label(k) for k in range(len(points))],
+                       float(radius))
 
 
 # --- the figure ---------------------------------------------------------------------------
 
 def _mesh(go, vertices, triangles, *, name, color, opacity, layer, count, hover,
           showlegend=True, legendgroup=None):
+    vertices = vertices.astype(np.float32)  # drawn, not measured: half the bytes of float64
     return go.Mesh3d(x=vertices[:, 0], y=vertices[:, 1], z=vertices[:, 2],
                      i=triangles[:, 0], j=triangles[:, 1], k=triangles[:, 2],
                      color=color, opacity=opacity, flatshading=True, name=name,
@@ -386,7 +389,7 @@ def _terrain_trace(go, s: Scenario):
     scale = [[t, "#%02x%02x%02x" % tuple(int(255 * c) for c in cmap(0.2 + 0.6 * t)[:3])]
              for t in np.linspace(0.0, 1.0, 9)]
     kind = "flat" if stride == 0 else ("full grid" if stride == 1 else f"every {stride}th node")
-    return go.Surface(x=xs, y=ys, z=heights, colorscale=scale, showscale=False, name="terrain",
+    return go.Surface(x=xs, y=ys, z=heights.astype(np.float32), colorscale=scale, showscale=False, name="terrain",
                       showlegend=True, legendgroup="terrain", opacity=1.0,
                       hovertemplate="terrain %{z:.1f} m at (%{x:.1f}, %{y:.1f})<extra></extra>",
                       lighting={"ambient": 0.6, "diffuse": 0.8},
@@ -422,7 +425,7 @@ def _threat_traces(go, s: Scenario):
             continue
         what = kind[:-1]
         parts = [(*sphere_mesh(site.position, site.range),
-                  f"{what} {k}: range {site.range:g} m about {_xyz(site.position)}")
+                  f"{what} {k}: range {site.range:g} m")
                  for k, site in enumerate(sites)]
         v, t, hover = _merged(parts)
         traces.append(_mesh(go, v, t, name=f"{what} ranges ({len(sites)})", color=color,
@@ -450,7 +453,7 @@ def _plan_traces(go, s: Scenario, result: Result):
     samples = min(len(w) * SPLINE_SAMPLES_PER_WAYPOINT, 4000)
     curve = BSpline(len(control), samples).evaluate(control)
     margins = explain_waypoints(s, w)
-    hover = [m.describe() for m in margins]
+    hover = ["<br>".join(m.describe()) for m in margins]
     return [
         go.Scatter3d(x=curve[:, 0], y=curve[:, 1], z=curve[:, 2], mode="lines",
                      name="plan (B-spline)", legendgroup="plan", hoverinfo="skip",
@@ -483,8 +486,10 @@ def _flown_traces(go, flown: FlownPath, layer: str, show_reference: bool):
         legendgroup=layer, hovertext=hover, hoverinfo="text",
         line={"color": e, "colorscale": "Viridis", "width": 6, "cmin": 0.0,
               "cmax": float(max(flown.error.max(), 1e-9)),
-              "colorbar": {"title": {"text": "tracking error<br>(vehicle m)"},
-                           "len": 0.5, "x": 1.0}},
+              # Bottom left, clear of the legend (top right).
+              "colorbar": {"title": {"text": "tracking error<br>(vehicle m)"}, "len": 0.4,
+                           "x": 0.01, "xanchor": "left", "y": 0.02, "yanchor": "bottom",
+                           "thickness": 15}},
         meta={"layer": f"{layer} flown", "count": len(keep), "samples": len(flown.error),
               "scale": flown.scale})]
     if show_reference:
