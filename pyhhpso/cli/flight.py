@@ -9,6 +9,7 @@ from typing import Callable, Iterable, Sequence
 
 import click
 
+from .outputs import checked_output
 from .view import VIEW_OPTION
 
 
@@ -36,16 +37,10 @@ def _wind(ctx, param, value: str | None):
         raise click.BadParameter(str(exc)) from None
 
 
-def _image_name(ctx, param, value: str | None) -> str | None:
-    # A bad image name fails before the flight, not after it.
-    if value is not None:
-        from pyhhpso.viz.plots import image_format
+def _image_format(name: str) -> str:
+    from pyhhpso.viz.plots import image_format  # matplotlib only when a plot is asked for
 
-        try:
-            image_format(value)
-        except ValueError as exc:
-            raise click.BadParameter(str(exc)) from None
-    return value
+    return image_format(name)
 
 
 #: The vehicle and the world it flies in; ``--wind`` reaches the command as (x, y, z) or None.
@@ -64,7 +59,7 @@ OUTPUT_OPTIONS = [
     click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
                  metavar="flight.csv", help="Write the state history as CSV."),
     click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
-                 metavar="flight.png", callback=_image_name,
+                 metavar="flight.png", callback=checked_output(_image_format),
                  help="Draw the planned and the flown path (top view, altitude) and the "
                       "tracking error over time (png, pdf, svg)."),
     VIEW_OPTION,

@@ -9,17 +9,22 @@ import click
 
 from pyhhpso.io.files import Outputs
 
+from .outputs import checked_output
 
-def _view_name(ctx, param, value: str | None) -> str | None:
-    # A name the view cannot be written to fails before the work, not after it.
-    if value is not None:
-        from pyhhpso.viz.view3d import check_view_path
 
-        try:
-            check_view_path(value)
-        except ValueError as exc:
-            raise click.BadParameter(str(exc)) from None
-    return value
+def _view_path(name: str) -> str:
+    from pyhhpso.viz.view3d import check_view_path  # plotly only when a view is asked for
+
+    return check_view_path(name)
+
+
+def _png_path(name: str) -> str:
+    from pyhhpso.viz.view3d import check_png_path
+
+    return check_png_path(name)
+
+
+_view_name = checked_output(_view_path)
 
 
 #: ``--view FILE.html`` of ``hhpso plan``, ``fly``, ``simulate`` and ``mission``.
@@ -27,12 +32,6 @@ VIEW_OPTION = click.option(
     "--view", "view", type=click.Path(dir_okay=False), default=None, metavar="view.html",
     callback=_view_name, help="Write the interactive 3D view (one self-contained HTML file, "
                               "see `hhpso view`).")
-
-
-def _png_name(ctx, param, value: str | None) -> str | None:
-    if value is not None and not value.lower().endswith(".png"):
-        raise click.BadParameter(f"{value!r}: the static view is a .png file")
-    return value
 
 
 @click.command("view")
@@ -55,7 +54,7 @@ def _png_name(ctx, param, value: str | None) -> str | None:
               show_default=True, metavar="view.html", callback=_view_name,
               help="The HTML file (plotly embedded: it opens offline).")
 @click.option("--png", "png", type=click.Path(dir_okay=False), default=None,
-              metavar="view.png", callback=_png_name,
+              metavar="view.png", callback=checked_output(_png_path),
               help="Also the same scene as a static PNG (kaleido; needs Chromium or Chrome).")
 @click.option("--title", default=None, help="The title [default: the scenario and its hazards].")
 def command(scenario: str, plan: str | None, flight: str | None, mission: str | None,

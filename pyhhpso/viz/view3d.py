@@ -38,7 +38,7 @@ from ..scenarios import ScenarioLike, load_scenario
 #: Most terrain triangles drawn. 2 x 100 x 100: the paper's 100 m worlds keep their whole
 #: 1 m grid (101 x 101 nodes), and a larger world is drawn on a grid of at most as many
 #: nodes (a 2 km world at 5 m spacing: every 4th node, 20 m), which WebGL turns smoothly on
-#: a laptop and which costs about 0.4 MB of the file.
+#: a laptop and which cost about 70 kB of the file (float32 heights).
 TERRAIN_MAX_TRIANGLES = 20_000
 #: Most sides of a no-fly-zone prism (a cylinder's 64-gon outline is drawn with 32).
 ZONE_MAX_SIDES = 32
@@ -578,6 +578,19 @@ def check_view_path(path: PathLike) -> str:
     return name
 
 
+def check_png_path(path: PathLike) -> str:
+    """``path`` if the static view can be written there (a .png name, kaleido installed),
+    else ValueError naming it: call it before any work."""
+    name = os.fspath(path)
+    if Path(name).suffix.lower() != ".png":
+        raise ValueError(f"output {name!r}: the static view is a .png file")
+    try:
+        import kaleido  # noqa: F401
+    except ImportError:
+        raise ValueError("the PNG view needs kaleido: pip install 'hhpso[view]'") from None
+    return name
+
+
 def view_html(fig) -> str:
     """The figure as one self-contained HTML page (plotly.js embedded, no network)."""
     return fig.to_html(include_plotlyjs=True, full_html=True, div_id=DIV_ID,
@@ -601,13 +614,7 @@ def save_view_png(fig, path: PathLike, width: int = 1200, height: int = 900, *,
     """The same 3D scene as a static PNG (for papers) through kaleido, which renders it in
     an installed Chromium or Chrome: without one it cannot be made, and this raises
     ValueError saying so."""
-    name = os.fspath(path)
-    if Path(name).suffix.lower() != ".png":
-        raise ValueError(f"output {name!r}: the static view is a .png file")
-    try:
-        import kaleido  # noqa: F401
-    except ImportError:
-        raise ValueError("the PNG view needs kaleido: pip install 'hhpso[view]'") from None
+    name = check_png_path(path)
     try:
         data = fig.to_image(format="png", width=width, height=height)
     except Exception as exc:  # kaleido's errors when no browser can be started
@@ -628,7 +635,7 @@ def write_view(path: PathLike, scenario, *, outputs=None, **layers) -> None:
 
 
 __all__ = ["DIV_ID", "FLIGHT_COLUMNS", "FlownPath", "MissionView", "PATH_MAX_POINTS",
-           "TERRAIN_MAX_TRIANGLES", "ZONE_MAX_SIDES", "check_view_path", "decimate_path",
+           "TERRAIN_MAX_TRIANGLES", "ZONE_MAX_SIDES", "check_png_path", "check_view_path", "decimate_path",
            "decimated_terrain", "decimation_stride", "flown_path_of", "mission_view_of",
            "plan_of", "read_flight_csv", "save_view", "save_view_png", "sphere_mesh", "view",
            "view_html", "write_view", "zone_prism"]
