@@ -174,7 +174,7 @@ def test_a_mission_draws_its_legs_checkpoints_and_capture_spheres():
     # The spheres have the capture radius about each checkpoint.
     v = np.column_stack([spheres.x, spheres.y, spheres.z])[: len(spheres.x) // 2]
     radius = np.linalg.norm(v - m.checkpoints[0], axis=1)
-    np.testing.assert_allclose(radius, m.capture_radius)
+    np.testing.assert_allclose(radius, m.capture_radius, rtol=1e-5)  # float32 meshes
 
 
 # --- bounds -------------------------------------------------------------------------------
@@ -298,8 +298,10 @@ def test_an_output_that_cannot_be_written_is_refused_before_the_work(files, bad,
     r = run("plan", "--scenario", "4", "-o", plan_out, "--view", files / bad)
     assert_one_line_error(r, "--view", says)
     assert not plan_out.exists()
-    r = run("mission", "--checkpoints", "30,70,10", "--view", files / bad)
-    assert_one_line_error(r, "--view", says)
+    for command in (["mission", "--checkpoints", "30,70,10"], ["fly"],
+                    ["simulate", files / "plan.json"]):
+        r = run(*command, "--view", files / bad)
+        assert_one_line_error(r, "--view", says)
 
 
 def test_a_file_in_place_of_the_folder_is_refused(files):
