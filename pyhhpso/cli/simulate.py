@@ -107,8 +107,6 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
     completed, 1 on a crash or a divergence. ``live``: the LIVE_OPTIONS."""
     from pyhhpso.flight import sim
     from pyhhpso.io.files import Outputs
-    from pyhhpso.viz.plots import image_format
-    from pyhhpso.viz.view3d import write_view
 
     if not history_rate > 0:
         raise click.BadParameter(f"must be > 0, got {history_rate}", param_hint="--rate")
@@ -134,11 +132,15 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
             sim.write_flight_csv(out.path(output), flight)
             report["output"] = output
         if plot is not None:
+            from pyhhpso.viz.plots import image_format  # matplotlib only when plotting
+
             r = flight.report
             sim.save_flight_plot(flight, out.path(plot, suffix="." + image_format(plot)), title=(
                 f"{flight.scenario.name}: {r['vehicle']} (scale {r['scale']:g}), {r['outcome']}"))
             report["plot"] = plot
         if view is not None:
+            from pyhhpso.viz.view3d import write_view  # plotly only for a view
+
             write_view(view, flight.scenario, plan=plan, flight=flight, outputs=out)
             report["view"] = view
     r = report
