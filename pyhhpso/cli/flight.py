@@ -11,7 +11,7 @@ import click
 
 from pyhhpso._core import LIMITS
 
-from .outputs import checked_output
+from .outputs import image_file, output_file
 from .view import VIEW_OPTION
 
 #: The simulation step's range (s): finer only costs time (the rotors' time constants are
@@ -44,12 +44,6 @@ def _wind(ctx, param, value: str | None):
         raise click.BadParameter(str(exc)) from None
 
 
-def _image_format(name: str) -> str:
-    from pyhhpso.viz.plots import image_format  # matplotlib only when a plot is asked for
-
-    return image_format(name)
-
-
 #: The vehicle and the world it flies in; ``--wind`` reaches the command as (x, y, z) or None.
 VEHICLE_OPTIONS = [
     click.option("--vehicle", default="generic", show_default=True, metavar="NAME|FILE",
@@ -66,9 +60,9 @@ VEHICLE_OPTIONS = [
 #: What a flight command writes: the state history, the figure and the report as JSON.
 OUTPUT_OPTIONS = [
     click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default=None,
-                 metavar="flight.csv", help="Write the state history as CSV."),
+                 metavar="flight.csv", callback=output_file, help="Write the state history as CSV."),
     click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
-                 metavar="flight.png", callback=checked_output(_image_format),
+                 metavar="flight.png", callback=image_file,
                  help="Draw the planned and the flown path (top view, altitude) and the "
                       "tracking error over time (png, pdf, svg)."),
     VIEW_OPTION,

@@ -9,28 +9,13 @@ import click
 
 from pyhhpso.io.files import Outputs
 
-from .outputs import checked_output
-
-
-def _view_path(name: str) -> str:
-    from pyhhpso.viz.view3d import check_view_path  # plotly only when a view is asked for
-
-    return check_view_path(name)
-
-
-def _png_path(name: str) -> str:
-    from pyhhpso.viz.view3d import check_png_path
-
-    return check_png_path(name)
-
-
-_view_name = checked_output(_view_path)
+from .outputs import png_file, view_file
 
 
 #: ``--view FILE.html`` of ``hhpso plan``, ``fly``, ``simulate`` and ``mission``.
 VIEW_OPTION = click.option(
     "--view", "view", type=click.Path(dir_okay=False), default=None, metavar="view.html",
-    callback=_view_name, help="Write the interactive 3D view (one self-contained HTML file, "
+    callback=view_file, help="Write the interactive 3D view (one self-contained HTML file, "
                               "see `hhpso view`).")
 
 
@@ -51,10 +36,10 @@ VIEW_OPTION = click.option(
               show_default=True, metavar="R", help="With --checkpoints: the capture radius "
                                                    "(scenario m).")
 @click.option("-o", "--output", "output", type=click.Path(dir_okay=False), default="view.html",
-              show_default=True, metavar="view.html", callback=_view_name,
+              show_default=True, metavar="view.html", callback=view_file,
               help="The HTML file (plotly embedded: it opens offline).")
 @click.option("--png", "png", type=click.Path(dir_okay=False), default=None,
-              metavar="view.png", callback=checked_output(_png_path),
+              metavar="view.png", callback=png_file,
               help="Also the same scene as a static PNG (kaleido; needs Chromium or Chrome).")
 @click.option("--title", default=None, help="The title [default: the scenario and its hazards].")
 def command(scenario: str, plan: str | None, flight: str | None, mission: str | None,

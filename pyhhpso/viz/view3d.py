@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from .._core import BSpline, Result, Scenario
-from ..io.files import PathLike, atomic_path, read_text_file
+from ..io.files import PathLike, atomic_path, check_output, read_text_file
 from ..scenarios import ScenarioLike, load_scenario
 
 #: Most terrain triangles drawn. 2 x 100 x 100: the paper's 100 m worlds keep their whole
@@ -564,16 +564,13 @@ DIV_ID = "hhpso-view"
 
 
 def check_view_path(path: PathLike) -> str:
-    """``path`` if a view can be written there (an .html name in an existing folder, plotly
-    installed), else ValueError naming it: call it before any work."""
+    """``path`` if a view can be written there (an .html name that
+    :func:`pyhhpso.io.files.check_output` lets through, plotly installed), else ValueError
+    or OSError naming it: call it before any work."""
     name = os.fspath(path)
     if Path(name).suffix.lower() not in (".html", ".htm"):
         raise ValueError(f"output {name!r}: a view is an .html file")
-    folder = Path(name).parent
-    if not folder.is_dir():
-        raise ValueError(f"cannot write {name}: no such directory {folder}")
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"cannot write {name}: directory {folder} is not writable")
+    check_output(name)
     _plotly()
     return name
 
@@ -584,6 +581,7 @@ def check_png_path(path: PathLike) -> str:
     name = os.fspath(path)
     if Path(name).suffix.lower() != ".png":
         raise ValueError(f"output {name!r}: the static view is a .png file")
+    check_output(name)
     try:
         import kaleido  # noqa: F401
     except ImportError:
