@@ -34,22 +34,23 @@ def image_file(ctx, param, value: str | None) -> str | None:
     return output_file(ctx, param, value)
 
 
-def view_file(ctx, param, value: str | None) -> str | None:
-    """A 3D view's output path (.html, plotly installed) that can be written (or None)."""
-    if value is not None:
-        from pyhhpso.viz.view3d import check_view_path  # plotly only when a view is asked for
+def _view3d_check(name: str):
+    """A callback checking a path with pyhhpso.viz.view3d's ``name``, imported only when
+    the option is given (plotly and kaleido only for a view)."""
+    def callback(ctx, param, value: str | None) -> str | None:
+        if value is not None:
+            from pyhhpso.viz import view3d
 
-        _refused(check_view_path, value)
-    return value
+            _refused(getattr(view3d, name), value)
+        return value
+
+    return callback
 
 
-def png_file(ctx, param, value: str | None) -> str | None:
-    """The static 3D view's output path (.png, kaleido installed) that can be written."""
-    if value is not None:
-        from pyhhpso.viz.view3d import check_png_path
-
-        _refused(check_png_path, value)
-    return value
+#: A 3D view's output path (.html, plotly installed) that can be written (or None).
+view_file = _view3d_check("check_view_path")
+#: The static 3D view's output path (.png, kaleido installed) that can be written.
+png_file = _view3d_check("check_png_path")
 
 
 __all__ = ["image_file", "output_file", "png_file", "view_file"]
