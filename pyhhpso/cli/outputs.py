@@ -8,15 +8,20 @@ from __future__ import annotations
 import click
 
 
+def _refused(check, value: str) -> None:
+    # The check's one line becomes the option's usage error (exit 2).
+    try:
+        check(value)
+    except (OSError, ValueError) as exc:
+        raise click.BadParameter(str(exc)) from None
+
+
 def output_file(ctx, param, value: str | None) -> str | None:
     """An output file path that can be written (or None)."""
     if value is not None:
         from pyhhpso.io.files import check_output
 
-        try:
-            check_output(value)
-        except (OSError, ValueError) as exc:
-            raise click.BadParameter(str(exc)) from None
+        _refused(check_output, value)
     return value
 
 
@@ -25,11 +30,27 @@ def image_file(ctx, param, value: str | None) -> str | None:
     if value is not None:
         from pyhhpso.viz.plots import image_format
 
-        try:
-            image_format(value)
-        except ValueError as exc:
-            raise click.BadParameter(str(exc)) from None
+        _refused(image_format, value)
     return output_file(ctx, param, value)
 
 
-__all__ = ["image_file", "output_file"]
+def _view3d_check(name: str):
+    """A callback checking a path with pyhhpso.viz.view3d's ``name``, imported only when
+    the option is given (plotly and kaleido only for a view)."""
+    def callback(ctx, param, value: str | None) -> str | None:
+        if value is not None:
+            from pyhhpso.viz import view3d
+
+            _refused(getattr(view3d, name), value)
+        return value
+
+    return callback
+
+
+#: A 3D view's output path (.html, plotly installed) that can be written (or None).
+view_file = _view3d_check("check_view_path")
+#: The static 3D view's output path (.png, kaleido installed) that can be written.
+png_file = _view3d_check("check_png_path")
+
+
+__all__ = ["image_file", "output_file", "png_file", "view_file"]

@@ -11,6 +11,7 @@ from pyhhpso.io.files import Outputs
 from pyhhpso.viz.report import evaluation_report
 
 from .outputs import image_file, output_file
+from .view import VIEW_OPTION
 
 
 @click.command("plan")
@@ -46,6 +47,7 @@ from .outputs import image_file, output_file
 @click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
               metavar="plan.png", callback=image_file, help="Draw the path over the top view and its altitude "
                                        "profile against the terrain (png, pdf, svg).")
+@VIEW_OPTION
 @click.option("--json", "as_json", is_flag=True, help="Print the result JSON.")
 @click.option("--lcm-url", "lcm_url", default=None, metavar="URL",
               help="Publish the plan summary, B-spline and sampled trajectory (generic "
@@ -55,7 +57,7 @@ from .outputs import image_file, output_file
 def command(scenario: str, algorithm: str, seed: int, particles: int, iterations: int,
             waypoints: int | None, control_points: int | None, time_budget_ms: float | None,
             until_strict: bool, restarts: int, threads: int, paper: bool, output: str | None, plot: str | None,
-            as_json: bool, lcm_url: str | None = None,
+            view: str | None, as_json: bool, lcm_url: str | None = None,
             lcm_channel: str = "HHPSO_TRAJECTORY") -> None:
     """Plan a path from start to goal in a scenario.
 
@@ -100,6 +102,10 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
             from pyhhpso.viz.plots import save_plan_plot  # matplotlib only when plotting
 
             save_plan_plot(s, result.waypoints, plot, title=title, outputs=out)
+        if view is not None:
+            from pyhhpso.viz.view3d import write_view
+
+            write_view(view, s, plan=result, outputs=out)
     reasons = [] if result.strict_success else pyhhpso.explain(s, result)
     if as_json:
         if reasons:  # a key of its own, next to the result's
@@ -121,6 +127,6 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
         click.echo("not strict because:")
         for r in reasons:
             click.echo(f"  - {r.message}")
-    for path, what in ((output, "result"), (plot, "plot")):
+    for path, what in ((output, "result"), (plot, "plot"), (view, "view")):
         if path is not None:
             click.echo(f"wrote {what} {path}", err=True)

@@ -125,7 +125,8 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
                    history_rate: float, output: str | None, plot: str | None, as_json: bool,
                    extra: dict | None = None, live: dict | None = None, *,
                    gusts: float = 0.0, gust_time: float = 2.0, seed: int = 0,
-                   controller: str | None = None, files: dict | None = None,
+                   controller: str | None = None, view: str | None = None,
+                   files: dict | None = None,
                    preamble: tuple[str, ...] = ()) -> int:
     """Simulate, write what was asked and print the report; exit status 0 if the flight
     completed, 1 if it did not. ``live``: the LIVE_OPTIONS; ``files``: more outputs (path:
@@ -152,6 +153,11 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
                 f"{flight.scenario.name}: {r['vehicle']} (scale {r['scale']:g}), "
                 f"{r['outcome']}"))
             report["plot"] = plot
+        if view is not None:
+            from pyhhpso.viz.view3d import write_view  # plotly only for a view
+
+            write_view(view, flight.scenario, plan=plan, flight=flight, outputs=out)
+            report["view"] = view
     if not as_json:
         for line in preamble:
             click.echo(line)
@@ -187,7 +193,8 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
 @sim_options
 def command(plan_file: str, scenario: str | None, vehicle: str, wind: tuple | None, gusts: float,
             gust_time: float, controller: str | None, step: float, history_rate: float,
-            output: str | None, plot: str | None, as_json: bool, seed: int, **live) -> int:
+            output: str | None, plot: str | None, view: str | None, as_json: bool, seed: int,
+            **live) -> int:
     """Fly a plan (written by `hhpso plan -o PLAN.json`) on a physically simulated
     quadrotor (ODE): the plan timed for the vehicle as by `hhpso export`, tracked by the
     profile's controller (geometric SE(3), or the Crazyflie firmware's Mellinger one),
@@ -211,4 +218,4 @@ def command(plan_file: str, scenario: str | None, vehicle: str, wind: tuple | No
     result = read_plan(plan_file)
     return fly_and_report(result, scenario, vehicle, wind, step, history_rate, output, plot,
                           as_json, live=live, gusts=gusts, gust_time=gust_time, seed=seed,
-                          controller=controller)
+                          controller=controller, view=view)
