@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Coverage-guided fuzzing of the scenario parser, the waypoint readers and the evaluation
-# (atheris, through the Python bindings) for N inputs; prints inputs tried, crashes, hangs
+# Coverage-guided fuzzing (atheris, through the Python bindings) for N inputs of the
+# scenario parser, the waypoint readers and the evaluation, and of the flight side: vehicle
+# profiles and their flights, flight options, LCM messages and the simulator server, the
+# exports, the bench options (tests/fuzz/harness.py). Prints inputs tried, crashes, hangs
 # (> 5 s) and the coverage gained over the seed corpus (tests/fuzz/corpus/). Findings are
 # kept in build/fuzz/findings/; copy real ones to tests/fuzz/crashes/, where they become
 # regression tests. Exit 1 when anything was found.

@@ -2,8 +2,10 @@
 issue's findings (tests/fuzz/crashes/): ``python tests/fuzz/make_corpus.py``.
 
 Each file is one fuzz input: a first byte that picks the target (see harness.py: 0 the
-scenario parser, 6 the waypoint JSON reader, 7 the CSV reader), then the document. The
-corpus holds the built-in scenarios and small mutations of them; the crash folder holds one
+scenario parser, 6 the waypoint JSON reader, 7 the CSV reader, 8-12 the flight side), then
+the document. The corpus holds, a folder per target, the built-in scenarios and small
+mutations of them, and small valid and edge inputs of the flight side (the LCM ones
+encoded with the installed pyhhpso); the crash folder holds one
 input per class of finding, and every file in it is a regression test
 (tests/python/test_fuzz.py). Deterministic: running it again gives the same files.
 """
@@ -17,6 +19,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 SCENARIO, WAYPOINTS_JSON, WAYPOINTS_CSV = b"\x00", b"\x06", b"\x07"
+VEHICLE, FLIGHT, LCM, EXPORT, BENCH = b"\x08", b"\x09", b"\x0a", b"\x0b", b"\x0c"
 
 MINI = {"name": "mini", "start": [5.0, 5.0, 10.0], "goal": [95.0, 95.0, 10.0],
         "radars": [{"position": [30.0, 60.0], "range": 10.0}],
@@ -70,6 +73,113 @@ def corpus() -> dict[str, bytes]:
     return out
 
 
+# The number decoding of harness._Bytes: a sensible value is a byte below 224 and a fraction
+# of its range in two bytes; an extreme is 224 + its index in harness.EXTREMES; raw bits 248
+# and eight bytes.
+def fraction(f: float) -> bytes:
+    return b"\x00" + int(round(f * 65535)).to_bytes(2, "little")
+
+
+def extreme(value: float) -> bytes:
+    from harness import EXTREMES
+
+    return bytes([224 + [repr(v) for v in EXTREMES].index(repr(value))])
+
+
+ZERO, MINUS_ONE, TINY, HUGE = extreme(0.0), extreme(-1.0), extreme(1e-300), extreme(1e308)
+NAN, INF = extreme(float("nan")), extreme(float("inf"))
+
+
+def vehicles() -> dict[str, bytes]:
+    data = ROOT / "pyhhpso" / "data" / "vehicles"
+    generic = json.loads((data / "generic.json").read_text())
+    out = {name: VEHICLE + (data / f"{name}.json").read_bytes() for name in ("generic", "crazyflie")}
+    out["limits-only"] = VEHICLE + json.dumps({"name": "bare", "scale": 1.0, "limits": generic["limits"]}).encode()
+    mellinger = copy.deepcopy(generic)
+    mellinger["controller"]["type"] = "mellinger"
+    out["mellinger"] = VEHICLE + json.dumps(mellinger).encode()
+    heavy = copy.deepcopy(generic)
+    heavy["body"]["mass"] = 3.0  # more than the rotors lift: it sinks or crashes
+    out["underpowered"] = VEHICLE + json.dumps(heavy).encode()
+    small = copy.deepcopy(generic)
+    small["scale"] = 0.01
+    out["scale-0.01"] = VEHICLE + json.dumps(small).encode()
+    out["mass-0"] = VEHICLE + json.dumps(dict(generic, body=dict(generic["body"], mass=0))).encode()
+    out["not-utf8"] = VEHICLE + b'{"name": "\xff", "limits": {}}'
+    return out
+
+
+def flights() -> dict[str, bytes]:
+    """generic/crazyflie, step, history rate, wind x y z, settle time, gusts on?, gusts,
+    gust time, seed (pick), controller (pick); see harness._check_flight_options."""
+    def options(vehicle=0, step=fraction(0.5), rate=fraction(0.2), wind=(fraction(0.5),) * 3,
+                settle=fraction(0.5), gusty=0, gusts=fraction(0.5), gust_time=fraction(0.3),
+                seed=b"\x00" * 8, seed_pick=1, controller=0) -> bytes:
+        return FLIGHT + bytes([vehicle]) + step + rate + b"".join(wind) + settle + bytes([gusty]) \
+            + gusts + gust_time + seed + bytes([seed_pick, controller])
+
+    return {"generic": options(), "crazyflie-mellinger": options(vehicle=1, controller=2),
+            "gusts": options(gusty=1, seed=(12345).to_bytes(8, "little"), seed_pick=0),
+            "step-0": options(step=ZERO), "step-nan": options(step=NAN),
+            "step-tiny": options(step=TINY), "settle-1e308": options(settle=HUGE),
+            "wind-inf": options(wind=(INF, ZERO, ZERO)), "rate-minus-one": options(rate=MINUS_ONE),
+            "gust-time-0": options(gusty=1, gust_time=ZERO), "seed-2-64": options(seed_pick=3),
+            "seed-minus-1": options(seed_pick=4), "controller-text": options(controller=3) + b"pid!"}
+
+
+def lcm_messages() -> dict[str, bytes]:
+    """Encoded lcmt_bspline messages of a short hop (the generated types of the installed
+    pyhhpso); the mode byte 6 also feeds them to a SimServer, 1 drops the fingerprint."""
+    import numpy as np
+    import pyhhpso
+    from pyhhpso.flight.serve import bspline_message
+
+    hop = np.array([[50, 50, 10], [50.3, 50, 10], [50.7, 50, 10], [51, 50, 10]], float)
+    good = bspline_message(pyhhpso.make_trajectory(hop, "generic"), 1).encode()
+    off_map = bspline_message(pyhhpso.make_trajectory(hop + [500, 0, 0], "generic"), 2).encode()
+    underground = bspline_message(pyhhpso.make_trajectory(hop - [0, 0, 20], "generic"), 3).encode()
+    return {"hop": LCM + b"\x00" + good, "hop-served": LCM + b"\x06" + good,
+            "hop-no-fingerprint": LCM + b"\x07" + good[8:],
+            "off-map-served": LCM + b"\x06" + off_map,
+            "underground-served": LCM + b"\x06" + underground,
+            "truncated-served": LCM + b"\x06" + good[:40], "empty-served": LCM + b"\x06"}
+
+
+def exports() -> dict[str, bytes]:
+    """generic/crazyflie, points - 2, the points' x y z, the rate; see harness._check_export."""
+    def export(vehicle, points, rate=fraction(0.1)) -> bytes:
+        return EXPORT + bytes([vehicle, len(points) - 2]) + b"".join(b"".join(p) for p in points) + rate
+
+    line = [(fraction(k / 4), fraction(k / 5), fraction(0.5)) for k in range(4)]
+    return {"generic": export(0, line), "crazyflie": export(1, line),
+            "two-points": export(0, line[:2]), "repeated-point": export(0, [line[0]] * 4),
+            "rate-0": export(0, line, ZERO), "rate-nan": export(0, line, NAN),
+            "rate-1e308": export(0, line, HUGE), "point-at-inf": export(0, line[:3] + [(INF, ZERO, ZERO)])}
+
+
+def bench() -> dict[str, bytes]:
+    """The first line for the parsers; each further line an option of the bench command
+    (its first character picks it: harness.BENCH_OPTIONS) and its value."""
+    from harness import BENCH_OPTIONS
+
+    def option(name: str, value: str = "") -> str:
+        return chr(BENCH_OPTIONS.index(name)) + value
+
+    def doc(first: str, *options: str) -> bytes:
+        return BENCH + "\n".join((first,) + options).encode()
+
+    return {"all": doc("all", option("--runs", "3"), option("--jobs", "2")),
+            "list": doc("1,2", option("--algorithms", "hhpso,ga"), option("--mode", "strict"),
+                        option("--seed-base", "7"), option("-o", "out"), option("--json")),
+            "file": doc("s.json,/s.json", option("--scenarios", "3,s.json")),
+            "runs-0": doc("both", option("--runs", "0")),
+            "runs-huge": doc("paper", option("--runs", "1" + "0" * 30)),
+            "jobs-minus": doc("hhpso,hhpso", option("--jobs", "-1")),
+            "seed-base-minus": doc(",", option("--seed-base", "-1")),
+            "output-empty": doc("", option("-o", "")),
+            "ray": doc("bogus", option("--ray", "auto"))}
+
+
 def crashes() -> dict[str, bytes]:
     """One input per class of finding in the issue; each must now be handled cleanly."""
     out = {}
@@ -115,7 +225,10 @@ def crashes() -> dict[str, bytes]:
 
 
 def main() -> None:
-    for folder, files in (("corpus/scenario", corpus()), ("crashes", crashes())):
+    for folder, files in (("corpus/scenario", corpus()), ("corpus/vehicle", vehicles()),
+                          ("corpus/flight", flights()), ("corpus/lcm", lcm_messages()),
+                          ("corpus/export", exports()), ("corpus/bench", bench()),
+                          ("crashes", crashes())):
         target = HERE / folder
         target.mkdir(parents=True, exist_ok=True)
         for name, data in files.items():

@@ -1,6 +1,6 @@
 """Runs the atheris harness (harness.py) for N inputs and prints what it found:
 inputs tried, crashes, hangs (an input running > 5 s), and the coverage gained over the
-seed corpus. Used by benchmarks/fuzz.sh; libFuzzer stops at its first finding, so the run
+seed corpus (every folder of tests/fuzz/corpus/, one per target). Used by benchmarks/fuzz.sh; libFuzzer stops at its first finding, so the run
 is restarted until N inputs are spent (findings land in the artifact folder).
 
     python tests/fuzz/run_fuzz.py N [--seed S] [--work DIR] [--json]
@@ -37,8 +37,9 @@ def main() -> int:
     corpus, artifacts = work / "corpus", work / "findings"
     corpus.mkdir(parents=True, exist_ok=True)
     artifacts.mkdir(parents=True, exist_ok=True)
-    for p in (HERE / "corpus" / "scenario").iterdir():
-        shutil.copyfile(p, corpus / p.name)
+    for folder in sorted((HERE / "corpus").iterdir()):  # a folder per target, names by folder
+        for p in folder.iterdir():
+            shutil.copyfile(p, corpus / f"{folder.name}-{p.name}")
     env = dict(os.environ, PYTHONPATH=str(HERE))
     tried, rounds, first_cov, last_cov, last_ft = 0, 0, None, 0, 0
     before = set(os.listdir(artifacts))

@@ -1,6 +1,7 @@
-"""The fuzz harness in the test command: every crash-reproduction input and every corpus
-input goes through the harness (each was a crash, a hang, a wrong answer or an unnamed
-error once), and atheris runs the harness for a bounded time with a fixed seed."""
+"""The fuzz harness in the test command: every crash-reproduction input (each was a crash,
+a hang, a wrong answer or an unnamed error once) and every corpus input of every target
+(the scenario side and the flight side) goes through the harness, and atheris runs the
+harness for a bounded time with a fixed seed."""
 
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ sys.path.insert(0, str(FUZZ))
 import harness  # noqa: E402
 
 CRASHES = sorted((FUZZ / "crashes").iterdir())
-CORPUS = sorted((FUZZ / "corpus" / "scenario").iterdir())
+CORPUS = sorted((FUZZ / "corpus").glob("*/*"))  # a folder per target
 
 
 @pytest.mark.parametrize("path", CRASHES + CORPUS, ids=lambda p: f"{p.parent.name}/{p.name}")
@@ -48,7 +49,7 @@ def test_atheris_bounded_run(tmp_path):
     corpus = tmp_path / "corpus"
     corpus.mkdir()
     for p in CORPUS:
-        (corpus / p.name).write_bytes(p.read_bytes())
+        (corpus / f"{p.parent.name}-{p.name}").write_bytes(p.read_bytes())
     env = dict(os.environ, PYTHONPATH=str(FUZZ))
     p = subprocess.run([sys.executable, str(FUZZ / "harness.py"), "-seed=1", "-max_total_time=25",
                         "-timeout=5", "-rss_limit_mb=4096", f"-artifact_prefix={tmp_path}/",
