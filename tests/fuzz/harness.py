@@ -187,7 +187,7 @@ class _Bytes:
     def take(self, n: int) -> bytes:
         out = self.data[self.at:self.at + n]
         self.at += n
-        return out.ljust(n, b"\\0")
+        return out.ljust(n, b"\0")
 
     def byte(self) -> int:
         return self.take(1)[0]
@@ -221,12 +221,15 @@ def _finite_report(report: dict, what: str) -> None:
             raise Finding(f"{what}: {key} = {value!r}")
 
 
-def _short_hop(world, scale: float, length_vehicle_m: float = 2.0) -> np.ndarray:
+def _short_hop(world, scale: float, length_vehicle_m: float = 2.0,
+               body_radius_m: float = 0.0) -> np.ndarray:
     """Four control points (scenario metres) of a level hop about length_vehicle_m vehicle
-    metres long, in the middle of the map at 10 scenario metres above the terrain."""
+    metres long, in the middle of the map, 10 scenario metres above the terrain or higher
+    for a large body (``body_radius_m`` vehicle metres), below the ceiling."""
     b = world.bounds
     x, y = 0.5 * (b.x_min + b.x_max), 0.5 * (b.y_min + b.y_max)
-    z = world.terrain.height(x, y) + 10.0
+    ground = world.terrain.height(x, y)
+    z = min(ground + max(10.0, 3.0 * body_radius_m / scale), 0.5 * (ground + b.z_max))
     length = min(length_vehicle_m / scale, 0.2 * (b.x_max - b.x_min))
     return np.array([[x, y, z], [x + length / 3, y, z], [x + 2 * length / 3, y, z],
                      [x + length, y, z]])
@@ -258,7 +261,8 @@ def _check_vehicle(body: bytes) -> None:
     profile = profiles[0]
     world = pyhhpso.Scenario()
     try:
-        trajectory = pyhhpso.make_trajectory(_short_hop(world, profile.scale), profile)
+        trajectory = pyhhpso.make_trajectory(
+            _short_hop(world, profile.scale, body_radius_m=profile.collision_radius), profile)
     except ValueError as exc:
         _one_line(exc)
         return
@@ -282,10 +286,12 @@ def _check_flight_options(body: bytes) -> None:
     history_rate = r.value(1.0, 500.0)
     wind = [r.value(-5.0, 5.0) for _ in range(3)]
     settle_time = r.value(0.0, 1.0)
-    gusts = r.value(0.0, 3.0) if r.byte() % 2 else 0.0
+    gusty, gusts = r.byte() % 2, r.value(0.0, 3.0)
+    gusts = gusts if gusty else 0.0  # without gusts half the time: the plain flight
     gust_time = r.value(0.05, 5.0)
     seed = (int.from_bytes(r.take(8), "little", signed=True), 0, 2**64 - 1, 2**64, -1)[r.byte() % 5]
-    controller = ("", "se3", "mellinger", r.take(4).decode("latin-1"))[r.byte() % 4]
+    pick = r.byte() % 4
+    controller = (("",) + sim.CONTROLLERS)[pick] if pick < 3 else r.take(4).decode("latin-1")
     profile = pyhhpso.load_vehicle(vehicle)
     world = pyhhpso.Scenario()
     trajectory = pyhhpso.make_trajectory(_short_hop(world, profile.scale, 1.0), profile)
@@ -310,7 +316,7 @@ def _check_flight_options(body: bytes) -> None:
 def _bspline_events_check(events: list[dict]) -> None:
     for e in events:
         for key, value in e.items():
-            if isinstance(value, str) and ("\\n" in value or (key == "reason" and not value.strip())):
+            if isinstance(value, str) and ("\n" in value or (key == "reason" and not value.strip())):
                 raise Finding(f"SimServer event {key} is not one line: {value!r}")
 
 
@@ -356,13 +362,15 @@ def _check_lcm(body: bytes) -> None:
     deliver(server.channels["summary"], wire[: len(wire) // 2])
     deliver(server.channels["bspline"], wire)
     _bspline_events_check(server.events)
-    # A valid hop from where the vehicle is (no connecting leg), or from the map's middle.
+    # A valid hop from where a completed flight left the vehicle (so no connecting leg, which
+    # may be a plan), towards the map's middle; else from the map's middle.
     profile = server.profile
-    start = _short_hop(world, profile.scale, 1.0)
-    if server.simulator is not None and server._placed:
+    hop = _short_hop(world, profile.scale, 1.0)
+    if server.events[-1].get("outcome") == "completed":
         here = np.asarray(server.simulator.state()["position"]) / profile.scale
-        start = here + (start - start[0])
-    good = pyhhpso.make_trajectory(start, profile)
+        toward = 1.0 if here[0] <= hop[0, 0] else -1.0
+        hop = here + toward * (hop - hop[0])
+    good = pyhhpso.make_trajectory(hop, profile)
     deliver(server.channels["bspline"], serve.bspline_message(good, 1).encode())
     _bspline_events_check(server.events)
     last = [e for e in server.events if "trajectory" in e][-1]
@@ -431,7 +439,7 @@ def _check_bench(body: bytes) -> None:
     from pyhhpso.cli.bench import command
 
     text = body.decode("utf-8", errors="replace")
-    first, _, rest = text.partition("\\n")
+    first, _, rest = text.partition("\n")
     os.makedirs(os.path.join(_scratch(), "bench"), exist_ok=True)
     with open(os.path.join(_scratch(), "bench", "s.json"), "w", encoding="utf-8") as f:
         f.write(rest)  # a scenario file the list may name (s.json after the move)
@@ -442,7 +450,7 @@ def _check_bench(body: bytes) -> None:
         except ValueError as exc:
             _one_line(exc)
     args = []
-    for line in rest.split("\\n"):
+    for line in rest.split("\n"):
         if not line:
             continue
         option = BENCH_OPTIONS[ord(line[0]) % len(BENCH_OPTIONS)]
