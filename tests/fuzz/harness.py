@@ -387,6 +387,9 @@ def _check_export(body: bytes) -> None:
     points = np.array([[r.value(0.0, 30.0), r.value(0.0, 30.0), r.value(0.0, 20.0)]
                        for _ in range(n)])
     rate = r.value(1.0, 500.0)
+    # Up to 8 of the firmware's 31 pieces: a fit's refinements cost seconds for a long
+    # trajectory with sharp turns, valid but too slow for an input.
+    max_pieces = 8 - r.byte() % 8
     try:
         trajectory = pyhhpso.make_trajectory(points, vehicle)
     except ValueError as exc:
@@ -395,9 +398,9 @@ def _check_export(body: bytes) -> None:
     duration = trajectory.duration
     if not (math.isfinite(duration) and duration >= 0):
         raise Finding(f"make_trajectory: duration {duration}")
-    if duration <= 60.0:  # a longer fit is valid, only slow (the cap is checked before work)
+    if duration <= 10.0:  # a longer fit is valid, only slow (the cap is checked before work)
         try:
-            poly = crazyflie.fit_polynomials(trajectory)
+            poly = crazyflie.fit_polynomials(trajectory, max_pieces=max_pieces)
         except ValueError as exc:
             _one_line(exc)
         else:
