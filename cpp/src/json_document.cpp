@@ -192,21 +192,6 @@ std::string path_at(const std::string& text, std::size_t end) {
 
 /// `message` with control characters shown as \uXXXX: an error quoting the input (a key,
 /// a token) stays on one line.
-std::string printable(const std::string& message) {
-  std::string out;
-  for (const char c : message) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7F) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04X", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 Json parse_json_document(const std::string& text, const std::string& what, std::size_t max_list_items) {
   if (text.size() > Limits::kMaxDocumentBytes)
     throw InvalidInput(what + " is " + std::to_string(text.size()) + " bytes, more than the limit " +

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hhpso/detail/format.hpp"  // printable
 #include "hhpso/limits.hpp"
 
 namespace hhpso::detail {
@@ -23,8 +24,5 @@ nlohmann::json parse_json_document(const std::string& text, const std::string& w
 /// or never end.
 std::string read_document_file(const std::string& path, const std::string& what);
 
-/// `message` with control characters shown as \uXXXX: an error quoting the input (a key,
-/// a token) stays on one line.
-std::string printable(const std::string& message);
 
 }  // namespace hhpso::detail

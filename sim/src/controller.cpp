@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/mellinger_controller.hpp"
 #include "hhpso/se3_controller.hpp"
@@ -14,7 +15,7 @@ std::unique_ptr<Controller> Controller::make(const VehicleProfile& vehicle, cons
   const std::string chosen = type.empty() ? vehicle.controller.type : type;
   if (chosen == "se3") return std::make_unique<Se3Controller>(vehicle);
   if (chosen == "mellinger") return std::make_unique<MellingerController>(vehicle);
-  throw InvalidInput("controller must be se3 or mellinger, got '" + chosen + "'");
+  throw InvalidInput("controller must be se3 or mellinger, got '" + detail::printable(chosen) + "'");
 }
 
 Vector3 Controller::limit_tilt(Vector3 force) {

@@ -127,7 +127,7 @@ void SimOptions::validate() const {
     throw InvalidInput("gust_time_constant must be in [" + num(Limits::kMinGustTimeConstant) + ", " +
                        num(Limits::kMaxGustTimeConstant) + "] s, got " + num(gust_time_constant));
   if (!controller.empty() && controller != "se3" && controller != "mellinger")
-    throw InvalidInput("controller must be se3 or mellinger, got '" + controller + "'");
+    throw InvalidInput("controller must be se3 or mellinger, got '" + detail::printable(controller) + "'");
 }
 
 std::string FlightReport::outcome_name(Outcome o) {
