@@ -24,7 +24,26 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-TIMEOUT_S = 60.0
+TIMEOUT_S = 30.0
+#: Address space of each case (bytes): a reader that never stops (/dev/zero) fails there
+#: instead of taking the machine's memory.
+MEMORY_LIMIT = 8 << 30
+
+
+def _limit_memory() -> None:
+    import resource
+
+    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+
+
+def _python(python: str, program: str, *args: str, timeout: float = TIMEOUT_S):
+    """(exit status, output) of a Python program in a subprocess; status None when hung."""
+    try:
+        p = subprocess.run([python, "-c", program, *args], capture_output=True, text=True,
+                           timeout=timeout, preexec_fn=_limit_memory)
+    except subprocess.TimeoutExpired:
+        return None, "hung"
+    return p.returncode, (p.stdout + p.stderr).strip()[-200:]
 
 
 @dataclass
@@ -196,7 +215,10 @@ sys.exit(3)
 
 THREAD_PROGRAM = """
 import threading, numpy as np, pyhhpso
-from pyhhpso.flight import sim
+try:
+    from pyhhpso.flight import sim
+except ImportError:  # hhpso before its package was laid out by role
+    from pyhhpso import sim
 world = pyhhpso.load_scenario("scenario4")
 plans = [pyhhpso.plan(world, seed=k) for k in range(8)]
 out = {}
@@ -223,11 +245,14 @@ print("threads ok", len(errors))
 
 def run_case(hhpso: str, case: Case, folder: Path) -> str | None:
     """None when the case kept every promise, else why not."""
-    for name in case.outputs:
-        Path(name).unlink(missing_ok=True)
+    for name in case.outputs:  # what an earlier case may have left (a file or a folder)
+        if Path(name).is_dir():
+            shutil.rmtree(name)
+        else:
+            Path(name).unlink(missing_ok=True)
     p = subprocess.Popen([hhpso, *case.args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          stdin=subprocess.DEVNULL, text=True, cwd=folder,
-                         start_new_session=True)
+                         start_new_session=True, preexec_fn=_limit_memory)
     try:
         if case.signal_after is not None:
             time.sleep(case.signal_after)
@@ -279,17 +304,15 @@ def main() -> int:
                 t.failed.append(f"{' '.join(case.args)} ({case.why or 'bad input'}): {why}")
         t = tallies.setdefault("API", Tally())
         for name, code in API_CASES.items():
-            p = subprocess.run([python, "-c", API_PROGRAM, code], capture_output=True, text=True,
-                               timeout=TIMEOUT_S, cwd=folder)
+            status, output = _python(python, API_PROGRAM, code)
             t.tried += 1
-            if p.returncode != 0:
-                t.failed.append(f"{name}: {(p.stdout + p.stderr).strip()[-200:]}")
+            if status != 0:
+                t.failed.append(f"{name}: {output}")
         t = tallies.setdefault("threads", Tally())
         t.tried += 1
-        p = subprocess.run([python, "-c", THREAD_PROGRAM], capture_output=True, text=True,
-                           timeout=300, cwd=folder)
-        if p.returncode != 0 or "threads ok 1" not in p.stdout:
-            t.failed.append(f"exit {p.returncode}: {(p.stdout + p.stderr).strip()[-200:]}")
+        status, output = _python(python, THREAD_PROGRAM, timeout=300)
+        if status != 0 or "threads ok 1" not in output:
+            t.failed.append(f"exit {status}: {output}")
     rows = [{"surface": s, "cases": t.tried, "failures": len(t.failed), "why": t.failed}
             for s, t in tallies.items()]
     if args.json:
