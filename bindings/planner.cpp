@@ -16,6 +16,7 @@ using hhpso::JadeOptions;
 using hhpso::MwpsOptions;
 using hhpso::PlannerOptions;
 using hhpso::PsoOptions;
+using hhpso::RefineOptions;
 using hhpso::Result;
 
 void bind_planner(py::module_& m) {
@@ -85,6 +86,23 @@ overrides it; first_injection None means half the swarm.
       .def_readwrite("penalty_schedule", &PsoOptions::penalty_schedule)
       .def_readwrite("mutation", &PsoOptions::mutation)
       .def_readwrite("injection", &PsoOptions::injection);
+
+  py::class_<RefineOptions>(m, "RefineOptions", R"doc(
+The local refinement each run ends with (a CMA-ES from the run's plan on the batch
+evaluation that never returns a plan less strict than its start): enabled (off in
+PlannerOptions.paper()), evaluations (a refinement's budget without a time or evaluation
+budget; under one it runs until it converges), initial_step (the first step as a fraction of
+each coordinate's box range), tolerance (stop below this step) and population (candidates a
+generation).
+)doc")
+      .def(py::init<>())
+      .def_readwrite("enabled", &RefineOptions::enabled)
+      .def_readwrite("evaluations", &RefineOptions::evaluations)
+      .def_readwrite("initial_step", &RefineOptions::initial_step)
+      .def_readwrite("tolerance", &RefineOptions::tolerance)
+      .def_readwrite("population", &RefineOptions::population)
+      .def_readwrite("budget_step", &RefineOptions::budget_step)
+      .def_readwrite("budget_population", &RefineOptions::budget_population);
 
   py::class_<GaOptions>(m, "GaOptions", R"doc(
 Settings of the GA baseline [10] (Table 1: alpha = 0.5, beta = 0.5, fr = 10): crossover is
@@ -163,8 +181,8 @@ budget.
                   },
                   py::arg("algorithm") = "hhpso",
                   "The paper-exact configuration: no margins, pure penalty comparisons, no "
-                  "segment checks, no archives, no repair, no clearance floor, no velocity "
-                  "clamp.")
+                  "segment checks, no archives, no repair, no refinement, no clearance floor, "
+                  "no velocity clamp.")
       .def_property(
           "algorithm", [](const PlannerOptions& o) { return hhpso::to_string(o.algorithm); },
           [](PlannerOptions& o, const std::string& name) {
@@ -175,14 +193,17 @@ budget.
       .def_readwrite("problem", &PlannerOptions::problem, "the sizes: waypoints, control_points")
       .def_readwrite("seed", &PlannerOptions::seed)
       .def_readwrite("time_budget_ms", &PlannerOptions::time_budget_ms)
+      .def_readwrite("evaluation_budget", &PlannerOptions::evaluation_budget,
+                     "fitness evaluations for the whole plan (0 = off): a budget that gives the "
+                     "same plan on any machine")
       .def_readwrite("restarts", &PlannerOptions::restarts)
       .def_readwrite("threads", &PlannerOptions::threads)
       .def_readwrite("auto_size", &PlannerOptions::auto_size,
                      "fit the waypoint count to the world (AutoSize); off: problem.waypoints "
                      "as given")
       .def_readwrite("until_strict", &PlannerOptions::until_strict,
-                     "with a time budget: short runs until one is strictly successful, then "
-                     "the rest of the budget on one long run; restarts is ignored")
+                     "with a budget: spend it on the portfolio of refined short runs even with "
+                     "refinement off (with refine.enabled every budgeted plan does)")
       .def("sized_problem", &PlannerOptions::sized_problem, py::arg("scenario"),
            "problem with its waypoints fitted to scenario when auto_size is on")
       .def_property(
@@ -201,6 +222,7 @@ budget.
       .def_readwrite("strict_archive", &PlannerOptions::strict_archive)
       .def_readwrite("feasible_archive", &PlannerOptions::feasible_archive)
       .def_readwrite("repair", &PlannerOptions::repair)
+      .def_readwrite("refine", &PlannerOptions::refine)
       .def_readwrite("pso", &PlannerOptions::pso)
       .def_readwrite("ga", &PlannerOptions::ga)
       .def_readwrite("cipso", &PlannerOptions::cipso)

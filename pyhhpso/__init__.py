@@ -48,7 +48,7 @@ from .scenarios import BUILTIN_NAMES, builtin_path, load_scenario, paper_scenari
 from .planner import (ALGORITHMS, CancelToken, Cancelled, ConstraintMargins, PlannerOptions,
                       PsoOptions, Result, plan, planner_options)
 from .trajectory import Trajectory, VehicleProfile, load_vehicle, make_trajectory, read_plan
-from .planner import CipdeOptions, CipsoOptions, GaOptions, JadeOptions, MwpsOptions
+from .planner import CipdeOptions, CipsoOptions, GaOptions, JadeOptions, MwpsOptions, RefineOptions
 from .explain import Reason, explain
 from ._core import AutoSize, AutoSizeScale
 from ._core import RouteSeed

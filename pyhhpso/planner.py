@@ -14,8 +14,8 @@ import threading
 from typing import Any, Mapping
 
 from ._core import (CancelToken, Cancelled, CipdeOptions, CipsoOptions, ConstraintMargins,
-                    GaOptions, JadeOptions, MwpsOptions, PlannerOptions, PsoOptions, Result,
-                    algorithm_names)
+                    GaOptions, JadeOptions, MwpsOptions, PlannerOptions, PsoOptions,
+                    RefineOptions, Result, algorithm_names)
 from ._core import plan as _core_plan
 from .evaluate import as_lead_in
 from .scenarios import ScenarioLike, load_scenario
@@ -23,7 +23,7 @@ from .scenarios import ScenarioLike, load_scenario
 #: The algorithm names plan() accepts.
 ALGORITHMS = tuple(algorithm_names())
 
-_INT_OPTIONS = ("particles", "iterations", "restarts", "threads")
+_INT_OPTIONS = ("particles", "iterations", "restarts", "threads", "evaluation_budget")
 #: The problem sizes, set on PlannerOptions.problem.
 _SIZE_OPTIONS = ("waypoints", "control_points")
 _BOOL_OPTIONS = ("feasibility_first", "segment_checks", "strict_archive", "feasible_archive",
@@ -45,6 +45,9 @@ _BASELINE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "jade": ((), ("mu_cr", "mu_f", "c", "p", "archive_factor")),
     "cipde": (("collective",), ("mu_f", "mu_cr", "c", "archive_factor")),
     "mwps": (("eliminated", "scouts", "directions"), ("step_fraction",)),
+    # Not a baseline: the local refinement every algorithm's runs end with.
+    "refine": (("evaluations", "population", "budget_population"),
+               ("initial_step", "budget_step", "tolerance")),
 }
 _BOUNDS = ("clamp", "reflect", "random")
 
@@ -102,13 +105,15 @@ def _baseline(o: PlannerOptions, name: str, value: Any) -> None:
                          f"got {value!r}")
     target = getattr(o, name)
     for key, v in value.items():
-        if key in integers:
+        if name == "refine" and key == "enabled":
+            target.enabled = _flag("refine.enabled", v)
+        elif key in integers:
             setattr(target, key, _integer(f"{name}.{key}", v))
         elif key in reals:
             setattr(target, key, _number(f"{name}.{key}", v))
         else:
             raise ValueError(f"{name}: unknown key {key!r}; valid keys: "
-                             f"{', '.join(integers + reals)}")
+                             f"{', '.join(integers + reals + (('enabled',) if name == 'refine' else ()))}")
 
 
 def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = False,
@@ -187,8 +192,10 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     fields. Shared by every algorithm: particles (the population size), iterations,
     waypoints, control_points (set on ``options.problem``; waypoints given are used as
     given, else their count is fitted to the world: :class:`AutoSize`), auto_size (False:
-    the default 35 waypoints), until_strict (with ``time_budget_ms``: short runs
-    until one is strictly successful, then the rest of the budget on a long run), restarts,
+    the default 35 waypoints), evaluation_budget (fitness evaluations for the whole plan:
+    a budget that gives the same plan on any machine), until_strict (with a budget: spend it
+    on the portfolio of refined short runs even with refinement off; every budgeted plan does
+    so while ``refine`` is on), restarts,
     threads, bounds, margins (dict or ConstraintMargins), feasibility_first, segment_checks,
     strict_archive, feasible_archive, repair, lead_in (a (k, 3) array of points flown before
     the start, k <= LIMITS["max_lead_in"]: the turn at the start after them joins f5 and g3,
@@ -202,7 +209,9 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     "w_min", "c_max", "c_min", "mutation_rate", "mutation_scale", "velocity_clamp"}``,
     ``jade={"mu_cr", "mu_f", "c", "p", "archive_factor"}``, ``cipde={"mu_f", "mu_cr", "c",
     "collective", "archive_factor"}``, ``mwps={"eliminated", "scouts", "directions",
-    "step_fraction"}``, e.g. ``plan(s, "jade", 1, jade={"c": 0.1})``. A ready ``options``
+    "step_fraction"}``, e.g. ``plan(s, "jade", 1, jade={"c": 0.1})``; the local refinement
+    every run ends with is ``refine={"enabled", "evaluations", "initial_step", "population",
+    "budget_step", "budget_population", "tolerance"}`` (off with ``paper``). A ready ``options``
     object may be passed instead of keywords.
 
     Raises ValueError for a bad scenario or option (the message names it). The GIL is
@@ -268,5 +277,6 @@ def _plan_interruptibly(scenario, options: PlannerOptions) -> Result:
 
 __all__ = ["ALGORITHMS", "OPTION_NAMES", "CancelToken", "Cancelled", "CipdeOptions",
            "CipsoOptions", "ConstraintMargins",
-           "GaOptions", "JadeOptions", "MwpsOptions", "PlannerOptions", "PsoOptions", "Result",
+           "GaOptions", "JadeOptions", "MwpsOptions", "PlannerOptions", "PsoOptions",
+           "RefineOptions", "Result",
            "plan", "planner_options"]

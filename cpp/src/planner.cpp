@@ -16,6 +16,7 @@
 #include "hhpso/jade.hpp"
 #include "hhpso/mwps.hpp"
 #include "hhpso/pso.hpp"
+#include "hhpso/refine.hpp"
 #include "hhpso/route_seed.hpp"
 #include "hhpso/search.hpp"
 
@@ -31,10 +32,6 @@ std::uint64_t splitmix64(std::uint64_t z) {
 }
 
 double seconds(Search::Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-/// until_strict: the short runs' share of the budget (8 restarts in 200 ms find the strict
-/// climb that one long run misses; README, "Sizing and budgets").
-constexpr int kUntilStrictSlices = 8;
 
 }  // namespace
 
@@ -126,7 +123,8 @@ struct PlanProblems {
 };
 
 /// One run of `options.algorithm` on `plan` from `seed`, until `deadline`
-/// (Clock::time_point::max(): the iteration count).
+/// (Clock::time_point::max(): the iteration count), then its refinement of
+/// options.refine.evaluations evaluations when on.
 Result single_run(const PlanProblems& plan, const PlannerOptions& options,
                   std::uint64_t seed, Clock::time_point deadline) {
   if (options.cancelled()) throw Cancelled();
@@ -134,7 +132,11 @@ Result single_run(const PlanProblems& plan, const PlannerOptions& options,
   Search search(problems.search(), problems.report(), options);
   const std::unique_ptr<Optimizer> optimizer =
       make_optimizer(problems.search(), options, plan.route_seeds());
-  return search.run(*optimizer, seed, Clock::now(), deadline);
+  Result r = search.run(*optimizer, seed, Clock::now(), deadline);
+  if (!options.refine.enabled || options.refine.evaluations == 0) return r;
+  Refiner refiner(search.dimension(), options.refine);
+  // The evaluation count is the refinement's own length, not a budget: check where it ends.
+  return refine_result(search, refiner, std::move(r), options.refine.evaluations, deadline, true);
 }
 
 /// The budget left after `setup`, less a small reserve for the final evaluation.
@@ -169,41 +171,48 @@ Result plan_restarts(const Scenario& scenario, const PlannerOptions& options,
   });
 }
 
-/// until_strict: short runs of 1/kUntilStrictSlices of the budget each (stretched to at
-/// least options.iterations iterations) until one is strictly successful, then the rest of
-/// the budget on one long run a worker (the polish); the best plan of all wins.
-Result plan_until_strict(const Scenario& scenario, const PlannerOptions& options,
-                         const RouteSeed* route, Clock::time_point t0) {
-  const PlanProblems problems(scenario, options, route);
-  const Clock::time_point end = end_of(options, t0);
-  Clock::duration slice = (end - t0) / kUntilStrictSlices;
-  const int workers = options.threads;
+/// A budget (time, evaluations or both) spent on a portfolio: runs of options.iterations
+/// iterations seeded restart_seed(seed, k) for k = 0, 1, … (run 0 is the plan without a
+/// budget), each refined until it converges, while the budget lasts; the best plan of all
+/// wins. The first run is started whatever the budget. Every stage depends on the budget
+/// only through where it is cut, and what a cut stage yields is what a longer one would
+/// have met too (a later run cut short is dropped, a cut refinement keeps only its
+/// scheduled strictness checks), so once the first run is complete a larger budget replays
+/// a smaller one's stages and goes on: never less strict, never a higher F (with an
+/// evaluation budget exactly; with a time budget up to where the clock cuts).
+Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options,
+                      const RouteSeed* route, Clock::time_point t0) {
+  const PlanProblems plan(scenario, options, route);
+  const SearchProblems& problems = plan.problems;
+  const Clock::time_point end =
+      options.time_budget_ms > 0 ? end_of(options, t0) : Clock::time_point::max();
+  const long cap = options.evaluation_budget;
+  Search search(problems.search(), problems.report(), options);
+  Refiner refiner(search.dimension(), options.refine.under_budget());
   std::optional<Result> best;
   long evaluations = 0;
-  int k = 0;  // runs so far: run k is seeded restart_seed(seed, k)
-  // A wave of `workers` runs until `deadline`; the best of all waves is kept.
-  auto wave = [&](Clock::time_point deadline) {
-    const int first = k;
-    const Clock::time_point began = Clock::now();
-    Result r = run_restarts(workers, workers, [&](int i) -> std::optional<Result> {
-      return single_run(problems, options, restart_seed(options.seed, first + i), deadline);
-    });
-    // A slice too short for options.iterations iterations (a slow world, a loaded
-    // machine) is stretched so that the next short run gets them.
-    if (r.iterations < options.iterations)
-      slice = std::max(slice, (Clock::now() - began) * options.iterations /
-                                  std::max(r.iterations, 1));
-    k += workers;
+  const auto left = [&] { return cap > 0 ? std::max(cap - evaluations, 1L) : 0L; };
+  const auto spent = [&] { return Clock::now() >= end || (cap > 0 && evaluations >= cap); };
+  for (int k = 0; k == 0 || !spent(); ++k) {
+    if (options.cancelled()) throw Cancelled();
+    const std::unique_ptr<Optimizer> optimizer =
+        make_optimizer(problems.search(), options, plan.route_seeds());
+    Result r = search.run_iterations(*optimizer, restart_seed(options.seed, k), end, left());
+    r.restart = k;
     evaluations += r.evaluations;
-    r.restart += first;
+    // A later run cut by the budget is dropped: a larger budget would have run it further,
+    // to a plan that need not be as good.
+    if (k > 0 && r.iterations < options.iterations) break;
+    // Refine a strict plan, or any plan while none is strict (the refinement then seeks
+    // strictness first); a run whose plan is not strict cannot beat a strict incumbent.
+    const bool refine = options.refine.enabled && (r.strict_success() || !best || !best->strict_success());
+    if (refine && (k == 0 || !spent())) {
+      const long before = r.evaluations;
+      r = refine_result(search, refiner, std::move(r), left(), end, false);
+      evaluations += r.evaluations - before;
+    }
     if (!best || better_result(r, *best)) best = std::move(r);
-  };
-  // Short runs until one is strictly successful (the first always runs).
-  do {
-    wave(std::min(Clock::now() + slice, end));
-  } while (!best->strict_success() && Clock::now() < end);
-  // Polish: the rest of the budget on one long run a worker.
-  if (best->strict_success() && end - Clock::now() > slice / 2) wave(end);
+  }
   best->evaluations = evaluations;
   return std::move(*best);
 }
@@ -227,8 +236,13 @@ Result plan(const Scenario& scenario, const PlannerOptions& given) {
     }
   }
   const RouteSeed* seeds = route ? &*route : nullptr;
-  Result best = options.until_strict ? plan_until_strict(scenario, options, seeds, t0)
-                                     : plan_restarts(scenario, options, seeds, t0);
+  // Under a budget the portfolio, unless the caller asked for the paper's way of spending
+  // it (refinement off: one long run whose schedules stretch over the budget, or restarts
+  // that split it).
+  const bool portfolio = options.budgeted() && (options.until_strict || options.refine.enabled ||
+                                                options.evaluation_budget > 0);
+  Result best = portfolio ? plan_portfolio(scenario, options, seeds, t0)
+                          : plan_restarts(scenario, options, seeds, t0);
   best.algorithm = to_string(options.algorithm);
   best.seed = options.seed;
   best.scenario = scenario.name;

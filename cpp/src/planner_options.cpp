@@ -115,6 +115,7 @@ PlannerOptions PlannerOptions::paper(Algorithm algorithm) {
   o.strict_archive = false;
   o.feasible_archive = false;
   o.repair = false;
+  o.refine.enabled = false;
   o.pso.init_clearance_floor = false;
   o.pso.velocity_clamp = 0.0;
   o.pso.route_seed = false;
@@ -152,13 +153,22 @@ void PlannerOptions::validate() const {
   require_at_least("time_budget_ms", time_budget_ms, 0.0);
   require_at_most("time_budget_ms", time_budget_ms, Limits::kMaxTimeBudgetMs);
   in_range("restarts", restarts, 1, Limits::kMaxRestarts);
-  if (until_strict && !(time_budget_ms > 0))
+  if (evaluation_budget < 0) bad("evaluation_budget", ">= 0", std::to_string(evaluation_budget));
+  if (until_strict && !budgeted())
     bad("time_budget_ms", "> 0 with until_strict", num(time_budget_ms));
   in_range("threads", threads, 1, Limits::kMaxThreads);
   require_at_least("margins.altitude", margins.altitude, 0.0);
   require_at_least("margins.slope", margins.slope, 0.0);
   require_at_least("margins.turn", margins.turn, 0.0);
   require_at_least("margins.nfz", margins.nfz, 0.0);
+  if (refine.evaluations < 0) bad("refine.evaluations", ">= 0", std::to_string(refine.evaluations));
+  require_at_least("refine.initial_step", refine.initial_step, 0.0, true);
+  require_at_most("refine.initial_step", refine.initial_step, 1.0);
+  require_at_least("refine.tolerance", refine.tolerance, 0.0, true);
+  in_range("refine.population", refine.population, 1, Limits::kMaxParticles);
+  require_at_least("refine.budget_step", refine.budget_step, 0.0, true);
+  require_at_most("refine.budget_step", refine.budget_step, 1.0);
+  in_range("refine.budget_population", refine.budget_population, 1, Limits::kMaxParticles);
   validate_pso(pso, particles);
   validate_baselines(*this);
 }

@@ -372,15 +372,27 @@ Result Search::run(Optimizer& optimizer, std::uint64_t seed) {
 
 Result Search::run(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
                    Clock::time_point deadline) {
-  const bool timed = deadline != Clock::time_point::max();
+  return run_loop(optimizer, seed, start, deadline, deadline != Clock::time_point::max(), 0);
+}
+
+Result Search::run_iterations(Optimizer& optimizer, std::uint64_t seed, Clock::time_point deadline,
+                              long max_evaluations) {
+  return run_loop(optimizer, seed, Clock::now(), deadline, false, max_evaluations);
+}
+
+Result Search::run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
+                        Clock::time_point deadline, bool by_clock, long max_evaluations) {
+  const bool cut = !by_clock && deadline != Clock::time_point::max();
   const int i_max = options_.iterations;
   const bool schedule = optimizer.penalty_schedule();
   reset(seed);
   optimizer.initialize(*this, scheduled_penalty(1.0 / i_max, schedule));
+  // An iteration costs about what the initialization did: the cap stops before passing it.
+  const long per_iteration = std::max(evaluations_, 1L);
   int alpha = 0;
   for (;;) {
     double progress;
-    if (timed) {
+    if (by_clock) {
       const Clock::time_point now = Clock::now();
       if (alpha > 0 && now >= deadline) break;
       const double total = seconds(deadline - start);
@@ -388,6 +400,8 @@ Result Search::run(Optimizer& optimizer, std::uint64_t seed, Clock::time_point s
       progress = std::min(std::max(progress, 1.0 / i_max), 1.0);
     } else {
       if (alpha >= i_max) break;
+      if (alpha > 0 && cut && Clock::now() >= deadline) break;
+      if (alpha > 0 && max_evaluations > 0 && evaluations_ + 2 * per_iteration > max_evaluations) break;
       progress = static_cast<double>(alpha + 1) / i_max;
     }
     if (options_.cancelled()) throw Cancelled();

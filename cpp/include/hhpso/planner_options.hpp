@@ -63,6 +63,31 @@ struct PsoOptions {
   std::optional<bool> injection;         ///< injection of λ_α new particles
 };
 
+/// The local refinement each run ends with (Refiner, refine.hpp): a CMA-ES from the run's
+/// plan that keeps strict success as a hard condition.
+struct RefineOptions {
+  bool enabled = true;  ///< off in PlannerOptions::paper()
+  /// Without a budget (the defaults): a refinement of this many evaluations, from a step of
+  /// `initial_step` with `population` candidates a generation (a short, local search: a
+  /// wider one gained less in so few evaluations; README, "Refinement").
+  long evaluations = 2000;
+  double initial_step = 0.02;  ///< σ0 as a fraction of each coordinate's box range
+  int population = 16;         ///< λ, candidates a generation (at least 4 + 3 ln n)
+  /// Under a budget each refinement runs until it converges, wider: from budget_step with
+  /// budget_population candidates (it then reaches better basins nearby).
+  double budget_step = 0.04;
+  int budget_population = 32;
+  double tolerance = 1e-5;  ///< stop when the step is below this fraction of the ranges
+
+  /// These settings with the budget's step and population in place of the defaults'.
+  RefineOptions under_budget() const {
+    RefineOptions o = *this;
+    o.initial_step = budget_step;
+    o.population = budget_population;
+    return o;
+  }
+};
+
 /// GA [10] (Table 1: α = 0.5, β = 0.5, fr = 10): real-coded, generational, elitist. How each
 /// Table 1 value is read is documented in ga.hpp.
 struct GaOptions {
@@ -122,15 +147,17 @@ struct PlannerOptions {
   /// With a budget the optimizer iterates until time is up, its schedules stretched over
   /// the budget, and returns the best plan found.
   double time_budget_ms = 0.0;
+  /// Fitness evaluations for the whole plan; 0 = off. Like time_budget_ms but counted, so
+  /// that a budgeted plan is the same on any machine; with both, whichever ends first.
+  long evaluation_budget = 0;
   int restarts = 1;  ///< independent runs (seeds derived from seed and restart index)
   /// Fit the waypoint count to the world (AutoSize, auto_size.hpp): problem.waypoints is
   /// raised to what the world needs, never lowered; off: problem.waypoints as given.
   /// plan() uses sized_problem().
   bool auto_size = true;
-  /// Needs a time budget. Short runs (1/8 of the budget each, at least `iterations`
-  /// iterations, new seeds) until one is
-  /// strictly successful, then the rest of the budget on one long run (a polish: the best
-  /// plan of all wins). `restarts` is ignored; the runs are spread over `threads`.
+  /// Needs a budget. Spend it on the portfolio (runs of `iterations` iterations with new
+  /// seeds, each refined) even with refinement off. With refine.enabled (the default) every
+  /// budgeted plan does so; this is kept for the paper configuration and older callers.
   bool until_strict = false;
   int threads = 1;   ///< threads the restarts run on (never changes the result)
   /// Raise it from another thread to stop the plan: plan() then throws Cancelled.
@@ -159,6 +186,8 @@ struct PlannerOptions {
   /// If the final plan is not strictly successful, try a short local repair of it.
   bool repair = true;
 
+  RefineOptions refine;  ///< the local refinement of every algorithm's runs
+
   PsoOptions pso;  ///< hhpso, heuristic-pso, hybrid-pso
   GaOptions ga;
   CipsoOptions cipso;
@@ -168,7 +197,7 @@ struct PlannerOptions {
 
   /// The paper-exact configuration of `algorithm`: every switch the paper does not have is
   /// off: no margins, pure penalty comparisons, no segment checks, no archives, no repair,
-  /// no clearance floor at initialization and no velocity clamp (pso.velocity_clamp = 0).
+  /// no refinement, no clearance floor at initialization and no velocity clamp (pso.velocity_clamp = 0).
   /// Where the paper is silent the choice stays hhpso's: bounds handling clamps a
   /// coordinate that leaves the box and zeroes that velocity component; the first injection
   /// is half the swarm; Δd = 5 m; the scenario's own constants (H_safe, θ_max, ζ1, ζ2, σ).
@@ -197,6 +226,8 @@ struct PlannerOptions {
   /// each option, the sizes have upper limits (hhpso::Limits, limits.hpp) so that no option can make a
   /// plan allocate without bound or run for days.
   void validate() const;
+  /// A time or evaluation budget is set.
+  bool budgeted() const { return time_budget_ms > 0 || evaluation_budget > 0; }
   /// True if the cancel token was raised.
   bool cancelled() const { return cancel && cancel->cancelled(); }
 };

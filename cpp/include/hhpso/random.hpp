@@ -7,7 +7,7 @@
 // (libstdc++, libc++, MSVC) uses its own algorithm, so the same seed gives different plans
 // depending on which one the planner was built with. These functions turn the engine's
 // output into doubles with fixed formulas of our own, so a seed gives the same draws
-// everywhere (up to the last-bit accuracy of std::log, std::cos and std::tan).
+// everywhere (up to the last-bit accuracy of std::log, std::cos, std::sin and std::tan).
 
 #include <cmath>
 #include <cstdint>
@@ -38,6 +38,17 @@ inline double standard_normal(std::mt19937_64& rng) {
   const double u1 = 1.0 - uniform01(rng);  // in (0, 1]: log(u1) is finite
   const double u2 = uniform01(rng);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+}
+
+/// Two independent standard normals by the Box–Muller transform, both halves kept: two
+/// engine outputs for two values (for samplers that need many, as the refinement's CMA-ES).
+inline void standard_normal_pair(std::mt19937_64& rng, double& a, double& b) {
+  constexpr double kTwoPi = 6.283185307179586476925286766559;
+  const double u1 = 1.0 - uniform01(rng);
+  const double u2 = uniform01(rng);
+  const double radius = std::sqrt(-2.0 * std::log(u1));
+  a = radius * std::cos(kTwoPi * u2);
+  b = radius * std::sin(kTwoPi * u2);
 }
 
 /// Cauchy with location 0 and the given scale, by inversion (one engine output).

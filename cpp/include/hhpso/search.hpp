@@ -64,6 +64,7 @@ class Search {
 
   // What optimizers use.
   const Problem& problem() const { return *search_; }  ///< the searched problem
+  const Problem& report() const { return *report_; }   ///< the scenario as given
   const PlannerOptions& options() const { return options_; }
   int dimension() const { return search_->dimension(); }
   const double* lower() const { return search_->lower().data(); }
@@ -93,6 +94,11 @@ class Search {
   /// The same with an explicit deadline (Clock::time_point::max() = iteration count).
   Result run(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
              Clock::time_point deadline);
+  /// options().iterations iterations with their schedules, cut short at the deadline or when
+  /// `max_evaluations` (> 0) would be passed: what a budget's portfolio runs are, so that a
+  /// larger budget replays a smaller one's runs and goes on.
+  Result run_iterations(Optimizer& optimizer, std::uint64_t seed, Clock::time_point deadline,
+                        long max_evaluations);
 
   long evaluations() const { return evaluations_; }
   /// The feasible archive: the best point met whose waypoints satisfy all five conditions
@@ -107,8 +113,16 @@ class Search {
   /// The final choice among `best` and the archives (strict success first), then a repair
   /// of each candidate in turn while none is strictly successful.
   Result choose(const double* best_x, std::uint64_t seed);
+  /// Distance of ξ from strict success on the report problem without FCL (0 when strict;
+  /// counts as one evaluation).
+  double strict_violation(const double* xi);
 
  private:
+  /// The loop of both runs: `by_clock`, the schedules follow the elapsed share of
+  /// [start, deadline]; else the iteration count, and the deadline and the evaluation cap
+  /// only end the run early.
+  Result run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
+                  Clock::time_point deadline, bool by_clock, long max_evaluations);
   /// The segment checks of `count` paths (a structure of arrays of the given stride, as
   /// Problem::BatchWorkspace::waypoints; one row-major n × 3 path is stride 1): cuts[p], the
   /// segments of path p that cut a zone, and g4[p] (which comes in as its g4_altitude) raised
@@ -118,8 +132,6 @@ class Search {
   /// The search's F and CV of ξ from its breakdown (and, with segment checks, their `cuts`
   /// and `g4`), and the feasible archive's update: the shared half of evaluate().
   void finish_evaluation(const double* xi, const Evaluation& e, int cuts, double g4, double& f, double& cv);
-  /// Distance of ξ from strict success on the report problem without FCL (0 when strict).
-  double strict_violation(const double* xi);
   /// Move ξ to strict success if a short local search can; true if it did.
   bool repair(Eigen::VectorXd& xi);
 
