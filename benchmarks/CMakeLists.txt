@@ -16,3 +16,14 @@ foreach(src ${HHPSO_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE hhpso::hhpso)
 endforeach()
+
+# The refinement's method against NLopt's local methods (README, "Refinement"): only where
+# NLopt is installed (Debian: libnlopt-cxx-dev), the library itself does not use it.
+# Debian's libnlopt-cxx-dev config names its target NLopt::nlopt_cxx, upstream NLopt::nlopt.
+find_package(NLopt CONFIG QUIET)
+foreach(target NLopt::nlopt_cxx NLopt::nlopt)
+  if(TARGET ${target} AND NOT TARGET refine_methods)
+    add_executable(refine_methods ${CMAKE_CURRENT_SOURCE_DIR}/refine_methods.cpp)
+    target_link_libraries(refine_methods PRIVATE hhpso::hhpso ${target})
+  endif()
+endforeach()

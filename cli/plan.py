@@ -27,11 +27,12 @@ from pyhhpso.report import evaluation_report
 @click.option("--control-points", "control_points", type=int, default=None, metavar="N",
               help="Decision control points between start and goal [default: 4].")
 @click.option("--time-budget-ms", "time_budget_ms", type=float, default=None, metavar="T",
-              help="Iterate until T ms of wall time are spent, the penalty schedule "
-                   "stretched over the budget (instead of a fixed iteration count).")
+              help="Spend T ms of wall time: runs of the iteration count with new seeds, each "
+                   "refined, while the budget lasts (with --paper: one run whose penalty "
+                   "schedule is stretched over the budget).")
 @click.option("--until-strict", "until_strict", is_flag=True,
-              help="With --time-budget-ms: short runs with new seeds and sizes until one is "
-                   "strictly successful, then the rest of the budget on one long run.")
+              help="With --time-budget-ms: the same portfolio of refined runs even with "
+                   "--paper (without --paper every budget already spends it so).")
 @click.option("--restarts", type=int, default=1, show_default=True, metavar="K",
               help="Independent runs; the best plan wins.")
 @click.option("--threads", type=int, default=1, show_default=True, metavar="T",
@@ -69,7 +70,7 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
       hhpso plan --scenario 4 --plot plan.png
       hhpso plan --scenario 3 --algorithm heuristic-pso --seed 7 --json
       hhpso plan --scenario world.json --time-budget-ms 50 -o plan.json
-      hhpso plan --scenario climb.json --time-budget-ms 200 --until-strict
+      hhpso plan --scenario climb.json --time-budget-ms 200
     """
     s = pyhhpso.load_scenario(scenario)
     if plot is not None:  # a bad image name fails before the plan, not after it

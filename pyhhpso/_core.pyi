@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'active_isa', 'algorithm_names', 'best_isa', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MwpsOptions', 'NoFlyZone', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'active_isa', 'algorithm_names', 'best_isa', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'write_file_atomically']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -1202,6 +1202,54 @@ class PsoOptions:
     @w.setter
     def w(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class RefineOptions:
+    """
+    The local refinement each run ends with (a CMA-ES from the run's plan on the batch
+    evaluation that never returns a plan less strict than its start): enabled (off in
+    PlannerOptions.paper()), evaluations (a refinement's budget without a time or evaluation
+    budget; under one it runs until it converges), initial_step (the first step as a fraction of
+    each coordinate's box range), tolerance (stop below this step) and population (candidates a
+    generation).
+    """
+    enabled: bool
+    def __init__(self) -> None:
+        ...
+    @property
+    def budget_population(self) -> int:
+        ...
+    @budget_population.setter
+    def budget_population(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def budget_step(self) -> float:
+        ...
+    @budget_step.setter
+    def budget_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def evaluations(self) -> int:
+        ...
+    @evaluations.setter
+    def evaluations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_step(self) -> float:
+        ...
+    @initial_step.setter
+    def initial_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def population(self) -> int:
+        ...
+    @population.setter
+    def population(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tolerance(self) -> float:
+        ...
+    @tolerance.setter
+    def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class GaOptions:
     """
     Settings of the GA baseline [10] (Table 1: alpha = 0.5, beta = 0.5, fr = 10): crossover is
@@ -1414,13 +1462,14 @@ class PlannerOptions:
     margins: ConstraintMargins
     mwps: MwpsOptions
     pso: PsoOptions
+    refine: RefineOptions
     repair: bool
     segment_checks: bool
     strict_archive: bool
     @staticmethod
     def paper(algorithm: str = 'hhpso') -> PlannerOptions:
         """
-        The paper-exact configuration: no margins, pure penalty comparisons, no segment checks, no archives, no repair, no clearance floor, no velocity clamp.
+        The paper-exact configuration: no margins, pure penalty comparisons, no segment checks, no archives, no repair, no refinement, no clearance floor, no velocity clamp.
         """
     def __init__(self) -> None:
         ...
@@ -1457,6 +1506,14 @@ class PlannerOptions:
         """
     @cancel.setter
     def cancel(self, arg1: CancelToken) -> None:
+        ...
+    @property
+    def evaluation_budget(self) -> int:
+        """
+        fitness evaluations for the whole plan (0 = off): a budget that gives the same plan on any machine
+        """
+    @evaluation_budget.setter
+    def evaluation_budget(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def iterations(self) -> int:
@@ -1505,7 +1562,7 @@ class PlannerOptions:
     @property
     def until_strict(self) -> bool:
         """
-        with a time budget: short runs until one is strictly successful, then the rest of the budget on one long run; restarts is ignored
+        with a budget: spend it on the portfolio of refined short runs even with refinement off (with refine.enabled every budgeted plan does)
         """
     @until_strict.setter
     def until_strict(self, arg0: bool) -> None:

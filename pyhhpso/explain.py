@@ -70,7 +70,7 @@ def _world_reasons(s: Scenario) -> list[Reason]:
                 "climb_too_steep",
                 f"goal is {dz:.1f} m above start but only {distance:.0f} m away: the climb "
                 f"limit {slope:.2f} needs at least {need:.0f} m of horizontal path (the "
-                f"path must detour; try --time-budget-ms 200 --until-strict)", None,
+                f"path must detour; try --time-budget-ms 200)", None,
                 need - distance))
     elif dz < 0:
         slope = min(-lim.min_glide(z_low), -lim.min_glide(z_high))
@@ -80,7 +80,7 @@ def _world_reasons(s: Scenario) -> list[Reason]:
                 "descent_too_steep",
                 f"goal is {-dz:.1f} m below start but only {distance:.0f} m away: the glide "
                 f"limit {slope:.2f} needs at least {need:.0f} m of horizontal path (the "
-                f"path must detour; try --time-budget-ms 200 --until-strict)", None,
+                f"path must detour; try --time-budget-ms 200)", None,
                 need - distance))
     return reasons
 

@@ -54,18 +54,22 @@ Scenario tightened_scenario(const Scenario& scenario, const ConstraintMargins& m
     const double d = m.nfz;
     for (NoFlyZone& z : s.no_fly_zones) {
       const double z0 = z.z_min() - d, z1 = z.z_max() + d;
+      NoFlyZone inflated = z;
       switch (z.shape()) {
         case NoFlyZone::Shape::Box:
-          z = NoFlyZone::box(z.center().x(), z.center().y(), z.length() + 2 * d,
-                             z.width() + 2 * d, z.yaw(), z0, z1);
+          inflated = NoFlyZone::box(z.center().x(), z.center().y(), z.length() + 2 * d, z.width() + 2 * d, z.yaw(),
+                                    z0, z1);
           break;
         case NoFlyZone::Shape::Cylinder:
-          z = NoFlyZone::cylinder(z.center().x(), z.center().y(), z.radius() + d, z0, z1);
+          inflated = NoFlyZone::cylinder(z.center().x(), z.center().y(), z.radius() + d, z0, z1);
           break;
         case NoFlyZone::Shape::Polygon:
-          z = NoFlyZone::polygon(offset_polygon(z.vertices(), d), z0, z1);
+          inflated = NoFlyZone::polygon(offset_polygon(z.vertices(), d), z0, z1);
           break;
       }
+      // A zone whose margin would hold the start or the goal keeps its size: every path
+      // would otherwise be infeasible to the search from its first waypoint.
+      if (!inflated.contains(s.start) && !inflated.contains(s.goal)) z = inflated;
     }
   }
   return s;

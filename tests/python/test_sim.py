@@ -198,7 +198,9 @@ def test_controller_choice_and_mellinger_tracking():
 
 def test_exposure_of_the_flown_path_beside_the_plan():
     world = pyhhpso.load_scenario("4")
-    result = pyhhpso.plan(world, seed=2)
+    # Planned as `hhpso fly` plans: clear of the zones by the vehicle's size (a point's plan
+    # may graze a zone, which the vehicle's body then touches).
+    result = pyhhpso.plan(world, seed=2, margins=sim.flight_margins(sim.nfz_margin("generic")))
     flight = sim.simulate(result, world, "generic", history_rate=50.0)
     r = flight.report
     # The plan's own f3/f4, from its waypoints, exactly.

@@ -27,12 +27,16 @@ std::unique_ptr<Optimizer> make_optimizer(
 /// Plan a path on `scenario`: validates the options, fits the problem sizes to the world
 /// (options.sized_problem; options.auto_size), builds the problems once, runs
 /// `restarts` independent runs of the algorithm on `threads` threads and returns the best
-/// (strict success, then success, then fitness). The result for a seed does not depend on
-/// the thread count (without a time budget). With a time budget the whole plan, restarts
-/// included, ends within the budget plus about one run's last iteration and final choice:
-/// restarts that would start after the budget is spent are not run. Throws Cancelled when
-/// options.cancel is raised. With options.until_strict the budget is spent as that option
-/// says instead.
+/// (strict success, then success, then fitness), each run ending with its refinement
+/// (options.refine). The result for a seed does not depend on the thread count (without a
+/// time budget). Under a budget (time_budget_ms, evaluation_budget) with refinement on, the
+/// budget goes to the portfolio instead: runs of `iterations` iterations with new seeds,
+/// each refined until it converges, one after the other while the budget lasts (restarts
+/// and threads are then not used), and a larger budget never gives a less strict plan nor a
+/// higher F. With refinement off (the paper configuration) a time budget stretches the
+/// schedules of each restart over its share. Either way the plan ends within the budget
+/// plus about one run's last iteration and final choice. Throws Cancelled when
+/// options.cancel is raised.
 Result plan(const Scenario& scenario, const PlannerOptions& options = {});
 
 /// Seed of restart k of a plan seeded `seed` (splitmix64 of both), so that a restart's run

@@ -70,8 +70,8 @@ struct RefineOptions {
   /// Without a budget (the defaults): a refinement of this many evaluations, from a step of
   /// `initial_step` with `population` candidates a generation (a short, local search: a
   /// wider one gained less in so few evaluations; README, "Refinement").
-  long evaluations = 2000;
-  double initial_step = 0.02;  ///< σ0 as a fraction of each coordinate's box range
+  long evaluations = 3500;
+  double initial_step = 0.01;  ///< σ0 as a fraction of each coordinate's box range
   int population = 16;         ///< λ, candidates a generation (at least 4 + 3 ln n)
   /// Under a budget each refinement runs until it converges, wider: from budget_step with
   /// budget_population candidates (it then reaches better basins nearby).
@@ -166,7 +166,9 @@ struct PlannerOptions {
 
   // The search layer's strict machinery (what each buys: benchmarks/RESULTS-planner.md).
   /// Search margins; default: aim 0.1 m above H_safe, so that the flown segments clear the
-  /// rugged terrain between the checked points too.
+  /// rugged terrain between the checked points too. Zones get none: the path is a point's,
+  /// as in the paper, and the refinement takes it to a zone's edge where that is shorter;
+  /// to fly it, plan with the vehicle's size as margins.nfz (`hhpso fly` does).
   ConstraintMargins margins = {0.1, 0.0, 0.0, 0.0};
   /// Compare points feasibility first (a feasible point beats an infeasible one; feasible
   /// by objective; infeasible by penalized fitness). Off = pure penalty.

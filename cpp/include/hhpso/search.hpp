@@ -17,7 +17,8 @@
 namespace hhpso {
 
 /// The scenario with its constraints tightened by `margins` (zones inflated, limits
-/// narrowed). Objectives are unchanged.
+/// narrowed; a zone whose inflation would hold the start or the goal is left as it is).
+/// Objectives are unchanged.
 Scenario tightened_scenario(const Scenario& scenario, const ConstraintMargins& margins);
 
 /// Penalty factor at schedule progress p in (0, 1]: 10 p² with the schedule (eq. 31, p =

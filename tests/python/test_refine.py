@@ -1,0 +1,56 @@
+"""The refinement and the budget's portfolio from Python: a larger budget is never less strict
+nor of higher F on a small world of each hard-world family (evaluation budgets, so that the
+test does not depend on the machine's speed), the options reach the C++ core, and --paper
+stays without them."""
+
+from __future__ import annotations
+
+import pytest
+
+import pyhhpso
+from pyhhpso.hard_worlds import FAMILIES, generate_world
+
+BUDGETS = (2000, 6000, 15000)
+
+
+@pytest.mark.parametrize("family", FAMILIES)
+def test_a_larger_budget_is_never_less_strict_nor_worse(family):
+    world = generate_world(family, 0.2, 0)
+    for seed in (0, 1):
+        previous = None
+        for budget in BUDGETS:
+            r = pyhhpso.plan(world.scenario, seed=seed, evaluation_budget=budget)
+            if previous is not None:
+                assert r.strict_success >= previous.strict_success, (family, seed, budget)
+                if r.strict_success == previous.strict_success:
+                    assert r.fitness <= previous.fitness, (family, seed, budget)
+            previous = r
+        assert previous.strict_success, (family, seed)
+
+
+def test_an_evaluation_budget_gives_the_same_plan_whatever_the_threads():
+    a = pyhhpso.plan("4", seed=3, evaluation_budget=5000)
+    b = pyhhpso.plan("4", seed=3, evaluation_budget=5000, threads=3)
+    assert a.fitness == b.fitness and a.evaluations == b.evaluations
+    assert (a.waypoints == b.waypoints).all()
+
+
+def test_refine_options_are_set_and_checked():
+    o = pyhhpso.planner_options(refine={"evaluations": 500, "initial_step": 0.01,
+                                        "budget_population": 24, "enabled": True})
+    assert o.refine.evaluations == 500 and o.refine.initial_step == 0.01
+    assert o.refine.budget_population == 24 and o.refine.enabled
+    with pytest.raises(ValueError, match="refine: unknown key 'steps'"):
+        pyhhpso.planner_options(refine={"steps": 3})
+    with pytest.raises(ValueError, match="refine.initial_step must be > 0"):
+        pyhhpso.planner_options(refine={"initial_step": 0.0})
+    with pytest.raises(ValueError, match="evaluation_budget must be >= 0"):
+        pyhhpso.planner_options(evaluation_budget=-1)
+    assert not pyhhpso.planner_options(paper=True).refine.enabled
+
+
+def test_refinement_off_gives_the_plain_run():
+    plain = pyhhpso.plan("2", seed=1, refine={"enabled": False})
+    refined = pyhhpso.plan("2", seed=1)
+    assert plain.evaluations == pyhhpso.PlannerOptions().matched_evaluations()
+    assert refined.strict_success and refined.fitness <= plain.fitness
