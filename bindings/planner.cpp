@@ -102,7 +102,9 @@ generation).
       .def_readwrite("tolerance", &RefineOptions::tolerance)
       .def_readwrite("population", &RefineOptions::population)
       .def_readwrite("budget_step", &RefineOptions::budget_step)
-      .def_readwrite("budget_population", &RefineOptions::budget_population);
+      .def_readwrite("budget_population", &RefineOptions::budget_population)
+      .def_readwrite("altitude_margin", &RefineOptions::altitude_margin,
+                     "the refinement's margins.altitude (it checks strictness itself)");
 
   py::class_<GaOptions>(m, "GaOptions", R"doc(
 Settings of the GA baseline [10] (Table 1: alpha = 0.5, beta = 0.5, fr = 10): crossover is

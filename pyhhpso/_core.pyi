@@ -1215,6 +1215,14 @@ class RefineOptions:
     def __init__(self) -> None:
         ...
     @property
+    def altitude_margin(self) -> float:
+        """
+        the refinement's margins.altitude (it checks strictness itself)
+        """
+    @altitude_margin.setter
+    def altitude_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def budget_population(self) -> int:
         ...
     @budget_population.setter

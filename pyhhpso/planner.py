@@ -47,7 +47,7 @@ _BASELINE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "mwps": (("eliminated", "scouts", "directions"), ("step_fraction",)),
     # Not a baseline: the local refinement every algorithm's runs end with.
     "refine": (("evaluations", "population", "budget_population"),
-               ("initial_step", "budget_step", "tolerance")),
+               ("initial_step", "budget_step", "tolerance", "altitude_margin")),
 }
 _BOUNDS = ("clamp", "reflect", "random")
 
@@ -211,7 +211,7 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     "collective", "archive_factor"}``, ``mwps={"eliminated", "scouts", "directions",
     "step_fraction"}``, e.g. ``plan(s, "jade", 1, jade={"c": 0.1})``; the local refinement
     every run ends with is ``refine={"enabled", "evaluations", "initial_step", "population",
-    "budget_step", "budget_population", "tolerance"}`` (off with ``paper``). A ready ``options``
+    "budget_step", "budget_population", "tolerance", "altitude_margin"}`` (off with ``paper``). A ready ``options``
     object may be passed instead of keywords.
 
     Raises ValueError for a bad scenario or option (the message names it). The GIL is

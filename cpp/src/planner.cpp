@@ -122,6 +122,16 @@ struct PlanProblems {
   const Swarm::Matrix* route_seeds() const { return seeds.rows() > 0 ? &seeds : nullptr; }
 };
 
+/// The options a refinement searches with: the altitude margin is refine.altitude_margin.
+/// margins.altitude keeps a swarm's plans strict along their segments; the refinement checks
+/// strictness itself, and the default 0.1 m of height cost its plans about 1 % of F (README,
+/// "Refinement and budgets"). The other margins are the caller's intent and stay.
+PlannerOptions refine_options(const PlannerOptions& options) {
+  PlannerOptions o = options;
+  o.margins.altitude = options.refine.altitude_margin;
+  return o;
+}
+
 /// One run of `options.algorithm` on `plan` from `seed`, until `deadline`
 /// (Clock::time_point::max(): the iteration count), then its refinement of
 /// options.refine.evaluations evaluations when on.
@@ -134,9 +144,11 @@ Result single_run(const PlanProblems& plan, const PlannerOptions& options,
       make_optimizer(problems.search(), options, plan.route_seeds());
   Result r = search.run(*optimizer, seed, Clock::now(), deadline);
   if (!options.refine.enabled || options.refine.evaluations == 0) return r;
+  Search polish(problems.search(), problems.report(), refine_options(options));
+  polish.reset(splitmix64(seed));  // its own stream, not the run's again
   Refiner refiner(search.dimension(), options.refine);
   // The evaluation count is the refinement's own length, not a budget: check where it ends.
-  return refine_result(search, refiner, std::move(r), options.refine.evaluations, deadline, true);
+  return refine_result(polish, refiner, std::move(r), options.refine.evaluations, deadline, true);
 }
 
 /// The budget left after `setup`, less a small reserve for the final evaluation.
@@ -188,6 +200,7 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options,
       options.time_budget_ms > 0 ? end_of(options, t0) : Clock::time_point::max();
   const long cap = options.evaluation_budget;
   Search search(problems.search(), problems.report(), options);
+  Search polish(problems.search(), problems.report(), refine_options(options));
   Refiner refiner(search.dimension(), options.refine.under_budget());
   std::optional<Result> best;
   long evaluations = 0;
@@ -197,7 +210,8 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options,
     if (options.cancelled()) throw Cancelled();
     const std::unique_ptr<Optimizer> optimizer =
         make_optimizer(problems.search(), options, plan.route_seeds());
-    Result r = search.run_iterations(*optimizer, restart_seed(options.seed, k), end, left());
+    const std::uint64_t seed = restart_seed(options.seed, k);
+    Result r = search.run_iterations(*optimizer, seed, end, left());
     r.restart = k;
     evaluations += r.evaluations;
     // A later run cut by the budget is dropped: a larger budget would have run it further,
@@ -208,7 +222,8 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options,
     const bool refine = options.refine.enabled && (r.strict_success() || !best || !best->strict_success());
     if (refine && (k == 0 || !spent())) {
       const long before = r.evaluations;
-      r = refine_result(search, refiner, std::move(r), left(), end, false);
+      polish.reset(splitmix64(seed));
+      r = refine_result(polish, refiner, std::move(r), left(), end, false);
       evaluations += r.evaluations - before;
     }
     if (!best || better_result(r, *best)) best = std::move(r);

@@ -166,6 +166,7 @@ void PlannerOptions::validate() const {
   require_at_most("refine.initial_step", refine.initial_step, 1.0);
   require_at_least("refine.tolerance", refine.tolerance, 0.0, true);
   in_range("refine.population", refine.population, 1, Limits::kMaxParticles);
+  require_at_least("refine.altitude_margin", refine.altitude_margin, 0.0);
   require_at_least("refine.budget_step", refine.budget_step, 0.0, true);
   require_at_most("refine.budget_step", refine.budget_step, 1.0);
   in_range("refine.budget_population", refine.budget_population, 1, Limits::kMaxParticles);

@@ -33,25 +33,15 @@ Refiner::Refiner(int dimension, const RefineOptions& options)
   c_1_ = 2 / ((n + 1.3) * (n + 1.3) + mu_eff_);
   c_mu_ = std::min(1 - c_1_, 2 * (mu_eff_ - 2 + 1 / mu_eff_) / ((n + 2) * (n + 2) + mu_eff_));
   chi_n_ = std::sqrt(n) * (1 - 1 / (4 * n) + 1 / (21 * n * n));
-  mean_.resize(n_);
-  old_mean_.resize(n_);
-  p_sigma_.resize(n_);
-  p_c_.resize(n_);
-  eig_.resize(n_);
-  step_.resize(n_);
-  whitened_.resize(n_);
-  C_.resize(n_, n_);
-  B_.resize(n_, n_);
-  BD_.resize(n_, n_);
+  for (Eigen::VectorXd* v : {&mean_, &old_mean_, &p_sigma_, &p_c_, &eig_, &step_, &whitened_, &range_, &lower_,
+                              &best_x_, &verified_x_})
+    v->resize(n_);
+  for (Eigen::MatrixXd* m : {&C_, &B_, &BD_}) m->resize(n_, n_);
   xs_.resize(lambda_, n_);
   ys_.resize(n_, lambda_);
   f_.resize(lambda_);
   cv_.resize(lambda_);
   order_.resize(lambda_);
-  range_.resize(n_);
-  lower_.resize(n_);
-  best_x_.resize(n_);
-  verified_x_.resize(n_);
 }
 
 void Refiner::decompose() {

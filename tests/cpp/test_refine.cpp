@@ -1,6 +1,7 @@
 // The local refinement (refine.hpp) and the budget's portfolio that uses it: never less
 // strict than the start, never a worse plan for a larger budget, the same result for a
-// seed whatever the thread count, and the paper configuration untouched by either.
+// seed whatever the thread count (with restarts: Planner.ThreadCountDoesNotChangeTheResult,
+// which refines as every default plan does), and the paper configuration untouched.
 #include <cstdint>
 #include <random>
 #include <string>
@@ -85,16 +86,6 @@ TEST(Refine, TheDefaultsRefineEveryRunWithinTheirEvaluations) {
   EXPECT_LE(r.fitness(), base.fitness());
   EXPECT_GT(r.evaluations, base.evaluations);
   EXPECT_LE(r.evaluations, base.evaluations + o.refine.evaluations + 8);  // + the strict checks
-}
-
-TEST(Refine, RestartsGiveTheSameResultOnAnyThreadCount) {
-  PlannerOptions o;
-  o.seed = 4;
-  o.restarts = 3;
-  o.threads = 1;
-  const Result one = plan(paper(2), o);
-  o.threads = 3;
-  EXPECT_TRUE(same_plan(one, plan(paper(2), o)));
 }
 
 TEST(Portfolio, ALargerEvaluationBudgetIsNeverWorse) {

@@ -54,6 +54,9 @@ struct Points2 {
 };
 Points2 two_points(const Problem& p) {
   PlannerOptions o;
+  // The swarm's plan, which keeps the search's margins (a refined plan is polished on the
+  // constraints as given: strict, but inside the margins).
+  o.refine.enabled = false;
   const Result r = plan(p.scenario(), o);
   EXPECT_TRUE(r.strict_success());
   Points2 out;

@@ -45,9 +45,7 @@ def test_mission_visits_every_checkpoint_in_order_without_hovering():
     # Never hovering between the first capture and the last: the speed stays up.
     between = h["leg"] == 1
     assert np.linalg.norm(h["velocity"][between], axis=1).min() > 1.0
-    # The refined legs turn by as much as the mission's turn margin allows (20° at the
-    # junctions), which a vehicle at speed follows a little less closely.
-    assert r["rms_tracking_error_m"] < 0.3 and r["max_tracking_error_m"] < 1.2
+    assert r["rms_tracking_error_m"] < 0.3 and r["max_tracking_error_m"] < 1.0
 
 
 @needs_sim

@@ -70,7 +70,7 @@ struct RefineOptions {
   /// Without a budget (the defaults): a refinement of this many evaluations, from a step of
   /// `initial_step` with `population` candidates a generation (a short, local search: a
   /// wider one gained less in so few evaluations; README, "Refinement").
-  long evaluations = 3500;
+  long evaluations = 3000;
   double initial_step = 0.01;  ///< σ0 as a fraction of each coordinate's box range
   int population = 16;         ///< λ, candidates a generation (at least 4 + 3 ln n)
   /// Under a budget each refinement runs until it converges, wider: from budget_step with
@@ -78,6 +78,9 @@ struct RefineOptions {
   double budget_step = 0.04;
   int budget_population = 32;
   double tolerance = 1e-5;  ///< stop when the step is below this fraction of the ranges
+  /// The refinement's margins.altitude (its other margins are the plan's): it checks strict
+  /// success itself, so it needs none to stay strict; a height margin for safety goes here.
+  double altitude_margin = 0.0;
 
   /// These settings with the budget's step and population in place of the defaults'.
   RefineOptions under_budget() const {
