@@ -393,6 +393,19 @@ Result Search::run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_po
   optimizer.initialize(*this, scheduled_penalty(1.0 / i_max, schedule));
   // An iteration costs about what the initialization did: the cap stops before passing it.
   const long per_iteration = std::max(evaluations_, 1L);
+  // A budget too short for the iterations (predicted from the initialization: an iteration
+  // evaluates about 1.5 populations) stretches the schedules over it instead, as a by-clock
+  // run does: a run cut at a third of its schedule still has a low penalty and rarely a
+  // feasible best.
+  constexpr double kIterationCost = 1.5;
+  const double fraction_left = kIterationCost * i_max;
+  const double init_s = seconds(Clock::now() - start);
+  const bool stretch_time = cut && Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                      std::chrono::duration<double>(fraction_left * init_s)) >
+                                       deadline;
+  const bool stretch_cap =
+      max_evaluations > 0 && evaluations_ + fraction_left * per_iteration > static_cast<double>(max_evaluations);
+  const bool stretched = stretch_time || stretch_cap;
   int alpha = 0;
   for (;;) {
     double progress;
@@ -403,10 +416,17 @@ Result Search::run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_po
       progress = total > 0 ? seconds(now - start) / total : 1.0;
       progress = std::min(std::max(progress, 1.0 / i_max), 1.0);
     } else {
-      if (alpha >= i_max) break;
-      if (alpha > 0 && cut && Clock::now() >= deadline) break;
+      if (!stretched && alpha >= i_max) break;
+      const Clock::time_point now = Clock::now();
+      if (alpha > 0 && cut && now >= deadline) break;
       if (alpha > 0 && max_evaluations > 0 && evaluations_ + 2 * per_iteration > max_evaluations) break;
       progress = static_cast<double>(alpha + 1) / i_max;
+      if (stretched) {
+        progress = 0.0;
+        if (stretch_time) progress = seconds(now - start) / std::max(seconds(deadline - start), 1e-12);
+        if (stretch_cap) progress = std::max(progress, static_cast<double>(evaluations_) / max_evaluations);
+        progress = std::min(std::max(progress, 1.0 / i_max), 1.0);
+      }
     }
     if (options_.cancelled()) throw Cancelled();
     ++alpha;

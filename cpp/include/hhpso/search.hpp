@@ -97,7 +97,9 @@ class Search {
              Clock::time_point deadline);
   /// options().iterations iterations with their schedules, cut short at the deadline or when
   /// `max_evaluations` (> 0) would be passed: what a budget's portfolio runs are, so that a
-  /// larger budget replays a smaller one's runs and goes on.
+  /// larger budget replays a smaller one's runs and goes on. A budget that the
+  /// initialization shows too short for the iterations gets the schedules stretched over it
+  /// (as run() with a deadline) and iterations until it ends.
   Result run_iterations(Optimizer& optimizer, std::uint64_t seed, Clock::time_point deadline,
                         long max_evaluations);
 
