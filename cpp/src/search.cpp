@@ -54,18 +54,22 @@ Scenario tightened_scenario(const Scenario& scenario, const ConstraintMargins& m
     const double d = m.nfz;
     for (NoFlyZone& z : s.no_fly_zones) {
       const double z0 = z.z_min() - d, z1 = z.z_max() + d;
+      NoFlyZone inflated = z;
       switch (z.shape()) {
         case NoFlyZone::Shape::Box:
-          z = NoFlyZone::box(z.center().x(), z.center().y(), z.length() + 2 * d,
-                             z.width() + 2 * d, z.yaw(), z0, z1);
+          inflated = NoFlyZone::box(z.center().x(), z.center().y(), z.length() + 2 * d, z.width() + 2 * d, z.yaw(),
+                                    z0, z1);
           break;
         case NoFlyZone::Shape::Cylinder:
-          z = NoFlyZone::cylinder(z.center().x(), z.center().y(), z.radius() + d, z0, z1);
+          inflated = NoFlyZone::cylinder(z.center().x(), z.center().y(), z.radius() + d, z0, z1);
           break;
         case NoFlyZone::Shape::Polygon:
-          z = NoFlyZone::polygon(offset_polygon(z.vertices(), d), z0, z1);
+          inflated = NoFlyZone::polygon(offset_polygon(z.vertices(), d), z0, z1);
           break;
       }
+      // A zone whose margin would hold the start or the goal keeps its size: every path
+      // would otherwise be infeasible to the search from its first waypoint.
+      if (!inflated.contains(s.start) && !inflated.contains(s.goal)) z = inflated;
     }
   }
   return s;
@@ -372,23 +376,57 @@ Result Search::run(Optimizer& optimizer, std::uint64_t seed) {
 
 Result Search::run(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
                    Clock::time_point deadline) {
-  const bool timed = deadline != Clock::time_point::max();
+  return run_loop(optimizer, seed, start, deadline, deadline != Clock::time_point::max(), 0);
+}
+
+Result Search::run_iterations(Optimizer& optimizer, std::uint64_t seed, Clock::time_point deadline,
+                              long max_evaluations) {
+  return run_loop(optimizer, seed, Clock::now(), deadline, false, max_evaluations);
+}
+
+Result Search::run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
+                        Clock::time_point deadline, bool by_clock, long max_evaluations) {
+  const bool cut = !by_clock && deadline != Clock::time_point::max();
   const int i_max = options_.iterations;
   const bool schedule = optimizer.penalty_schedule();
   reset(seed);
   optimizer.initialize(*this, scheduled_penalty(1.0 / i_max, schedule));
+  // An iteration costs about what the initialization did: the cap stops before passing it.
+  const long per_iteration = std::max(evaluations_, 1L);
+  // A budget too short for the iterations (predicted from the initialization: an iteration
+  // evaluates about 1.5 populations) stretches the schedules over it instead, as a by-clock
+  // run does: a run cut at a third of its schedule still has a low penalty and rarely a
+  // feasible best.
+  constexpr double kIterationCost = 1.5;
+  const double fraction_left = kIterationCost * i_max;
+  const double init_s = seconds(Clock::now() - start);
+  const bool stretch_time = cut && Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                      std::chrono::duration<double>(fraction_left * init_s)) >
+                                       deadline;
+  const bool stretch_cap =
+      max_evaluations > 0 && evaluations_ + fraction_left * per_iteration > static_cast<double>(max_evaluations);
+  const bool stretched = stretch_time || stretch_cap;
   int alpha = 0;
   for (;;) {
     double progress;
-    if (timed) {
+    if (by_clock) {
       const Clock::time_point now = Clock::now();
       if (alpha > 0 && now >= deadline) break;
       const double total = seconds(deadline - start);
       progress = total > 0 ? seconds(now - start) / total : 1.0;
       progress = std::min(std::max(progress, 1.0 / i_max), 1.0);
     } else {
-      if (alpha >= i_max) break;
+      if (!stretched && alpha >= i_max) break;
+      const Clock::time_point now = Clock::now();
+      if (alpha > 0 && cut && now >= deadline) break;
+      if (alpha > 0 && max_evaluations > 0 && evaluations_ + 2 * per_iteration > max_evaluations) break;
       progress = static_cast<double>(alpha + 1) / i_max;
+      if (stretched) {
+        progress = 0.0;
+        if (stretch_time) progress = seconds(now - start) / std::max(seconds(deadline - start), 1e-12);
+        if (stretch_cap) progress = std::max(progress, static_cast<double>(evaluations_) / max_evaluations);
+        progress = std::min(std::max(progress, 1.0 / i_max), 1.0);
+      }
     }
     if (options_.cancelled()) throw Cancelled();
     ++alpha;
