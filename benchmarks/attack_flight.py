@@ -120,7 +120,11 @@ def cases(folder: Path, plan: str) -> list[Case]:
     bad_options += [["--gust-time", v] for v in ("0", "-2", "1e300", "nan")]
     bad_options += [["--wind", v] for v in ("1,2", "1_0,0,0", "nan,0,0", "1e300,0,0", "")]
     bad_options += [["--controller", "pid"], ["--rate", "0"], ["--rate", "-1"], ["--rate", "1e9"]]
-    bad_options += [["-o", ""], ["-o", "/nonexistent/x.csv"], ["-o", "/dev/null"],
+    # A special file as an output: a FIFO of our own, never /dev/null, which a version that
+    # renamed its output over it would replace by a regular file for the whole machine.
+    special = str(folder / "special")
+    os.mkfifo(special)
+    bad_options += [["-o", ""], ["-o", "/nonexistent/x.csv"], ["-o", special],
                     ["--plot", "x.txt"], ["--plot", "/nonexistent/x.png"], ["--seed", "-1"],
                     ["--seed", str(2**64)]]
     for option in bad_options:
@@ -156,7 +160,7 @@ def cases(folder: Path, plan: str) -> list[Case]:
     # --- export ------------------------------------------------------------------------
     for option in (["--plot", "x.txt"], ["--channel", "bad\nchan"], ["--channel", ""],
                    ["--rate", "0"], ["--rate", "1e9"], ["--scale", "0"], ["--scale", "1e5"],
-                   ["-o", ""], ["-o", "/dev/null"]):
+                   ["-o", ""], ["-o", special]):
         for fmt in ("csv", "lcm-log", "crazyflie"):
             unused = (option[0] == "--channel" and fmt != "lcm-log") or \
                 (option == ["--rate", "1e9"] and fmt == "crazyflie")  # the format ignores it

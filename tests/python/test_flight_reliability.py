@@ -157,11 +157,14 @@ def test_a_failed_command_writes_nothing_and_prints_no_result(tmp_path, plan_fil
 @pytest.mark.parametrize("args, fragment", [
     (("mission", "--scenario", "1", "--checkpoints", "3_0,70,10"), "3_0"),
     (("simulate", "{plan}", "--wind", "1_0,0,0"), "1_0"),
-    (("plan", "--scenario", "1", "-o", "/dev/null"), "not a regular file"),
+    # A special file (a FIFO of the test's own: a regression must never replace /dev/null).
+    (("plan", "--scenario", "1", "-o", "{special}"), "not a regular file"),
     (("plan", "--scenario", "1", "-o", "/proc/version"), "/proc/version"),
 ])
-def test_messages_name_what_was_given(plan_file, args, fragment):
-    r = run(*[a.format(plan=plan_file) for a in args])
+def test_messages_name_what_was_given(tmp_path, plan_file, args, fragment):
+    special = tmp_path / "special"
+    os.mkfifo(special)
+    r = run(*[a.format(plan=plan_file, special=special) for a in args])
     assert_one_line_error(r, fragment)
     assert ".tmp" not in r.err  # never an internal temporary file
 
