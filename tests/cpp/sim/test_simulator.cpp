@@ -35,6 +35,17 @@ TrajectorySample hold(const Vector3& p) {
   return s;
 }
 
+// The InvalidInput message of a hover at `p` for `duration` s that the simulator refuses,
+// or "flown" when it flies it.
+std::string refusal(Simulator& sim, const Vector3& p, double duration = 1.0) {
+  try {
+    sim.fly([&](double) { return hold(p); }, duration, p, 0.0, p);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "flown";
+}
+
 class EachVehicle : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(EachVehicle, HoverHoldsPositionWithinAMillimetreFor10s) {
@@ -195,12 +206,7 @@ TEST(Simulator, BeingInsideAnyZoneEndsTheFlightEvenWhereNoWallIsTouched) {
     EXPECT_NEAR(r.event_time, 1.0, 1e-9);
     EXPECT_FALSE(r.reached_goal);
     // A flight that starts inside is refused before any step, naming the place.
-    try {
-      sim.fly([&](double) { return hold(inside); }, 1.0, inside, 0.0, inside);
-      FAIL() << "a start inside a zone was flown";
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("entered_zone, no-fly zone 0"), std::string::npos) << e.what();
-    }
+    EXPECT_NE(refusal(sim, inside).find("entered_zone, no-fly zone 0"), std::string::npos) << refusal(sim, inside);
   }
 }
 
@@ -218,14 +224,8 @@ TEST(Simulator, BelowTheTerrainSurfaceIsACrashWhereTheMeshIsNotTouched) {
   EXPECT_EQ(r.event, "below the terrain surface");
   EXPECT_NEAR(r.event_time, 1.0, 1e-9);
   EXPECT_LT(r.min_clearance_scenario, 0.0);
-  for (const Vector3& start : {under, Vector3(50, 50, 39.9)}) {  // under, or half in the ground
-    try {
-      sim.fly([&](double) { return hold(start); }, 1.0, start, 0.0, start);
-      FAIL() << "a start under the terrain was flown";
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("crashed"), std::string::npos) << e.what();
-    }
-  }
+  for (const Vector3& start : {under, Vector3(50, 50, 39.9)})  // under, or half in the ground
+    EXPECT_NE(refusal(sim, start).find("crashed"), std::string::npos) << refusal(sim, start);
 }
 
 TEST(Simulator, LeavingTheMapEndsTheFlight) {
@@ -348,13 +348,8 @@ TEST(Simulator, OptionsBeyondTheLimitsAreRefusedNamingTheField) {
   EXPECT_NE(message(o).find("wind[1] must be finite and at most 100 m/s"), std::string::npos) << message(o);
   // A flight of more steps than Limits::kMaxFlightSteps is refused before it starts.
   Simulator sim(open_field(), v);
-  const Vector3 p(50, 50, 20);
-  try {
-    sim.fly([&](double) { return hold(p); }, 2e5, p, 0.0, p);
-    FAIL() << "a flight of 2e8 steps was flown";
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("take a larger step"), std::string::npos) << e.what();
-  }
+  const std::string why = refusal(sim, Vector3(50, 50, 20), 2e5);
+  EXPECT_NE(why.find("take a larger step"), std::string::npos) << why;
 }
 
 TEST(Simulator, ACancelTokenEndsTheFlightWithinAStep) {
