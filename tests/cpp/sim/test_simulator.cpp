@@ -35,6 +35,16 @@ TrajectorySample hold(const Vector3& p) {
   return s;
 }
 
+// The InvalidInput message of a simulator built with these options, or "no error".
+std::string options_error(const VehicleProfile& v, const SimOptions& o) {
+  try {
+    Simulator sim(open_field(), v, o);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 // The InvalidInput message of a hover at `p` for `duration` s that the simulator refuses,
 // or "flown" when it flies it.
 std::string refusal(Simulator& sim, const Vector3& p, double duration = 1.0) {
@@ -326,14 +336,7 @@ TEST(Simulator, OneSimulatorFromTwoThreadsIsAClearError) {
 
 TEST(Simulator, OptionsBeyondTheLimitsAreRefusedNamingTheField) {
   const VehicleProfile v = VehicleProfile::builtin("generic");
-  auto message = [&](const SimOptions& o) {
-    try {
-      Simulator sim(open_field(), v, o);
-    } catch (const InvalidInput& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [&](const SimOptions& o) { return options_error(v, o); };
   SimOptions o;
   o.step = 1e-9;
   EXPECT_NE(message(o).find("step must be in [1e-05, 0.05] s"), std::string::npos) << message(o);
@@ -512,14 +515,7 @@ TEST(Simulator, GustsHaveTheirIntensityAndCorrelationTime) {
 
 TEST(Simulator, BadGustsAndControllersAreInvalidInputNamingTheField) {
   const VehicleProfile v = VehicleProfile::builtin("generic");
-  auto message = [&](const SimOptions& o) {
-    try {
-      Simulator sim(open_field(), v, o);
-    } catch (const InvalidInput& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto message = [&](const SimOptions& o) { return options_error(v, o); };
   SimOptions o;
   o.gust_intensity = -0.5;
   EXPECT_NE(message(o).find("gust_intensity"), std::string::npos);
