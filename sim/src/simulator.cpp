@@ -40,6 +40,15 @@ void init_ode() {
   dAllocateODEDataForThread(dAllocateMaskAll);  // per thread, for the trimesh colliders
 }
 
+// ODE built without ODE_EXT_mt_collisions (Debian's is) keeps its trimesh colliders' caches
+// in globals, not per thread: collisions, and building or freeing trimeshes, then hold one
+// process-wide lock (a flight's steps, dWorldStep, still run in parallel).
+std::unique_lock<std::mutex> collision_lock() {
+  static std::mutex mutex;
+  static const bool needed = !dCheckConfiguration("ODE_EXT_mt_collisions");
+  return needed ? std::unique_lock<std::mutex>(mutex) : std::unique_lock<std::mutex>();
+}
+
 // A triangle mesh owned with its ODE data (ODE keeps pointers into the arrays).
 struct Mesh {
   std::vector<double> vertices;  // x, y, z
@@ -81,6 +90,7 @@ struct Simulator::World {
   std::vector<int> name_index;
 
   ~World() {
+    const auto lock = collision_lock();
     if (body_geom) dGeomDestroy(body_geom);
     if (probe) dGeomDestroy(probe);
     if (space) dSpaceDestroy(space);  // destroys its geoms (cleanup mode on)
@@ -190,6 +200,7 @@ Simulator::Simulator(const Scenario& scenario, const VehicleProfile& vehicle, do
 
   world_ = std::make_unique<World>();
   World& w = *world_;
+  const auto lock = collision_lock();  // the trimeshes are built below
   w.world = dWorldCreate();
   w.threading = dThreadingAllocateSelfThreadedImplementation();
   dWorldSetStepThreadingImplementation(w.world, dThreadingImplementationGetFunctions(w.threading), w.threading);
@@ -367,6 +378,7 @@ std::string Simulator::contact(const Vector3& at) const {
     const World* world;
     std::string hit;
   } probe{world_.get(), {}};
+  const auto lock = collision_lock();
   dGeomSetPosition(world_->probe, at.x(), at.y(), at.z());
   dSpaceCollide2(world_->probe, reinterpret_cast<dGeomID>(world_->space), &probe, [](void* data, dGeomID a, dGeomID b) {
     auto* p = static_cast<Probe*>(data);
