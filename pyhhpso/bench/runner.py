@@ -253,6 +253,7 @@ def _stop_pool(pool: concurrent.futures.ProcessPoolExecutor) -> None:
     processes (a plan in progress cannot be asked to stop across processes) and reap them,
     so that no orphan is left."""
     processes = list(getattr(pool, "_processes", {}).values())  # no public handle (3.9-3.13)
+    manager = getattr(pool, "_executor_manager_thread", None)  # None once shut down
     pool.shutdown(wait=False, cancel_futures=True)
     for p in processes:
         if p.is_alive():
@@ -265,6 +266,9 @@ def _stop_pool(pool: concurrent.futures.ProcessPoolExecutor) -> None:
     # Then wait for the pool's manager thread, which closes its wake-up pipe: exiting while
     # it does makes concurrent.futures' exit hook write to a closed pipe (a traceback).
     pool.shutdown(wait=True)
+    # And forget its wake-up pipe, which that hook may still write to.
+    if manager is not None:
+        getattr(concurrent.futures.process, "_threads_wakeups", {}).pop(manager, None)
 
 
 @contextlib.contextmanager
