@@ -30,12 +30,13 @@ endif()
 
 # The library: every cpp/src/*.cpp is part of it (one concept a file).
 file(GLOB HHPSO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
-# The built-in vehicle profiles (pyhhpso/data/vehicles/*.json) compiled in, so C++ and Python
-# read the same files.
-file(GLOB HHPSO_VEHICLE_PROFILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pyhhpso/data/vehicles/*.json)
+# The built-in vehicle profiles (data/vehicles/*.json, neutral data that neither language owns)
+# compiled in, so C++ and Python read the same files; they are also installed beside the
+# package (share/hhpso/vehicles) and into the Python package (pyhhpso/data/vehicles).
+file(GLOB HHPSO_VEHICLE_PROFILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/vehicles/*.json)
 set(HHPSO_VEHICLE_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/vehicle_profiles_builtin.cpp)
 add_custom_command(OUTPUT ${HHPSO_VEHICLE_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -DDATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/pyhhpso/data/vehicles
+  COMMAND ${CMAKE_COMMAND} -DDATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/vehicles
           -DOUTPUT=${HHPSO_VEHICLE_SOURCE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_vehicle_profiles.cmake
   DEPENDS ${HHPSO_VEHICLE_PROFILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_vehicle_profiles.cmake
   COMMENT "Embedding the built-in vehicle profiles")
@@ -78,6 +79,7 @@ install(TARGETS hhpso EXPORT hhpso-targets
 install(DIRECTORY cpp/include/hhpso DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/hhpso/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hhpso)
+install(FILES ${HHPSO_VEHICLE_PROFILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/hhpso/vehicles)
 install(EXPORT hhpso-targets NAMESPACE hhpso:: FILE hhpso-targets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hhpso)
 configure_package_config_file(cmake/hhpsoConfig.cmake.in

@@ -31,3 +31,6 @@ target_compile_options(_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextr
 # Only this lands in the wheel (pyproject.toml: install.components = ["python"]); the
 # headers, static library and CMake package of the top level stay out of site-packages.
 install(TARGETS _core LIBRARY DESTINATION pyhhpso COMPONENT python)
+# The built-in vehicle profiles as files too (pyhhpso.trajectory.VEHICLES_DIR), for users who
+# start their own profile from one; the library has them compiled in.
+install(FILES ${HHPSO_VEHICLE_PROFILES} DESTINATION pyhhpso/data/vehicles COMPONENT python)

@@ -7,7 +7,8 @@
 >>> round(float(abs(s["velocity"]).max()), 3) <= 1.0
 True
 
-Built-in vehicle profiles (``pyhhpso/data/vehicles/*.json``): ``generic`` (a 1 kg
+Built-in vehicle profiles (``data/vehicles/*.json`` in the source tree, installed as
+``pyhhpso/data/vehicles/*.json``): ``generic`` (a 1 kg
 quadrotor at the scenario's own scale) and ``crazyflie`` (a Crazyflie 2.1, scenario scaled
 1:10). A profile file of the same form gives your own vehicle.
 """

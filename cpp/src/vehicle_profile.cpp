@@ -16,7 +16,7 @@
 
 namespace hhpso {
 
-// The built-in profiles' JSON text, generated at build time from pyhhpso/data/vehicles/
+// The built-in profiles' JSON text, generated at build time from data/vehicles/
 // (vehicle_profiles_builtin.cpp in the build tree), so that C++ and Python read one file.
 const std::vector<std::pair<std::string, std::string>>& builtin_vehicle_profiles();
 

@@ -14,7 +14,7 @@ TEST(VehicleProfile, BuiltinsAreTheShippedFiles) {
   ASSERT_EQ(names, (std::vector<std::string>{"crazyflie", "generic"}));
   for (const auto& name : names) {
     const VehicleProfile compiled_in = VehicleProfile::builtin(name);
-    const VehicleProfile file = VehicleProfile::load(std::string(HHPSO_SOURCE_DIR) + "/pyhhpso/data/vehicles/" + name + ".json");
+    const VehicleProfile file = VehicleProfile::load(std::string(HHPSO_SOURCE_DIR) + "/data/vehicles/" + name + ".json");
     EXPECT_EQ(compiled_in.name, name);
     EXPECT_EQ(compiled_in.v_max, file.v_max);
     EXPECT_EQ(compiled_in.a_max, file.a_max);

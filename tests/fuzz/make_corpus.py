@@ -91,7 +91,7 @@ NAN, INF = extreme(float("nan")), extreme(float("inf"))
 
 
 def vehicles() -> dict[str, bytes]:
-    data = ROOT / "pyhhpso" / "data" / "vehicles"
+    data = ROOT / "data" / "vehicles"
     generic = json.loads((data / "generic.json").read_text())
     out = {name: VEHICLE + (data / f"{name}.json").read_bytes() for name in ("generic", "crazyflie")}
     out["limits-only"] = VEHICLE + json.dumps({"name": "bare", "scale": 1.0, "limits": generic["limits"]}).encode()

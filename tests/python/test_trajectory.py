@@ -42,12 +42,15 @@ def test_builtin_profiles():
     assert (cf.v_max, cf.scale) == (1.0, 0.1)
     assert cf.a_max == pytest.approx(9.81 * math.tan(math.radians(20)), abs=0.01)
     for name in VEHICLES:
-        doc = json.loads((REPO / "pyhhpso" / "data" / "vehicles" / f"{name}.json").read_text())
+        doc = json.loads((REPO / "data" / "vehicles" / f"{name}.json").read_text())
         p = pyhhpso.load_vehicle(name)
         assert p.v_max == doc["limits"]["v_max"] and p.a_max == doc["limits"]["a_max"]
         assert set(doc["sources"]) >= {"v_max", "a_max", "yaw_rate_max_deg"}
-        # The shipped file also loads as a file.
-        assert pyhhpso.load_vehicle(pyhhpso.trajectory.VEHICLES_DIR / f"{name}.json").v_max == p.v_max
+        # The installed package ships the same file (data/vehicles is installed into it), and
+        # it loads as a file.
+        installed = pyhhpso.trajectory.VEHICLES_DIR / f"{name}.json"
+        assert installed.read_bytes() == (REPO / "data" / "vehicles" / f"{name}.json").read_bytes()
+        assert pyhhpso.load_vehicle(installed).v_max == p.v_max
 
 
 def test_bad_vehicles_and_plans(tmp_path):
