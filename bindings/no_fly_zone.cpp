@@ -16,6 +16,17 @@ static const char* shape_name(NoFlyZone::Shape s) {
   return "?";
 }
 
+/// A footprint's vertices, any (k, 2) array-like, as the core's matrix.
+static Eigen::MatrixX2d footprint(const py::handle& vertices) {
+  Array a = as_matrix(vertices, "vertices", 2, 0);
+  Eigen::MatrixX2d v(a.shape(0), 2);
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    v(i, 0) = a.at(i, 0);
+    v(i, 1) = a.at(i, 1);
+  }
+  return v;
+}
+
 void bind_no_fly_zone(py::module_& m) {
   py::class_<NoFlyZone> zone(m, "NoFlyZone", R"doc(
 A no-fly zone (eq. 3): a vertical prism over a box, circle or convex-polygon footprint,
@@ -43,13 +54,7 @@ polygon is several zones, its convex pieces (polygon_pieces).
       .def_static(
           "polygon",
           [](const py::handle& vertices, double z_min, double z_max) {
-            Array a = as_matrix(vertices, "vertices", 2, 0);
-            Eigen::MatrixX2d v(a.shape(0), 2);
-            for (py::ssize_t i = 0; i < a.shape(0); ++i) {
-              v(i, 0) = a.at(i, 0);
-              v(i, 1) = a.at(i, 1);
-            }
-            return NoFlyZone::polygon(v, z_min, z_max);
+            return NoFlyZone::polygon(footprint(vertices), z_min, z_max);
           },
           py::arg("vertices"), py::arg("z_min") = NoFlyZone::kDefaultZMin,
           py::arg("z_max") = NoFlyZone::kDefaultZMax,
@@ -57,13 +62,7 @@ polygon is several zones, its convex pieces (polygon_pieces).
       .def_static(
           "polygon_pieces",
           [](const py::handle& vertices, double z_min, double z_max) {
-            Array a = as_matrix(vertices, "vertices", 2, 0);
-            Eigen::MatrixX2d v(a.shape(0), 2);
-            for (py::ssize_t i = 0; i < a.shape(0); ++i) {
-              v(i, 0) = a.at(i, 0);
-              v(i, 1) = a.at(i, 1);
-            }
-            return NoFlyZone::polygon_pieces(v, z_min, z_max);
+            return NoFlyZone::polygon_pieces(footprint(vertices), z_min, z_max);
           },
           py::arg("vertices"), py::arg("z_min") = NoFlyZone::kDefaultZMin,
           py::arg("z_max") = NoFlyZone::kDefaultZMax,

@@ -210,17 +210,20 @@ double Trajectory::arc_length(int node, double u) const {
   return sum * half;
 }
 
-Trajectory::Local Trajectory::locate(double t) const {
-  if (timing_.profile == TimingProfile::kSmooth) return locate_smooth(t);
+Trajectory::Interval Trajectory::interval_at(double t) const {
   const int n = static_cast<int>(times_.size()) - 1;
-  t = std::clamp(t, 0.0, duration());
   const double* begin = times_.data();
   int k = static_cast<int>(std::upper_bound(begin, begin + n + 1, t) - begin) - 1;
   k = std::clamp(k, 0, n - 1);
   const double ds = arc_[k + 1] - arc_[k];
-  const double w = std::sqrt(speed_sq_[k]);
-  const double accel = (speed_sq_[k + 1] - speed_sq_[k]) / (2.0 * ds);
-  const double tau = t - times_[k];
+  return {k, std::sqrt(speed_sq_[k]), (speed_sq_[k + 1] - speed_sq_[k]) / (2.0 * ds), t - times_[k]};
+}
+
+Trajectory::Local Trajectory::locate(double t) const {
+  if (timing_.profile == TimingProfile::kSmooth) return locate_smooth(t);
+  const int n = static_cast<int>(times_.size()) - 1;
+  t = std::clamp(t, 0.0, duration());
+  const auto [k, w, accel, tau] = interval_at(t);
   Local l;
   l.node = k;
   l.s_ddot = accel;

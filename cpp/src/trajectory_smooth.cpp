@@ -64,13 +64,7 @@ Trajectory::Target Trajectory::target(double t) const {
     return {arc_[n], 0.0, 0.0, integral_[n] + arc_[n] * after,
             integral2_[n] + integral_[n] * after + 0.5 * arc_[n] * after * after};
   }
-  const double* begin = times_.data();
-  int k = static_cast<int>(std::upper_bound(begin, begin + n + 1, t) - begin) - 1;
-  k = std::clamp(k, 0, n - 1);
-  const double ds = arc_[k + 1] - arc_[k];
-  const double w = std::sqrt(speed_sq_[k]);
-  const double accel = (speed_sq_[k + 1] - speed_sq_[k]) / (2.0 * ds);
-  const double tau = t - times_[k];
+  const auto [k, w, accel, tau] = interval_at(t);
   Target out;
   out.s = arc_[k] + w * tau + 0.5 * accel * tau * tau;
   out.s_dot = std::max(0.0, w + accel * tau);

@@ -125,6 +125,13 @@ class Trajectory {
   struct LimitFactors {
     Eigen::VectorXd inv_curvature, inv_yaw_per_metre_sq, inv_path_jerk_23;
   };
+  /// The timing-grid interval holding t on the time-optimal profile: its node k, the speed at
+  /// its start, its constant path acceleration and the time into it (both profiles' lookup).
+  struct Interval {
+    int k;
+    double w, accel, tau;
+  };
+  Interval interval_at(double t) const;
   Local locate(double t) const;
   Local locate_smooth(double t) const;
   Target target(double t) const;
