@@ -81,6 +81,9 @@ nav:
   - Results:
       - Measured results: measured-results.md
       - The planner's measurements: results-planner.md
+      # Written by benchmarks/results_page.py from what a benchmark prints, never by hand.
+      - "Generated: the paper's comparison": results/paper-comparison.md
+      - "Generated: optimality": results/optimality.md
   - Reliability:
       - The planning side: reliability-planning.md
       - The flight side: reliability.md
