@@ -28,8 +28,9 @@ if(HHPSO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The library: every cpp/src/*.cpp is part of it (one concept a file).
-file(GLOB HHPSO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
+# The library: every cpp/src/*.cpp and cpp/src/optimizers/*.cpp is part of it (one concept a file).
+file(GLOB HHPSO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/optimizers/*.cpp)
 # The built-in vehicle profiles (pyhhpso/data/vehicles/*.json) compiled in, so C++ and Python
 # read the same files.
 file(GLOB HHPSO_VEHICLE_PROFILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pyhhpso/data/vehicles/*.json)

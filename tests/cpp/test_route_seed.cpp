@@ -8,7 +8,7 @@
 #include "hhpso/auto_size.hpp"
 #include "hhpso/planner.hpp"
 #include "hhpso/problem.hpp"
-#include "hhpso/pso.hpp"
+#include "hhpso/optimizers/pso.hpp"
 #include "hhpso/route_seed.hpp"
 #include "hhpso/search.hpp"
 

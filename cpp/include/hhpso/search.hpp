@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "hhpso/optimizer.hpp"
+#include "hhpso/optimizers/optimizer.hpp"
 #include "hhpso/planner_options.hpp"
 #include "hhpso/problem.hpp"
 #include "hhpso/result.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "hhpso/adaptive_de.hpp"
+#include "hhpso/optimizers/adaptive_de.hpp"
 
 namespace hhpso {
 

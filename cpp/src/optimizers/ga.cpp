@@ -1,4 +1,4 @@
-#include "hhpso/ga.hpp"
+#include "hhpso/optimizers/ga.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "hhpso/jade.hpp"
+#include "hhpso/optimizers/jade.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "hhpso/cipso.hpp"
+#include "hhpso/optimizers/cipso.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "hhpso/pso.hpp"
+#include "hhpso/optimizers/pso.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "hhpso/optimizer.hpp"
+#include "hhpso/optimizers/optimizer.hpp"
 #include "hhpso/planner_options.hpp"
 
 namespace hhpso {

@@ -1,4 +1,4 @@
-#include "hhpso/mwps.hpp"
+#include "hhpso/optimizers/mwps.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-#include "hhpso/adaptive_de.hpp"
+#include "hhpso/optimizers/adaptive_de.hpp"
 
 namespace hhpso {
 

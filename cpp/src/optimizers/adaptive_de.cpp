@@ -1,4 +1,4 @@
-#include "hhpso/adaptive_de.hpp"
+#include "hhpso/optimizers/adaptive_de.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "hhpso/cipde.hpp"
+#include "hhpso/optimizers/cipde.hpp"
 
 #include <algorithm>
 

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "hhpso/heuristic_init.hpp"
-#include "hhpso/optimizer.hpp"
+#include "hhpso/optimizers/optimizer.hpp"
 #include "hhpso/planner_options.hpp"
 #include "hhpso/problem.hpp"
 
