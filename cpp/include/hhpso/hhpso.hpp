@@ -5,7 +5,7 @@
 //   options.algorithm = hhpso::Algorithm::Hhpso;
 //   const hhpso::Result result = hhpso::plan(scenario, options);
 
-#include "hhpso/algorithm.hpp"
+#include "hhpso/optimizers/registry.hpp"
 #include "hhpso/auto_size.hpp"
 #include "hhpso/optimizers/cipde.hpp"
 #include "hhpso/optimizers/cipso.hpp"

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "hhpso/algorithm.hpp"
+#include "hhpso/optimizers/registry.hpp"
 #include "hhpso/bounds.hpp"
 #include "hhpso/cancel.hpp"
 #include "hhpso/heuristic_init.hpp"

@@ -1,4 +1,4 @@
-#include "hhpso/algorithm.hpp"
+#include "hhpso/optimizers/registry.hpp"
 
 #include "hhpso/error.hpp"
 
