@@ -11,7 +11,8 @@
 //          --paper, --set KEY=VALUE (repeatable; keys listed in apply()), --quiet,
 //          --budget-ms B (the budget row; 0 = skip it), --why (count why plans are not
 //          strictly successful), --cpu-time (plan times as the process's CPU time, steadier
-//          on a shared machine; budgets stay wall-clock).
+//          on a shared machine; budgets stay wall-clock), --plans (one line a plan: its F, CV,
+//          evaluations and the sum of its waypoints in full precision, to diff two builds).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
   std::vector<int> scenarios = {1, 2, 3, 4};
   std::vector<std::string> algorithms = algorithm_names();  // HHPSO, its ablations, the baselines
   int seeds = 100, first_seed = 0;
-  bool paper = false, quiet = false, why = false, cpu_time = false;
+  bool paper = false, quiet = false, why = false, cpu_time = false, plans = false;
   double budget_ms = 50.0;
   std::vector<std::pair<std::string, std::string>> sets;
   for (int i = 1; i < argc; ++i) {
@@ -161,6 +162,8 @@ int main(int argc, char** argv) {
       why = true;
     } else if (a == "--cpu-time") {
       cpu_time = true;
+    } else if (a == "--plans") {
+      plans = true;
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "--set") {
@@ -186,9 +189,8 @@ int main(int argc, char** argv) {
   auto run = [&](int sc, const std::string& alg, double budget) {
     const Scenario scenario = generate_scenario(paper_scenario_options(sc));
     {
-      const Algorithm a = algorithm_from_string(alg);
-      PlannerOptions o = paper ? PlannerOptions::paper(a) : PlannerOptions{};
-      o.algorithm = a;
+      PlannerOptions o = paper ? PlannerOptions::paper(alg) : PlannerOptions{};
+      o.algorithm = alg;
       for (auto& [k, v] : sets) apply(o, k, v);
       if (budget > 0) o.time_budget_ms = budget;
       std::vector<double> fit, cv, ms;
@@ -204,6 +206,10 @@ int main(int argc, char** argv) {
         cv.push_back(r.evaluation.constraint_value);
         ok += r.success();
         strict += r.strict_success();
+        if (plans)
+          std::printf("plan %d %s seed %d: F %.17g CV %.17g evaluations %ld strict %d waypoints %.17g\n",
+                      sc, alg.c_str(), s, r.fitness(), r.evaluation.constraint_value, r.evaluations,
+                      static_cast<int>(r.strict_success()), r.waypoints.sum());
         if (!r.strict_success()) {
           why_cv += r.evaluation.constraint_value > 0;
           why_g[0] += r.evaluation.g1_climb > 0;

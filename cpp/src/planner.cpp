@@ -11,12 +11,6 @@
 
 #include "hhpso/bspline.hpp"
 #include "hhpso/error.hpp"
-#include "hhpso/optimizers/cipde.hpp"
-#include "hhpso/optimizers/cipso.hpp"
-#include "hhpso/optimizers/ga.hpp"
-#include "hhpso/optimizers/jade.hpp"
-#include "hhpso/optimizers/mwps.hpp"
-#include "hhpso/optimizers/pso.hpp"
 #include "hhpso/refine.hpp"
 #include "hhpso/route_seed.hpp"
 #include "hhpso/search.hpp"
@@ -35,31 +29,6 @@ std::uint64_t splitmix64(std::uint64_t z) {
 double seconds(Search::Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 }  // namespace
-
-std::unique_ptr<Optimizer> make_optimizer(const Problem& problem, const PlannerOptions& options,
-                                          const Swarm::Matrix* route_seeds) {
-  switch (options.algorithm) {
-    case Algorithm::Hhpso:
-    case Algorithm::HeuristicPso:
-    case Algorithm::HybridPso:
-      return std::make_unique<Pso>(problem, options, route_seeds);
-    case Algorithm::Ga:
-      return std::make_unique<Ga>(options, problem.dimension(), problem.lower().data(),
-                                  problem.upper().data());
-    case Algorithm::Cipso:
-      return std::make_unique<Cipso>(options, problem.dimension(), problem.lower().data(),
-                                     problem.upper().data());
-    case Algorithm::Jade:
-      return std::make_unique<Jade>(options, problem.dimension());
-    case Algorithm::Cipde:
-      return std::make_unique<Cipde>(options, problem.dimension());
-    case Algorithm::Mwps:
-      return std::make_unique<Mwps>(options, problem.dimension(), problem.lower().data(),
-                                    problem.upper().data());
-  }
-  throw InvalidInput("algorithm: unknown value " +
-                     std::to_string(static_cast<int>(options.algorithm)));
-}
 
 std::uint64_t restart_seed(std::uint64_t seed, int restart) {
   return splitmix64(seed ^ splitmix64(static_cast<std::uint64_t>(restart) + 1));
@@ -137,10 +106,10 @@ struct PlanProblems {
     for (const PlannerOptions& o : finer) fine.push_back(std::make_unique<SearchProblems>(scenario, o));
   }
   SearchProblems problems;
-  Swarm::Matrix seeds;
+  DecisionMatrix seeds;
   std::vector<PlannerOptions> finer;
   std::vector<std::unique_ptr<SearchProblems>> fine;
-  const Swarm::Matrix* route_seeds() const { return seeds.rows() > 0 ? &seeds : nullptr; }
+  const DecisionMatrix* route_seeds() const { return seeds.rows() > 0 ? &seeds : nullptr; }
 };
 
 /// The options a refinement searches with: the altitude margin is refine.altitude_margin.
@@ -223,7 +192,7 @@ Result single_run(const PlanProblems& plan, const PlannerOptions& options,
   const SearchProblems& problems = plan.problems;
   Search search(problems.search(), problems.report(), options);
   const std::unique_ptr<Optimizer> optimizer =
-      make_optimizer(problems.search(), options, plan.route_seeds());
+      make_optimizer(problems.search(), options, options.context(plan.route_seeds()));
   Result r = search.run(*optimizer, seed, Clock::now(), deadline);
   if (!options.refine.enabled || options.refine.evaluations == 0) return r;
   Search polish(problems.search(), problems.report(), refine_options(options));
@@ -298,7 +267,7 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options,
   for (int k = 0; k == 0 || !spent(); ++k) {
     if (options.cancelled()) throw Cancelled();
     const std::unique_ptr<Optimizer> optimizer =
-        make_optimizer(problems.search(), options, plan.route_seeds());
+        make_optimizer(problems.search(), options, options.context(plan.route_seeds()));
     const std::uint64_t seed = restart_seed(options.seed, k);
     Result r = search.run_iterations(*optimizer, seed, end, left());
     r.restart = k;
@@ -336,8 +305,8 @@ Result plan(const Scenario& scenario, const PlannerOptions& given) {
   // Route seeds for the PSO's heuristic initialization where the world needs them; with
   // auto-sizing, a bent detour also gets the control points to follow it.
   std::optional<RouteSeed> route;
-  if (options.pso.route_seed && options.pieces().heuristic_init &&
-      (options.algorithm == Algorithm::Hhpso || options.algorithm == Algorithm::HeuristicPso)) {
+  const OptimizerInfo& algorithm = find_optimizer(options.algorithm);
+  if (algorithm.route_seeds && algorithm.route_seeds(options)) {
     route.emplace(scenario);
     if (options.auto_size) {
       options.problem.control_points = route->control_points(options.problem.control_points);
@@ -352,7 +321,7 @@ Result plan(const Scenario& scenario, const PlannerOptions& given) {
                                                 options.evaluation_budget > 0);
   Result best = portfolio ? plan_portfolio(scenario, options, seeds, t0)
                           : plan_restarts(scenario, options, seeds, t0);
-  best.algorithm = to_string(options.algorithm);
+  best.algorithm = options.algorithm;
   best.seed = options.seed;
   best.scenario = scenario.name;
   best.time_s = seconds(Clock::now() - t0);

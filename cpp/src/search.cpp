@@ -281,7 +281,7 @@ bool Search::repair(Eigen::VectorXd& xi) {
 }
 
 Result Search::choose(const double* best_x, std::uint64_t seed) {
-  const std::string algorithm = to_string(options_.algorithm);
+  const std::string& algorithm = options_.algorithm;
   std::vector<Eigen::VectorXd> candidates = {Eigen::Map<const Eigen::VectorXd>(best_x, dimension())};
   if (have_strict_) candidates.push_back(strict_x_);
   if (have_feasible_) candidates.push_back(feasible_x_);

@@ -19,7 +19,7 @@ namespace hhpso_test {
 /// every iteration, the scenario's own evaluation.
 inline void expect_valid(const hhpso::Result& r, const hhpso::Scenario& s,
                          const hhpso::PlannerOptions& o) {
-  EXPECT_EQ(r.algorithm, hhpso::to_string(o.algorithm));
+  EXPECT_EQ(r.algorithm, o.algorithm);
   ASSERT_EQ(r.waypoints.rows(), o.problem.waypoints);
   // k + 2 points, or 2k + 1 where the refinement's finer resolution won (ResolutionOptions).
   const Eigen::Index m = r.control_points.rows(), k = o.problem.control_points;
@@ -37,7 +37,7 @@ inline void expect_valid(const hhpso::Result& r, const hhpso::Scenario& s,
 }
 
 /// `algorithm` plans every built-in scenario as published (paper) and with the defaults.
-inline void expect_plans_every_scenario(hhpso::Algorithm algorithm) {
+inline void expect_plans_every_scenario(const std::string& algorithm) {
   for (int k = 1; k <= 4; ++k)
     for (bool as_published : {true, false}) {
       SCOPED_TRACE("scenario " + std::to_string(k) + (as_published ? " paper" : " defaults"));
@@ -50,7 +50,7 @@ inline void expect_plans_every_scenario(hhpso::Algorithm algorithm) {
 }
 
 /// The same seed gives the same plan, on one thread or two (3 restarts); another seed differs.
-inline void expect_deterministic(hhpso::Algorithm algorithm) {
+inline void expect_deterministic(const std::string& algorithm) {
   hhpso::PlannerOptions o;
   o.algorithm = algorithm;
   o.seed = 5;

@@ -13,15 +13,15 @@ using namespace hhpso;
 using namespace hhpso_test;
 
 TEST(Cipde, PlansEveryBuiltInScenarioInBothModes) {
-  expect_plans_every_scenario(Algorithm::Cipde);
+  expect_plans_every_scenario("cipde");
 }
 
-TEST(Cipde, DeterministicPerSeedAndThreadCount) { expect_deterministic(Algorithm::Cipde); }
+TEST(Cipde, DeterministicPerSeedAndThreadCount) { expect_deterministic("cipde"); }
 
 TEST(Cipde, CollectiveVectorOfTheMBest) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::Cipde);
+  PlannerOptions o = PlannerOptions::paper("cipde");
   const Problem p(paper(2), o.problem);
-  Cipde cipde(o, p.dimension());
+  Cipde cipde(p, o.cipde, o.context());
   EXPECT_EQ(cipde.mu_f(), 0.7);
   EXPECT_EQ(cipde.mu_cr(), 0.5);
   Search search(p, p, o);

@@ -12,15 +12,15 @@ using namespace hhpso;
 using namespace hhpso_test;
 
 TEST(Cipso, PlansEveryBuiltInScenarioInBothModes) {
-  expect_plans_every_scenario(Algorithm::Cipso);
+  expect_plans_every_scenario("cipso");
 }
 
-TEST(Cipso, DeterministicPerSeedAndThreadCount) { expect_deterministic(Algorithm::Cipso); }
+TEST(Cipso, DeterministicPerSeedAndThreadCount) { expect_deterministic("cipso"); }
 
 TEST(Cipso, LogisticMapInitializationInsideTheBounds) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::Cipso);
+  PlannerOptions o = PlannerOptions::paper("cipso");
   const Problem p(paper(4), o.problem);
-  Cipso cipso(o, p.dimension(), p.lower().data(), p.upper().data());
+  Cipso cipso(p, o.cipso, o.context());
   Search search(p, p, o);
   search.reset(3);
   cipso.initialize(search, 0.016);

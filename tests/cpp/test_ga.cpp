@@ -8,14 +8,14 @@
 using namespace hhpso;
 using namespace hhpso_test;
 
-TEST(Ga, PlansEveryBuiltInScenarioInBothModes) { expect_plans_every_scenario(Algorithm::Ga); }
+TEST(Ga, PlansEveryBuiltInScenarioInBothModes) { expect_plans_every_scenario("ga"); }
 
-TEST(Ga, DeterministicPerSeedAndThreadCount) { expect_deterministic(Algorithm::Ga); }
+TEST(Ga, DeterministicPerSeedAndThreadCount) { expect_deterministic("ga"); }
 
 TEST(Ga, ElitesAreKeptAndNotReEvaluated) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::Ga);
+  PlannerOptions o = PlannerOptions::paper("ga");
   const Problem p(paper(3), o.problem);
-  Ga ga(o, p.dimension(), p.lower().data(), p.upper().data());
+  Ga ga(p, o.ga, o.context());
   EXPECT_EQ(ga.elites(), 3);  // fr = 10 % of 30
   Search search(p, p, o);
   search.reset(7);

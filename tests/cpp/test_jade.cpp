@@ -12,23 +12,23 @@
 using namespace hhpso;
 using namespace hhpso_test;
 
-TEST(Jade, PlansEveryBuiltInScenarioInBothModes) { expect_plans_every_scenario(Algorithm::Jade); }
+TEST(Jade, PlansEveryBuiltInScenarioInBothModes) { expect_plans_every_scenario("jade"); }
 
-TEST(Jade, DeterministicPerSeedAndThreadCount) { expect_deterministic(Algorithm::Jade); }
+TEST(Jade, DeterministicPerSeedAndThreadCount) { expect_deterministic("jade"); }
 
 TEST(Jade, SpendsOneEvaluationPerIndividualAGeneration) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::Jade);
+  PlannerOptions o = PlannerOptions::paper("jade");
   EXPECT_EQ(plan(paper(2), o).evaluations, 30 + 25 * 30);
 }
 
 TEST(Jade, AdaptationAndArchiveFollowThePaper) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::Jade);
+  PlannerOptions o = PlannerOptions::paper("jade");
   o.particles = 10;
   o.iterations = 12;
   o.jade.archive_factor = 0.5;  // 5 places: the archive fills and is cut back
   const Problem p(paper(1), o.problem);
   Search search(p, p, o);
-  Jade jade(o, p.dimension());
+  Jade jade(p, o.jade, o.context());
   EXPECT_EQ(jade.archive_capacity(), 5);
   EXPECT_EQ(jade.pbest_count(), 1);  // ceil(0.05 × 10)
   search.reset(42);
@@ -96,12 +96,12 @@ TEST(Jade, AdaptationAndArchiveFollowThePaper) {
 }
 
 TEST(Jade, WithoutArchiveKeepsNone) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::Jade);
+  PlannerOptions o = PlannerOptions::paper("jade");
   o.jade.archive_factor = 0;
   o.iterations = 5;
   const Problem p(paper(1), o.problem);
   Search search(p, p, o);
-  Jade jade(o, p.dimension());
+  Jade jade(p, o.jade, o.context());
   const Result r = search.run(jade, 1);
   EXPECT_EQ(jade.archive_size(), 0);
   EXPECT_TRUE(std::isfinite(r.fitness()));

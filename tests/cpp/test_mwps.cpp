@@ -9,15 +9,15 @@
 using namespace hhpso;
 using namespace hhpso_test;
 
-TEST(Mwps, PlansEveryBuiltInScenarioInBothModes) { expect_plans_every_scenario(Algorithm::Mwps); }
+TEST(Mwps, PlansEveryBuiltInScenarioInBothModes) { expect_plans_every_scenario("mwps"); }
 
-TEST(Mwps, DeterministicPerSeedAndThreadCount) { expect_deterministic(Algorithm::Mwps); }
+TEST(Mwps, DeterministicPerSeedAndThreadCount) { expect_deterministic("mwps"); }
 
 TEST(Mwps, SpendsHhpsosEvaluations) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::Mwps);
+  PlannerOptions o = PlannerOptions::paper("mwps");
   EXPECT_EQ(o.matched_evaluations(), 1294);
   // HHPSO as published spends exactly that many (no archives, checks or repair).
-  PlannerOptions h = PlannerOptions::paper(Algorithm::Hhpso);
+  PlannerOptions h = PlannerOptions::paper("hhpso");
   EXPECT_EQ(plan(paper(3), h).evaluations, 1294);
   const Result r = plan(paper(3), o);
   EXPECT_LE(r.evaluations, 1294);
@@ -25,9 +25,9 @@ TEST(Mwps, SpendsHhpsosEvaluations) {
 }
 
 TEST(Mwps, LeadIsTheBestOfThePack) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::Mwps);
+  PlannerOptions o = PlannerOptions::paper("mwps");
   const Problem p(paper(4), o.problem);
-  Mwps mwps(o, p.dimension(), p.lower().data(), p.upper().data());
+  Mwps mwps(p, o.mwps, o.context());
   EXPECT_NEAR(mwps.evaluations_per_step(), (1294.0 - 30) / 25, 1e-12);
   Search search(p, p, o);
   search.reset(2);

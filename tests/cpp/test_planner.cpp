@@ -36,7 +36,7 @@ void expect_same_plan(const Result& a, const Result& b) {
 }  // namespace
 
 TEST(Planner, SameSeedSameResult) {
-  for (Algorithm alg : {Algorithm::Hhpso, Algorithm::HeuristicPso, Algorithm::HybridPso}) {
+  for (const std::string alg : {"hhpso", "heuristic-pso", "hybrid-pso"}) {
     PlannerOptions o;
     o.algorithm = alg;
     o.seed = 17;
@@ -45,7 +45,7 @@ TEST(Planner, SameSeedSameResult) {
     expect_same_plan(a, b);
     o.seed = 18;
     const Result c = plan(paper(4), o);
-    EXPECT_NE(a.waypoints, c.waypoints) << to_string(alg);
+    EXPECT_NE(a.waypoints, c.waypoints) << alg;
   }
 }
 
@@ -76,7 +76,7 @@ TEST(Planner, RestartsNeverDoWorseThanTheirFirstRun) {
   const Result first = [&] {
     const Problem p(paper(4), o.problem);
     Search search(p, p, o);
-    Pso opt(p, o);
+    Pso opt(p, o.pso, o.context());
     return search.run(opt, restart_seed(11, 0));
   }();
   o.restarts = 4;
@@ -88,7 +88,7 @@ TEST(Planner, EveryAlgorithmPlansEveryBuiltInScenario) {
   for (int k = 1; k <= 4; ++k) {
     for (const std::string& name : algorithm_names()) {
       PlannerOptions o;
-      o.algorithm = algorithm_from_string(name);
+      o.algorithm = name;
       o.seed = 0;
       const Result r = plan(paper(k), o);
       const Scenario& s = paper(k);
@@ -110,7 +110,7 @@ TEST(Planner, EveryAlgorithmPlansEveryBuiltInScenario) {
       const Evaluation e = CostModel(s).evaluate(r.waypoints);
       EXPECT_EQ(e.constraint_value, r.evaluation.constraint_value);
       EXPECT_EQ(e.strict_success, r.evaluation.strict_success);
-      if (o.algorithm == Algorithm::Hhpso) {
+      if (o.algorithm == "hhpso") {
         EXPECT_TRUE(r.success()) << "scenario " << k;
         EXPECT_TRUE(r.strict_success()) << "scenario " << k;
       }
@@ -119,15 +119,15 @@ TEST(Planner, EveryAlgorithmPlansEveryBuiltInScenario) {
 }
 
 TEST(Planner, AblationsAreTheSameLoopWithPiecesOff) {
-  PlannerOptions o = PlannerOptions::paper(Algorithm::HeuristicPso);
+  PlannerOptions o = PlannerOptions::paper("heuristic-pso");
   const Result h = plan(paper(2), o);
   EXPECT_EQ(h.evaluations, 30 + 25 * 30);  // no mutation, no injection: N per iteration
-  o.algorithm = Algorithm::Hhpso;
+  o.algorithm = "hhpso";
   o.pso.mutation = false;
   o.pso.injection = false;
   o.pso.penalty_schedule = false;
   expect_same_plan(plan(paper(2), o), h);  // HHPSO with the hybrid operators off
-  o = PlannerOptions::paper(Algorithm::Hhpso);
+  o = PlannerOptions::paper("hhpso");
   o.pso.injection = false;
   EXPECT_EQ(plan(paper(2), o).evaluations, 30 + 25 * (30 + 15));  // + mutation of 15
 }
@@ -170,14 +170,14 @@ TEST(Planner, BadOptionsAreInvalidInput) {
   o = PlannerOptions{};
   o.iterations = -1;
   EXPECT_THROW(Search(p, p, o), InvalidInput);
-  EXPECT_THROW(Pso(p, o), InvalidInput);
+  EXPECT_THROW(Pso(p, o.pso, o.context()), InvalidInput);
 }
 
 TEST(Planner, SmallSwarmsWork) {
   for (int n : {1, 2, 3})
     for (const std::string& name : algorithm_names()) {
       PlannerOptions o;
-      o.algorithm = algorithm_from_string(name);
+      o.algorithm = name;
       o.particles = n;  // the default first injection is half the swarm
       o.iterations = 3;
       EXPECT_DOUBLE_EQ(o.first_injection_count(), n / 2.0);

@@ -1,5 +1,5 @@
 // PlannerOptions: the paper's defaults, the paper-exact configuration, the algorithms as
-// sets of PSO pieces, the algorithm names, and validation that names the option.
+// sets of PSO pieces, and validation that names the option.
 #include <cmath>
 #include <random>
 #include <string>
@@ -28,7 +28,7 @@ std::string error_of(const PlannerOptions& o) {
 
 TEST(PlannerOptions, DefaultsAreThePapersSettings) {
   const PlannerOptions o;
-  EXPECT_EQ(o.algorithm, Algorithm::Hhpso);
+  EXPECT_EQ(o.algorithm, "hhpso");
   EXPECT_EQ(o.particles, 30);
   EXPECT_EQ(o.iterations, 25);
   EXPECT_EQ(o.problem.waypoints, 35);
@@ -55,11 +55,11 @@ TEST(PlannerOptions, AlgorithmsAreSetsOfPieces) {
   PlannerOptions o;
   auto p = o.pieces();
   EXPECT_TRUE(p.heuristic_init && p.penalty_schedule && p.mutation && p.injection);
-  o.algorithm = Algorithm::HeuristicPso;
+  o.algorithm = "heuristic-pso";
   p = o.pieces();
   EXPECT_TRUE(p.heuristic_init);
   EXPECT_FALSE(p.penalty_schedule || p.mutation || p.injection);
-  o.algorithm = Algorithm::HybridPso;
+  o.algorithm = "hybrid-pso";
   p = o.pieces();
   EXPECT_FALSE(p.heuristic_init);
   EXPECT_TRUE(p.penalty_schedule && p.mutation && p.injection);
@@ -97,22 +97,6 @@ TEST(PlannerOptions, BadOptionsNameTheOptionAndTheValue) {
     c.set(o);
     const std::string msg = error_of(o);
     EXPECT_NE(msg.find(c.expect), std::string::npos) << "got: '" << msg << "'";
-  }
-}
-
-TEST(Algorithm, NamesRoundTripAndUnknownNamesAreNamed) {
-  for (const std::string& name : algorithm_names())
-    EXPECT_EQ(to_string(algorithm_from_string(name)), name);
-  EXPECT_EQ(algorithm_from_string("heuristic-pso"), Algorithm::HeuristicPso);
-  EXPECT_TRUE(is_pso(Algorithm::HybridPso));
-  try {
-    algorithm_from_string("pso");
-    FAIL() << "no error";
-  } catch (const InvalidInput& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("algorithm must be one of"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("'pso'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("heuristic-pso"), std::string::npos) << msg;
   }
 }
 

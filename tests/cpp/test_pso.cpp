@@ -28,7 +28,7 @@ struct PsoRun {
   Pso pso;
   int iterations;
   PsoRun(const Problem& p, const PlannerOptions& o)
-      : search(p, p, o), pso(p, o), iterations(o.iterations) {}
+      : search(p, p, o), pso(p, o.decided().pso, o.context()), iterations(o.iterations) {}
   void initialize(std::uint64_t seed) {
     search.reset(seed);
     pso.initialize(search, scheduled_penalty(1.0 / iterations, pso.penalty_schedule()));
@@ -46,11 +46,11 @@ TEST(Pso, InjectionDecayOfEq33) {
   o.pso.first_injection = 12;
   o.pso.injection_decay = 0.8;
   const Problem p = make_problem(paper(1), o);
-  const Pso opt(p, o);
+  const Pso opt(p, o.decided().pso, o.context());
   for (int alpha = 1; alpha <= 25; ++alpha)
     EXPECT_NEAR(opt.injection_count(alpha / 25.0), 12 * std::pow(0.8, alpha - 1), 1e-12);
-  o.algorithm = Algorithm::HeuristicPso;
-  const Pso none(p, o);
+  o.algorithm = "heuristic-pso";
+  const Pso none(p, o.decided().pso, o.context());
   EXPECT_EQ(none.injection_count(0.04), 0.0);
 }
 
@@ -110,7 +110,7 @@ TEST(Pso, InjectionKeepsTheBestNOfSwarmAndNewcomers) {
   // Paper configuration: the search values are the problem's own, so the newcomers can be
   // re-drawn here from the same generator state (initialize draws N particles, inject then
   // draws `count` more).
-  for (Algorithm alg : {Algorithm::Hhpso, Algorithm::HybridPso}) {
+  for (const std::string alg : {"hhpso", "hybrid-pso"}) {
     PlannerOptions o = PlannerOptions::paper(alg);
     const Problem p = make_problem(paper(3), o);
     const HeuristicInitializer init(p, {o.pso.mission_margin, 1.0, 1.0 / 3.0, o.pso.init_clearance_floor});

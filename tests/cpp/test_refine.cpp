@@ -159,7 +159,7 @@ TEST(Paper, PlansAreUnchangedBitForBit) {
   ASSERT_FALSE(golden.empty());
   for (const Golden& g : golden) {
     const Result r = plan(paper(g.scenario), [&] {
-      PlannerOptions o = PlannerOptions::paper(algorithm_from_string(g.algorithm));
+      PlannerOptions o = PlannerOptions::paper(g.algorithm);
       o.seed = g.seed;
       return o;
     }());

@@ -192,7 +192,7 @@ TEST(RouteSeed, SeedsEnterTheInitialSwarm) {
   const auto fit = r.fit(p);
   Search search(p, p, o);
   search.reset(7);
-  Pso pso(p, o, &fit);
+  Pso pso(p, o.pso, o.context(&fit));
   pso.initialize(search, 0.1);
   EXPECT_TRUE((pso.swarm().x.row(0).array() == fit.row(0).array()).all());
   // The other routed particles are jittered copies near it; the rest are heuristic draws.

@@ -2,27 +2,14 @@
 
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <optional>
 
-#include <Eigen/Core>
-
-#include "hhpso/optimizers/optimizer.hpp"
+#include "hhpso/optimizers/registry.hpp"
 #include "hhpso/planner_options.hpp"
 #include "hhpso/result.hpp"
 #include "hhpso/scenario.hpp"
 
 namespace hhpso {
-
-class Problem;
-
-/// The optimizer of options.algorithm on the searched problem `problem`. `route_seeds` (may
-/// be null; RouteSeed::fit of `problem`, one decision vector a row) seed part of a PSO's
-/// initial swarm; they must outlive the optimizer.
-std::unique_ptr<Optimizer> make_optimizer(
-    const Problem& problem, const PlannerOptions& options,
-    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>* route_seeds =
-        nullptr);
 
 /// Plan a path on `scenario`: validates the options, fits the problem sizes to the world
 /// (options.sized_problem; options.auto_size), builds the problems once, runs

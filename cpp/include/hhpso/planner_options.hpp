@@ -5,11 +5,11 @@
 #include <optional>
 #include <string>
 
-#include "hhpso/optimizers/registry.hpp"
 #include "hhpso/bounds.hpp"
 #include "hhpso/cancel.hpp"
-#include "hhpso/heuristic_init.hpp"
 #include "hhpso/limits.hpp"
+#include "hhpso/option_fields.hpp"
+#include "hhpso/optimizers/algorithms.hpp"
 #include "hhpso/problem.hpp"
 #include "hhpso/scenario.hpp"
 
@@ -26,41 +26,10 @@ struct ConstraintMargins {
   double nfz = 0.0;       ///< metres every no-fly zone is inflated by (footprint and z range), for the waypoints and, with segment_checks, the segments between them
 
   bool any() const { return altitude != 0.0 || slope != 0.0 || turn != 0.0 || nfz != 0.0; }
-};
 
-/// Settings of the PSO loop behind HHPSO and its ablations (eq. 21–27, 31–33, Table 1).
-/// The four pieces are separate switches; when a switch is unset the algorithm decides it
-/// (PlannerOptions::pieces()).
-struct PsoOptions {
-  double w = 1.0;    ///< inertia (Table 1)
-  double c1 = 1.5;   ///< cognitive factor (Table 1)
-  double c2 = 1.5;   ///< social factor (Table 1)
-  /// |v_d| <= velocity_clamp × (upper_d − lower_d) a step; 0 = no clamp (the paper has
-  /// none; with w = 1 an unclamped swarm never settles, so the default clamps).
-  double velocity_clamp = 0.03;
-  double cauchy_scale = 2.0;     ///< γ of eq. 32 (metres)
-  double injection_decay = 0.9;  ///< ζ of eq. 33
-  /// λ_1 in particles (λ is rounded each iteration); unset = half the swarm.
-  std::optional<double> first_injection;
-  double mission_margin = 5.0;   ///< Δd of eq. 24–25 (metres; the paper gives no value)
-  /// Keep initial control points at least H_safe above the terrain (the paper's z rule is a
-  /// random walk in clearance that can start below ground).
-  bool init_clearance_floor = true;
-  /// How y^R is kept inside the mission band (section 3.2): clamped onto its edges (the
-  /// default: it plans better, docs/model.md) or drawn from the window ∩ band.
-  LateralBand init_lateral_band = LateralBand::Clamp;
-  /// Seed part of the initial swarm with coarse routes where the heuristic cannot reach a
-  /// strict plan: a detour through gaps in ground-to-sky zones, or the lengthened path of a
-  /// climb or descent too steep for the straight line (RouteSeed, route_seed.hpp). It
-  /// triggers only in such worlds: the paper's scenarios plan as without it.
-  bool route_seed = true;
-  /// Fraction of the initial swarm drawn from the route seeds when they trigger.
-  double route_share = 1.0 / 3.0;
-
-  std::optional<bool> heuristic_init;    ///< section 3.2 rules (else uniform in the bounds)
-  std::optional<bool> penalty_schedule;  ///< r_α = 10 α²/I_max² (else r = 10 throughout)
-  std::optional<bool> mutation;          ///< Cauchy mutation of the worse half
-  std::optional<bool> injection;         ///< injection of λ_α new particles
+  /// The field table: names, docs and ranges (validation and the bindings read it).
+  static const OptionFields<ConstraintMargins>& fields();
+  void validate() const;  ///< InvalidInput naming the first bad field ("margins.nfz")
 };
 
 /// The local refinement each run ends with (Refiner, refine.hpp): a CMA-ES from the run's
@@ -89,6 +58,10 @@ struct RefineOptions {
     o.population = budget_population;
     return o;
   }
+
+  /// The field table: names, docs and ranges (validation and the bindings read it).
+  static const OptionFields<RefineOptions>& fields();
+  void validate() const;  ///< InvalidInput naming the first bad field ("refine.tolerance")
 };
 
 /// Multi-resolution refinement (Refiner at finer resolutions, refine.hpp): after a run's
@@ -106,59 +79,21 @@ struct ResolutionOptions {
   /// closely, the finer resolutions are for budgets (docs/refinement-and-budgets.md).
   int unbudgeted_doublings = 0;
   long evaluations = 1200;
-};
 
-/// GA [10] (Table 1: α = 0.5, β = 0.5, fr = 10): real-coded, generational, elitist. How each
-/// Table 1 value is read is documented in ga.hpp.
-struct GaOptions {
-  double crossover = 0.5;       ///< α of the BLX-α blend crossover
-  double mutation = 0.5;        ///< β: probability that a child is mutated
-  double elite_percent = 10.0;  ///< fr: share of the population kept as elites (percent)
-  double mutation_scale = 0.05; ///< Gaussian mutation σ as a fraction of each bound's range
-};
-
-/// CIPSO [18] (Table 1: w in [0.4, 0.9], c in [0.5, 3.5]); see cipso.hpp.
-struct CipsoOptions {
-  double w_max = 0.9, w_min = 0.4;  ///< inertia, linearly decreasing over the run
-  double c_max = 3.5, c_min = 0.5;  ///< c1 falls from c_max to c_min, c2 rises from c_min to c_max
-  double mutation_rate = 0.1;       ///< probability that a moved particle is chaotically mutated
-  double mutation_scale = 0.1;      ///< chaotic mutation amplitude, fraction of each range
-  double velocity_clamp = 0.2;      ///< |v_d| <= velocity_clamp × range_d
-};
-
-/// JADE [12] (Zhang & Sanderson 2009; Table 1: μ_CR = 0.5, μ_F = 0.5, a = 2); see jade.hpp.
-struct JadeOptions {
-  double mu_cr = 0.5;           ///< initial μ_CR
-  double mu_f = 0.5;            ///< initial μ_F
-  double c = 0.1;               ///< adaptation rate of μ_CR and μ_F
-  double p = 0.05;              ///< the guide is one of the best 100p % (at least one)
-  double archive_factor = 2.0;  ///< archive size = archive_factor × population (0 = no archive)
-};
-
-/// CIPDE [13] (Zheng et al. 2017; Table 1: μ_F = 0.7, μ_CR = 0.5, c = 0.1); see cipde.hpp.
-struct CipdeOptions {
-  double mu_f = 0.7;            ///< initial μ_F
-  double mu_cr = 0.5;           ///< initial μ_CR
-  double c = 0.1;               ///< adaptation rate of μ_CR and μ_F
-  int collective = 3;  ///< m: the best m individuals form the collective vector (at most N)
-  double archive_factor = 1.0;  ///< archive size = archive_factor × population (0 = no archive)
-};
-
-/// mWPS [17] (Table 1: Eliminated-Qty 5, Safari-Wolves-Qty 5); see mwps.hpp.
-struct MwpsOptions {
-  int eliminated = 5;           ///< worst wolves replaced by new ones each cycle (at most N − 1)
-  int scouts = 5;               ///< safari (scout) wolves (at most N − 1)
-  int directions = 4;           ///< h: directions a scout tries
-  double step_fraction = 0.05;  ///< scouting step as a fraction of each range (raid 2×, siege ½×)
+  /// The field table: names, docs and ranges (validation and the bindings read it).
+  static const OptionFields<ResolutionOptions>& fields();
+  void validate() const;  ///< InvalidInput naming the first bad field ("resolution.doublings")
 };
 
 /// Options of hhpso::plan: the settings every optimizer shares (sizes, budget, seed,
 /// restarts, threads, bounds handling and the strict machinery of the search layer), and
-/// one nested struct per algorithm family. Defaults are the paper's settings (Table 1,
-/// section 4.1) plus the choices the paper leaves open, taken by measurement
+/// one nested struct per options family (each defined with its algorithm in
+/// hhpso/optimizers/, the registry says which algorithm reads which). Defaults are the
+/// paper's settings (Table 1, section 4.1) plus the choices the paper leaves open, taken by measurement
 /// (docs/results-planner.md).
 struct PlannerOptions {
-  Algorithm algorithm = Algorithm::Hhpso;
+  /// The algorithm's name, one of algorithm_names() (the registry, optimizers/registry.hpp).
+  std::string algorithm = "hhpso";
   int particles = 30;   ///< population size N (every algorithm)
   int iterations = 25;  ///< I_max (without a time budget)
   ProblemOptions problem;  ///< waypoints n and decision control points
@@ -212,11 +147,12 @@ struct PlannerOptions {
   ResolutionOptions resolution;  ///< the refinement's finer resolutions
 
   PsoOptions pso;  ///< hhpso, heuristic-pso, hybrid-pso
-  GaOptions ga;
-  CipsoOptions cipso;
-  JadeOptions jade;
-  CipdeOptions cipde;
-  MwpsOptions mwps;
+  /// One options family per line of HHPSO_OPTIMIZERS (optimizers/algorithms.hpp), named as
+  /// its algorithm: GaOptions ga, CipsoOptions cipso, JadeOptions jade, CipdeOptions cipde,
+  /// MwpsOptions mwps.
+#define HHPSO_OPTIONS_MEMBER(Class, name, description) Class::Options name;
+  HHPSO_OPTIMIZERS(HHPSO_OPTIONS_MEMBER)
+#undef HHPSO_OPTIONS_MEMBER
 
   /// The paper-exact configuration of `algorithm`: every switch the paper does not have is
   /// off: no margins, pure penalty comparisons, no segment checks, no archives, no repair,
@@ -224,20 +160,22 @@ struct PlannerOptions {
   /// Where the paper is silent the choice stays hhpso's: bounds handling clamps a
   /// coordinate that leaves the box and zeroes that velocity component; the first injection
   /// is half the swarm; Δd = 5 m; the scenario's own constants (H_safe, θ_max, ζ1, ζ2, σ).
-  static PlannerOptions paper(Algorithm algorithm = Algorithm::Hhpso);
+  static PlannerOptions paper(const std::string& algorithm = "hhpso");
 
   /// `problem` with its waypoints fitted to `scenario` when auto_size is on.
   ProblemOptions sized_problem(const Scenario& scenario) const;
 
-  struct Pieces {
-    bool heuristic_init, penalty_schedule, mutation, injection;
-  };
+  using Pieces = PsoOptions::Pieces;
+  /// These options with what the algorithm decides filled in where they are unset (the PSO
+  /// variants' pieces: OptimizerInfo::decide): what its optimizer is built from.
+  PlannerOptions decided() const;
   /// The PSO pieces after applying the algorithm's defaults to the unset switches.
   Pieces pieces() const;
   /// λ_1: pso.first_injection, or particles / 2 when unset.
-  double first_injection_count() const {
-    return pso.first_injection ? *pso.first_injection : 0.5 * particles;
-  }
+  double first_injection_count() const { return pso.first_injection_count(particles); }
+  /// What every run's optimizer is built with besides its options family, with the route
+  /// seeds prepared for it (may be null).
+  OptimizerContext context(const DecisionMatrix* route_seeds = nullptr) const;
 
   /// The fitness evaluations of an HHPSO run with these sizes and PSO settings: N initial
   /// ones, then per iteration N moves, N/2 mutations and round(λ_α) injections (1294 at the
@@ -245,9 +183,13 @@ struct PlannerOptions {
   /// individual.
   long matched_evaluations() const;
 
-  /// Throws InvalidInput naming the first bad option and its value. Besides the rules of
-  /// each option, the sizes have upper limits (hhpso::Limits, limits.hpp) so that no option can make a
-  /// plan allocate without bound or run for days.
+  /// The field table of the shared scalar settings (particles … repair; the nested structs
+  /// have their own, the seed, algorithm, bounds, problem and cancel token are checked apart).
+  static const OptionFields<PlannerOptions>& fields();
+  /// Throws InvalidInput naming the first bad option and its value: the algorithm's name,
+  /// the shared settings' table, then each nested struct's own validate(). Besides the rules
+  /// of each option, the sizes have upper limits (hhpso::Limits, limits.hpp) so that no
+  /// option can make a plan allocate without bound or run for days.
   void validate() const;
   /// A time or evaluation budget is set.
   bool budgeted() const { return time_budget_ms > 0 || evaluation_budget > 0; }

@@ -8,10 +8,10 @@
 
 namespace hhpso {
 
-AdaptiveDe::AdaptiveDe(const PlannerOptions& options, int dimension, const Settings& settings)
+AdaptiveDe::AdaptiveDe(const OptimizerContext& context, int dimension, const Settings& settings)
     : settings_(settings), mu_cr_(settings.mu_cr), mu_f_(settings.mu_f) {
-  options.validate();
-  const int n = options.particles;
+  context.validate();
+  const int n = context.particles;
   x_.setZero(n, dimension);
   trial_x_.setZero(n, dimension);
   f_.setZero(n);

@@ -8,11 +8,32 @@
 
 namespace hhpso {
 
-Cipso::Cipso(const PlannerOptions& options, int dimension, const double* lower,
-             const double* upper)
-    : options_(options.cipso) {
-  options.validate();
-  const int n = options.particles;
+const OptionFields<CipsoOptions>& CipsoOptions::fields() {
+  using O = CipsoOptions;
+  static const OptionFields<O> table = {
+      {"w_max", &O::w_max, "inertia at the start (it falls linearly to w_min)", FieldRange::any()},
+      {"w_min", &O::w_min, "inertia at the end", FieldRange::any()},
+      {"c_max", &O::c_max, "c1 at the start and c2 at the end", FieldRange::at_least(0)},
+      {"c_min", &O::c_min, "c1 at the end and c2 at the start", FieldRange::at_least(0)},
+      {"mutation_rate", &O::mutation_rate, "probability that a moved particle is chaotically mutated",
+       FieldRange::between(0, 1)},
+      {"mutation_scale", &O::mutation_scale, "chaotic mutation amplitude, fraction of each range",
+       FieldRange::at_least(0)},
+      {"velocity_clamp", &O::velocity_clamp, "|v_d| <= velocity_clamp x the coordinate's range",
+       FieldRange::above(0)},
+  };
+  return table;
+}
+
+void CipsoOptions::validate() const { validate_fields(*this, fields(), "cipso"); }
+
+Cipso::Cipso(const Problem& problem, const CipsoOptions& options, const OptimizerContext& context)
+    : options_(options) {
+  context.validate();
+  options_.validate();
+  const int n = context.particles, dimension = problem.dimension();
+  const double* lower = problem.lower().data();
+  const double* upper = problem.upper().data();
   lower_ = Eigen::Map<const Eigen::VectorXd>(lower, dimension);
   range_ = Eigen::Map<const Eigen::VectorXd>(upper, dimension) - lower_;
   vmax_ = options_.velocity_clamp * range_;

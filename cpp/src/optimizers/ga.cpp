@@ -8,10 +8,28 @@
 
 namespace hhpso {
 
-Ga::Ga(const PlannerOptions& options, int dimension, const double* lower, const double* upper)
-    : options_(options.ga) {
-  options.validate();
-  const int n = options.particles;
+const OptionFields<GaOptions>& GaOptions::fields() {
+  using O = GaOptions;
+  static const OptionFields<O> table = {
+      {"crossover", &O::crossover, "alpha of the BLX-alpha blend crossover", FieldRange::at_least(0)},
+      {"mutation", &O::mutation, "beta: probability that a child is mutated", FieldRange::between(0, 1)},
+      {"elite_percent", &O::elite_percent, "fr: share of the population kept as elites (percent)",
+       FieldRange::between(0, 100)},
+      {"mutation_scale", &O::mutation_scale,
+       "Gaussian mutation sigma as a fraction of each coordinate's range", FieldRange::at_least(0)},
+  };
+  return table;
+}
+
+void GaOptions::validate() const { validate_fields(*this, fields(), "ga"); }
+
+Ga::Ga(const Problem& problem, const GaOptions& options, const OptimizerContext& context)
+    : options_(options) {
+  context.validate();
+  options_.validate();
+  const int n = context.particles, dimension = problem.dimension();
+  const double* lower = problem.lower().data();
+  const double* upper = problem.upper().data();
   elites_ = std::min(n, static_cast<int>(std::ceil(options_.elite_percent * n / 100.0 - 1e-9)));
   x_.setZero(n, dimension);
   next_x_.setZero(n, dimension);

@@ -12,11 +12,28 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 }
 
-Mwps::Mwps(const PlannerOptions& options, int dimension, const double* lower,
-           const double* upper)
-    : options_(options.mwps) {
-  options.validate();
-  const int n = options.particles;
+const OptionFields<MwpsOptions>& MwpsOptions::fields() {
+  using O = MwpsOptions;
+  static const OptionFields<O> table = {
+      {"eliminated", &O::eliminated, "worst wolves replaced by new ones each cycle (at most N - 1)",
+       FieldRange::at_least(0)},
+      {"scouts", &O::scouts, "safari (scout) wolves (at most N - 1)", FieldRange::at_least(0)},
+      {"directions", &O::directions, "h: directions a scout tries", FieldRange::at_least(1)},
+      {"step_fraction", &O::step_fraction,
+       "scouting step as a fraction of each range (raid 2x, siege 1/2x)", FieldRange::above(0)},
+  };
+  return table;
+}
+
+void MwpsOptions::validate() const { validate_fields(*this, fields(), "mwps"); }
+
+Mwps::Mwps(const Problem& problem, const MwpsOptions& options, const OptimizerContext& context)
+    : options_(options) {
+  context.validate();
+  options_.validate();
+  const int n = context.particles, dimension = problem.dimension();
+  const double* lower = problem.lower().data();
+  const double* upper = problem.upper().data();
   scouts_ = std::min(options_.scouts, n - 1);
   eliminated_ = std::min(options_.eliminated, n - 1);
   x_.setZero(n, dimension);
@@ -31,7 +48,7 @@ Mwps::Mwps(const PlannerOptions& options, int dimension, const double* lower,
   best_trial_.setZero(dimension);
   phase_offsets_.setZero(dimension);
   order_.resize(n);
-  per_step_ = static_cast<double>(options.matched_evaluations() - n) / options.iterations;
+  per_step_ = static_cast<double>(context.matched_evaluations - n) / context.iterations;
 }
 
 void Mwps::select_lead(const Search& search, double r) {

@@ -21,15 +21,70 @@ HeuristicInitOptions init_options(const PsoOptions& o) {
 
 }  // namespace
 
-Pso::Pso(const Problem& problem, const PlannerOptions& options,
-         const Swarm::Matrix* route_seeds)
-    : options_(options), pieces_(options.pieces()), init_(problem, init_options(options.pso)) {
+const OptionFields<PsoOptions>& PsoOptions::fields() {
+  using O = PsoOptions;
+  static const OptionFields<O> table = {
+      {"w", &O::w, "inertia (Table 1)", FieldRange::any()},
+      {"c1", &O::c1, "cognitive factor (Table 1)", FieldRange::at_least(0)},
+      {"c2", &O::c2, "social factor (Table 1)", FieldRange::at_least(0)},
+      {"velocity_clamp", &O::velocity_clamp,
+       "|v_d| <= velocity_clamp x the coordinate's range a step; 0 = no clamp (the paper's)",
+       FieldRange::at_least(0)},
+      {"cauchy_scale", &O::cauchy_scale, "gamma of the Cauchy mutation, eq. 32 (metres)",
+       FieldRange::above(0)},
+      {"injection_decay", &O::injection_decay, "zeta of the injection count, eq. 33",
+       FieldRange::between(0, 1)},
+      {"first_injection", &O::first_injection,
+       "lambda_1, the first injection in particles (None: half the swarm)", FieldRange::at_least(0)},
+      {"mission_margin", &O::mission_margin,
+       "Delta d of the mission band, eq. 24-25 (metres)", FieldRange::at_least(0)},
+      {"init_clearance_floor", &O::init_clearance_floor,
+       "keep initial control points at least H_safe above the terrain"},
+      {"init_lateral_band",
+       choice_field<O, LateralBand>(&O::init_lateral_band,
+                                    {{"clamp", LateralBand::Clamp}, {"truncate", LateralBand::Truncate}}),
+       "how y^R is kept in the mission band: 'clamp' onto its edges or 'truncate' the window"},
+      {"route_seed", &O::route_seed,
+       "seed part of the swarm with RouteSeed routes where the world needs them"},
+      {"route_share", &O::route_share, "fraction of the initial swarm drawn from the route seeds",
+       FieldRange::between(0, 1)},
+      {"heuristic_init", &O::heuristic_init,
+       "the heuristic initialization of section 3.2 (None: as the algorithm has it)"},
+      {"penalty_schedule", &O::penalty_schedule,
+       "the penalty schedule r = 10 alpha^2 / I_max^2 (None: as the algorithm has it)"},
+      {"mutation", &O::mutation, "Cauchy mutation of the worse half (None: as the algorithm has it)"},
+      {"injection", &O::injection, "injection of new particles (None: as the algorithm has it)"},
+  };
+  return table;
+}
+
+void PsoOptions::validate() const { validate_fields(*this, fields(), "pso"); }
+
+PsoOptions PsoOptions::with_pieces(const Pieces& variant) const {
+  PsoOptions o = *this;
+  if (!o.heuristic_init) o.heuristic_init = variant.heuristic_init;
+  if (!o.penalty_schedule) o.penalty_schedule = variant.penalty_schedule;
+  if (!o.mutation) o.mutation = variant.mutation;
+  if (!o.injection) o.injection = variant.injection;
+  return o;
+}
+
+PsoOptions::Pieces PsoOptions::pieces() const {
+  return {heuristic_init.value_or(true), penalty_schedule.value_or(true), mutation.value_or(true),
+          injection.value_or(true)};
+}
+
+Pso::Pso(const Problem& problem, const PsoOptions& options, const OptimizerContext& context)
+    : options_(options), pieces_(options.pieces()), context_(context),
+      init_(problem, init_options(options)) {
+  context_.validate();
   options_.validate();
-  const int n = options_.particles, dim = problem.dimension();
+  const int n = context_.particles, dim = problem.dimension();
+  const DecisionMatrix* route_seeds = context_.route_seeds;
   if (route_seeds && route_seeds->rows() > 0 && route_seeds->cols() == dim &&
-      pieces_.heuristic_init && options_.pso.route_seed) {
+      pieces_.heuristic_init && options_.route_seed) {
     route_seeds_ = route_seeds;
-    routed_ = std::min(n, static_cast<int>(std::lround(options_.pso.route_share * n)));
+    routed_ = std::min(n, static_cast<int>(std::lround(options_.route_share * n)));
   }
   swarm_.x.setZero(n, dim);
   swarm_.v.setZero(n, dim);
@@ -51,16 +106,16 @@ Pso::Pso(const Problem& problem, const PlannerOptions& options,
   vmax_.resize(dim);
   for (int d = 0; d < dim; ++d) {
     const double range = problem.upper()[d] - problem.lower()[d];
-    vmax_[d] = options_.pso.velocity_clamp > 0 ? options_.pso.velocity_clamp * range
+    vmax_[d] = options_.velocity_clamp > 0 ? options_.velocity_clamp * range
                                                : std::numeric_limits<double>::infinity();
   }
 }
 
 double Pso::injection_count(double progress) const {
   if (!pieces_.injection) return 0.0;
-  const double alpha = progress * options_.iterations;  // iteration index (1-based)
-  return options_.first_injection_count() *
-         std::pow(options_.pso.injection_decay, std::max(alpha - 1.0, 0.0));
+  const double alpha = progress * context_.iterations;  // iteration index (1-based)
+  return options_.first_injection_count(context_.particles) *
+         std::pow(options_.injection_decay, std::max(alpha - 1.0, 0.0));
 }
 
 void Pso::draw(Search& search, double* xi) {
@@ -126,7 +181,7 @@ void Pso::select_global(const Search& search, double r) {
 
 void Pso::move(Search& search, double r) {
   const int n = swarm_.size(), dim = swarm_.dimension();
-  const double w = options_.pso.w, c1 = options_.pso.c1, c2 = options_.pso.c2;
+  const double w = options_.w, c1 = options_.c1, c2 = options_.c2;
   std::mt19937_64& rng = search.rng();
   leader_ = swarm_.global_x;  // Algorithm 1: gb is fixed during the moves
   // All moves first, then one batch evaluation: the moves read only the fixed leader, so
@@ -162,7 +217,7 @@ int Pso::mutate(Search& search, double r) {
   std::sort(order_.begin(), order_.end(), [&](int a, int b) {
     return search.better(swarm_.f[a], swarm_.cv[a], swarm_.f[b], swarm_.cv[b], r);
   });
-  const double scale = options_.pso.cauchy_scale;
+  const double scale = options_.cauchy_scale;
   // Trials of the worse half, drawn in order, evaluated as one batch (a trial reads only
   // its own particle, which no earlier acceptance changes).
   const int first = n - n / 2;

@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "hhpso/option_fields.hpp"
 #include "hhpso/optimizers/optimizer.hpp"
-#include "hhpso/planner_options.hpp"
 
 namespace hhpso {
 
@@ -28,12 +28,13 @@ class Search;
 /// One evaluation per individual per generation: the budget is N × (iterations + 1).
 class AdaptiveDe : public Optimizer {
  public:
-  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using Matrix = DecisionMatrix;
 
   struct Settings {
     double mu_cr, mu_f, c, archive_factor;
   };
-  AdaptiveDe(const PlannerOptions& options, int dimension, const Settings& settings);
+  /// A population of context.particles in `dimension` coordinates.
+  AdaptiveDe(const OptimizerContext& context, int dimension, const Settings& settings);
 
   void initialize(Search& search, double r) override;
   void step(Search& search, double progress, double r) override;

@@ -3,8 +3,24 @@
 #include <Eigen/Core>
 
 #include "hhpso/optimizers/adaptive_de.hpp"
+#include "hhpso/problem.hpp"
 
 namespace hhpso {
+
+/// CIPDE [13] (Zheng et al. 2017; Table 1: μ_F = 0.7, μ_CR = 0.5, c = 0.1); the choices:
+/// Cipde below.
+struct CipdeOptions {
+  double mu_f = 0.7;            ///< initial μ_F
+  double mu_cr = 0.5;           ///< initial μ_CR
+  double c = 0.1;               ///< adaptation rate of μ_CR and μ_F
+  int collective = 3;  ///< m: the best m individuals form the collective vector (at most N)
+  double archive_factor = 1.0;  ///< archive size = archive_factor × population (0 = no archive)
+
+  /// The field table: names, docs and ranges (validation and the bindings read it).
+  static const OptionFields<CipdeOptions>& fields();
+  /// Throws InvalidInput naming the first bad field ("cipde.collective") and its value.
+  void validate() const;
+};
 
 /// CIPDE [13]: L. M. Zheng, S. X. Zhang, K. S. Tang and S. Y. Zheng, "Differential evolution
 /// powered by collective information", Information Sciences 399, 13–29, 2017.
@@ -24,7 +40,9 @@ namespace hhpso {
 /// Budget: N evaluations a generation (780 in all at the defaults).
 class Cipde final : public AdaptiveDe {
  public:
-  Cipde(const PlannerOptions& options, int dimension);
+  using Options = CipdeOptions;
+
+  Cipde(const Problem& problem, const CipdeOptions& options, const OptimizerContext& context);
   /// The collective vector of the last generation.
   const Eigen::VectorXd& collective() const { return collective_; }
 

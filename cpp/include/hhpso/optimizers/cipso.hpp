@@ -2,12 +2,27 @@
 
 #include <Eigen/Core>
 
+#include "hhpso/option_fields.hpp"
 #include "hhpso/optimizers/optimizer.hpp"
-#include "hhpso/planner_options.hpp"
+#include "hhpso/problem.hpp"
 
 namespace hhpso {
 
 class Search;
+
+/// CIPSO [18] (Table 1: w in [0.4, 0.9], c in [0.5, 3.5]); how they are read: Cipso below.
+struct CipsoOptions {
+  double w_max = 0.9, w_min = 0.4;  ///< inertia, linearly decreasing over the run
+  double c_max = 3.5, c_min = 0.5;  ///< c1 falls from c_max to c_min, c2 rises from c_min to c_max
+  double mutation_rate = 0.1;       ///< probability that a moved particle is chaotically mutated
+  double mutation_scale = 0.1;      ///< chaotic mutation amplitude, fraction of each range
+  double velocity_clamp = 0.2;      ///< |v_d| <= velocity_clamp × range_d
+
+  /// The field table: names, docs and ranges (validation and the bindings read it).
+  static const OptionFields<CipsoOptions>& fields();
+  /// Throws InvalidInput naming the first bad field ("cipso.w_max") and its value.
+  void validate() const;
+};
 
 /// CIPSO [18]: the comprehensively improved PSO for UAV path planning in war scenarios, as
 /// the HHPSO paper summarizes it: a PSO with chaos-based logistic-map initialization and
@@ -28,9 +43,11 @@ class Search;
 /// search layer. Budget: N evaluations a generation (780 in all at the defaults).
 class Cipso final : public Optimizer {
  public:
-  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using Matrix = DecisionMatrix;
+  using Options = CipsoOptions;
 
-  Cipso(const PlannerOptions& options, int dimension, const double* lower, const double* upper);
+  /// On `problem`'s box (the searched problem).
+  Cipso(const Problem& problem, const CipsoOptions& options, const OptimizerContext& context);
 
   void initialize(Search& search, double r) override;
   void step(Search& search, double progress, double r) override;

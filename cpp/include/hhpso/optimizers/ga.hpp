@@ -4,12 +4,27 @@
 
 #include <Eigen/Core>
 
+#include "hhpso/option_fields.hpp"
 #include "hhpso/optimizers/optimizer.hpp"
-#include "hhpso/planner_options.hpp"
+#include "hhpso/problem.hpp"
 
 namespace hhpso {
 
 class Search;
+
+/// GA [10] (Table 1: α = 0.5, β = 0.5, fr = 10): real-coded, generational, elitist. How each
+/// Table 1 value is read is documented with Ga below.
+struct GaOptions {
+  double crossover = 0.5;       ///< α of the BLX-α blend crossover
+  double mutation = 0.5;        ///< β: probability that a child is mutated
+  double elite_percent = 10.0;  ///< fr: share of the population kept as elites (percent)
+  double mutation_scale = 0.05; ///< Gaussian mutation σ as a fraction of each bound's range
+
+  /// The field table: names, docs and ranges (validation and the bindings read it).
+  static const OptionFields<GaOptions>& fields();
+  /// Throws InvalidInput naming the first bad field ("ga.mutation") and its value.
+  void validate() const;
+};
 
 /// GA [10]: a real-coded generational genetic algorithm with elitism, on the same encoding
 /// and fitness as HHPSO. [10] is cited by the HHPSO paper for its initial-population
@@ -29,9 +44,11 @@ class Search;
 /// Budget: at most N evaluations a generation (N − elites; 705 in all at the defaults).
 class Ga final : public Optimizer {
  public:
-  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using Matrix = DecisionMatrix;
+  using Options = GaOptions;
 
-  Ga(const PlannerOptions& options, int dimension, const double* lower, const double* upper);
+  /// On `problem`'s box (the searched problem).
+  Ga(const Problem& problem, const GaOptions& options, const OptimizerContext& context);
 
   void initialize(Search& search, double r) override;
   void step(Search& search, double progress, double r) override;

@@ -1,8 +1,24 @@
 #pragma once
 
 #include "hhpso/optimizers/adaptive_de.hpp"
+#include "hhpso/problem.hpp"
 
 namespace hhpso {
+
+/// JADE [12] (Zhang & Sanderson 2009; Table 1: μ_CR = 0.5, μ_F = 0.5, a = 2); the choices:
+/// Jade below.
+struct JadeOptions {
+  double mu_cr = 0.5;           ///< initial μ_CR
+  double mu_f = 0.5;            ///< initial μ_F
+  double c = 0.1;               ///< adaptation rate of μ_CR and μ_F
+  double p = 0.05;              ///< the guide is one of the best 100p % (at least one)
+  double archive_factor = 2.0;  ///< archive size = archive_factor × population (0 = no archive)
+
+  /// The field table: names, docs and ranges (validation and the bindings read it).
+  static const OptionFields<JadeOptions>& fields();
+  /// Throws InvalidInput naming the first bad field ("jade.p") and its value.
+  void validate() const;
+};
 
 /// JADE [12]: J. Zhang and A. C. Sanderson, "JADE: Adaptive differential evolution with
 /// optional external archive", IEEE Trans. Evol. Comput. 13(5), 945–958, 2009.
@@ -24,7 +40,9 @@ namespace hhpso {
 /// Budget: N evaluations a generation (population 30, 25 generations, 780 in all).
 class Jade final : public AdaptiveDe {
  public:
-  Jade(const PlannerOptions& options, int dimension);
+  using Options = JadeOptions;
+
+  Jade(const Problem& problem, const JadeOptions& options, const OptimizerContext& context);
   /// How many of the best individuals the guide is drawn from.
   int pbest_count() const { return pbest_; }
 

@@ -4,12 +4,26 @@
 
 #include <Eigen/Core>
 
+#include "hhpso/option_fields.hpp"
 #include "hhpso/optimizers/optimizer.hpp"
-#include "hhpso/planner_options.hpp"
+#include "hhpso/problem.hpp"
 
 namespace hhpso {
 
 class Search;
+
+/// mWPS [17] (Table 1: Eliminated-Qty 5, Safari-Wolves-Qty 5); the algorithm: Mwps below.
+struct MwpsOptions {
+  int eliminated = 5;           ///< worst wolves replaced by new ones each cycle (at most N − 1)
+  int scouts = 5;               ///< safari (scout) wolves (at most N − 1)
+  int directions = 4;           ///< h: directions a scout tries
+  double step_fraction = 0.05;  ///< scouting step as a fraction of each range (raid 2×, siege ½×)
+
+  /// The field table: names, docs and ranges (validation and the bindings read it).
+  static const OptionFields<MwpsOptions>& fields();
+  /// Throws InvalidInput naming the first bad field ("mwps.scouts") and its value.
+  void validate() const;
+};
 
 /// mWPS [17]: the modified wolf pack search the HHPSO paper compares with, with Table 1's
 /// Eliminated-Qty 5 and Safari-Wolves-Qty 5. [17]'s modifications could not be read here;
@@ -35,9 +49,11 @@ class Search;
 /// doing as many wolf moves as its share (with the carried-over remainder) pays for.
 class Mwps final : public Optimizer {
  public:
-  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using Matrix = DecisionMatrix;
+  using Options = MwpsOptions;
 
-  Mwps(const PlannerOptions& options, int dimension, const double* lower, const double* upper);
+  /// On `problem`'s box (the searched problem), spending context.matched_evaluations.
+  Mwps(const Problem& problem, const MwpsOptions& options, const OptimizerContext& context);
 
   void initialize(Search& search, double r) override;
   void step(Search& search, double progress, double r) override;

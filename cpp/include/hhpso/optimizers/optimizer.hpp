@@ -1,8 +1,31 @@
 #pragma once
 
+#include <Eigen/Core>
+
 namespace hhpso {
 
 class Search;
+
+/// Decision vectors, one a row (Search::dimension() values each).
+using DecisionMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// What every optimizer is built with besides its own options (the one constructor shape
+/// of the family: `(const Problem&, const Options&, const OptimizerContext&)`): the settings
+/// the plan shares and what the planner prepared for the run.
+struct OptimizerContext {
+  int particles = 30;   ///< population size N
+  int iterations = 25;  ///< I_max (the schedules' length without a time budget)
+  /// HHPSO's fitness evaluations at these sizes (PlannerOptions::matched_evaluations): the
+  /// budget of an optimizer whose generation costs more than one evaluation per individual.
+  long matched_evaluations = 1294;
+  /// Route seeds (RouteSeed::fit of the searched problem; null when the world needs none):
+  /// an optimizer with a heuristic initialization may start part of its population from
+  /// them. They must outlive the optimizer.
+  const DecisionMatrix* route_seeds = nullptr;
+
+  /// Throws InvalidInput naming a size out of its range (hhpso::Limits).
+  void validate() const;
+};
 
 /// A point an optimizer holds: its decision vector (Search::dimension() values), its
 /// objective F and its constraint value as the search layer computed them.

@@ -1,30 +1,57 @@
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "hhpso/optimizers/optimizer.hpp"
+
 namespace hhpso {
 
-/// The optimizers hhpso::plan knows. The first three are HHPSO and its two ablations (one
-/// PSO loop with pieces switched off); the others are the paper's baselines (section 4.1).
-enum class Algorithm {
-  Hhpso,         ///< "hhpso": heuristic initialization, penalty schedule, mutation, injection
-  HeuristicPso,  ///< "heuristic-pso": heuristic initialization only, r = 10 throughout
-  HybridPso,     ///< "hybrid-pso": uniform initialization, the hybrid operators
-  Ga,            ///< "ga": genetic algorithm [10]
-  Cipso,         ///< "cipso": comprehensively improved PSO [18]
-  Jade,          ///< "jade": adaptive DE with optional external archive [12]
-  Cipde,         ///< "cipde": DE powered by collective information [13]
-  Mwps,          ///< "mwps": modified wolf pack search [17]
+class Problem;
+struct PlannerOptions;
+
+/// Builds an algorithm's optimizer for one run on the searched problem: it takes the
+/// algorithm's options family out of the PlannerOptions and calls the family's one
+/// constructor shape, (problem, its options, context).
+using OptimizerFactory = std::function<std::unique_ptr<Optimizer>(
+    const Problem& problem, const PlannerOptions& options, const OptimizerContext& context)>;
+
+/// One algorithm hhpso::plan knows: a line of the registry (optimizers(), registry.cpp).
+/// Adding an algorithm is its header (options struct with its field table, and the class),
+/// its source and one such line (docs/layout-and-development.md).
+struct OptimizerInfo {
+  std::string name;         ///< as PlannerOptions::algorithm, the CLI and Python take it
+  std::string description;  ///< one line, for --help and the docs
+  /// Its options family: the PlannerOptions member it reads ("pso", "ga", …), also the
+  /// Python keyword and the prefix of the family's fields in messages ("ga.mutation").
+  std::string family;
+  OptimizerFactory make;
+  /// Checks its options family (the family's own validate()); PlannerOptions::validate
+  /// calls it once per family.
+  std::function<void(const PlannerOptions&)> validate;
+  /// Fills in what the algorithm decides where the caller left it unset (the PSO variants'
+  /// pieces); empty when it decides nothing.
+  std::function<void(PlannerOptions&)> decide;
+  /// Whether its runs start partly from route seeds (RouteSeed) where the world needs them,
+  /// under these options; empty: never.
+  std::function<bool(const PlannerOptions&)> route_seeds;
 };
 
-/// The algorithm's name as the CLI and Python take it ("hhpso", "heuristic-pso", …).
-std::string to_string(Algorithm algorithm);
-/// The algorithm of a name; InvalidInput naming the field "algorithm" otherwise.
-Algorithm algorithm_from_string(const std::string& name);
-/// Every algorithm's name, in the enum's order.
+/// Every algorithm, in the order the CLI, the bench and the docs list them: HHPSO and its
+/// two ablations (one PSO loop with pieces switched off), then the paper's baselines
+/// (section 4.1).
+const std::vector<OptimizerInfo>& optimizers();
+/// The algorithm named `name`; InvalidInput naming the field "algorithm", the known names
+/// and the closest one otherwise.
+const OptimizerInfo& find_optimizer(const std::string& name);
+/// Every algorithm's name, in the registry's order.
 const std::vector<std::string>& algorithm_names();
-/// True for HHPSO and its ablations (the algorithms built on the PSO loop).
-bool is_pso(Algorithm algorithm);
+
+/// The optimizer of options.algorithm on the searched problem `problem` (which must outlive
+/// it), with what the algorithm decides filled in (OptimizerInfo::decide).
+std::unique_ptr<Optimizer> make_optimizer(const Problem& problem, const PlannerOptions& options,
+                                          const OptimizerContext& context);
 
 }  // namespace hhpso
