@@ -52,7 +52,7 @@ from .planner import (ALGORITHMS, CancelToken, Cancelled, ConstraintMargins, Pla
                       PsoOptions, Result, plan, planner_options)
 from .trajectory import Trajectory, VehicleProfile, load_vehicle, make_trajectory, read_plan
 from .planner import CipdeOptions, CipsoOptions, GaOptions, JadeOptions, MwpsOptions, RefineOptions
-from .planner import ResolutionOptions
+from .planner import OPTION_FIELDS, OptionField, ResolutionOptions
 from .viz.explain import Reason, explain, violations
 from ._core import ConstraintTerms, Violation, ViolationKind
 from ._core import AutoSize, AutoSizeScale

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CONTROLLERS', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'ConstraintTerms', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'FlightExposure', 'FlightHistory', 'FlightReport', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MotionPeaks', 'MwpsOptions', 'NoFlyZone', 'Outcome', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'ResolutionOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'Violation', 'ViolationKind', 'active_isa', 'algorithm_names', 'best_isa', 'check_sim_options', 'constraint_terms', 'flight_exposure', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'motion_components', 'motion_peaks', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'violations', 'waypoint_times', 'world_violations', 'worst_violation', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CONTROLLERS', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'ConstraintTerms', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'FlightExposure', 'FlightHistory', 'FlightReport', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MotionPeaks', 'MwpsOptions', 'NoFlyZone', 'OPTION_FIELDS', 'OptionField', 'Outcome', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'ResolutionOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'Violation', 'ViolationKind', 'active_isa', 'algorithm_names', 'best_isa', 'check_sim_options', 'constraint_terms', 'flight_exposure', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'motion_components', 'motion_peaks', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'violations', 'waypoint_times', 'world_violations', 'worst_violation', 'write_file_atomically']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -1264,38 +1264,54 @@ class RouteSeed:
 class ConstraintMargins:
     """
     Constraint margins used during the search only (results are always evaluated on the
-    scenario as given): metres added to H_safe, slope subtracted from the climb limit and added
-    to the glide limit, radians subtracted from theta_max, metres every no-fly zone is inflated.
+    scenario as given).
+    
+    Fields:
+      altitude: metres added to H_safe (>= 0)
+      slope: subtracted from the max climb slope, added to the min glide slope (>= 0)
+      turn: radians subtracted from theta_max (>= 0)
+      nfz: metres every no-fly zone is inflated by (footprint and z range) (>= 0)
     """
-    def __init__(self, altitude: typing.SupportsFloat | typing.SupportsIndex = 0.0, slope: typing.SupportsFloat | typing.SupportsIndex = 0.0, turn: typing.SupportsFloat | typing.SupportsIndex = 0.0, nfz: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
-        ...
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (ConstraintMargins.fields lists them).
+        """
     def __repr__(self) -> str:
         ...
     def any(self) -> bool:
         ...
     @property
     def altitude(self) -> float:
-        ...
+        """
+        metres added to H_safe
+        """
     @altitude.setter
-    def altitude(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def altitude(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def nfz(self) -> float:
-        ...
+        """
+        metres every no-fly zone is inflated by (footprint and z range)
+        """
     @nfz.setter
-    def nfz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def nfz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def slope(self) -> float:
-        ...
+        """
+        subtracted from the max climb slope, added to the min glide slope
+        """
     @slope.setter
-    def slope(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def slope(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def turn(self) -> float:
-        ...
+        """
+        radians subtracted from theta_max
+        """
     @turn.setter
-    def turn(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def turn(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class CancelToken:
     """
@@ -1318,57 +1334,127 @@ class PsoOptions:
     w = 1, c1 = c2 = 1.5, Cauchy scale 2, injection decay 0.9). heuristic_init,
     penalty_schedule, mutation and injection are None (decided by the algorithm) or a bool that
     overrides it; first_injection None means half the swarm.
+    
+    Fields:
+      w: inertia (Table 1)
+      c1: cognitive factor (Table 1) (>= 0)
+      c2: social factor (Table 1) (>= 0)
+      velocity_clamp: |v_d| <= velocity_clamp x the coordinate's range a step; 0 = no clamp (the paper's) (>= 0)
+      cauchy_scale: gamma of the Cauchy mutation, eq. 32 (metres) (> 0)
+      injection_decay: zeta of the injection count, eq. 33 (in [0, 1])
+      first_injection: lambda_1, the first injection in particles (None: half the swarm) (>= 0)
+      mission_margin: Delta d of the mission band, eq. 24-25 (metres) (>= 0)
+      init_clearance_floor: keep initial control points at least H_safe above the terrain
+      init_lateral_band: how y^R is kept in the mission band: 'clamp' onto its edges or 'truncate' the window
+      route_seed: seed part of the swarm with RouteSeed routes where the world needs them
+      route_share: fraction of the initial swarm drawn from the route seeds (in [0, 1])
+      heuristic_init: the heuristic initialization of section 3.2 (None: as the algorithm has it)
+      penalty_schedule: the penalty schedule r = 10 alpha^2 / I_max^2 (None: as the algorithm has it)
+      mutation: Cauchy mutation of the worse half (None: as the algorithm has it)
+      injection: injection of new particles (None: as the algorithm has it)
     """
-    heuristic_init: bool | None
-    init_clearance_floor: bool
-    injection: bool | None
-    mutation: bool | None
-    penalty_schedule: bool | None
-    def __init__(self) -> None:
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (PsoOptions.fields lists them).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def c1(self) -> float:
-        ...
+        """
+        cognitive factor (Table 1)
+        """
     @c1.setter
-    def c1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def c1(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def c2(self) -> float:
-        ...
+        """
+        social factor (Table 1)
+        """
     @c2.setter
-    def c2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def c2(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def cauchy_scale(self) -> float:
-        ...
+        """
+        gamma of the Cauchy mutation, eq. 32 (metres)
+        """
     @cauchy_scale.setter
-    def cauchy_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def cauchy_scale(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def first_injection(self) -> float | None:
-        ...
+        """
+        lambda_1, the first injection in particles (None: half the swarm)
+        """
     @first_injection.setter
-    def first_injection(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+    def first_injection(self, arg1: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def heuristic_init(self) -> bool | None:
+        """
+        the heuristic initialization of section 3.2 (None: as the algorithm has it)
+        """
+    @heuristic_init.setter
+    def heuristic_init(self, arg1: bool | None) -> None:
+        ...
+    @property
+    def init_clearance_floor(self) -> bool:
+        """
+        keep initial control points at least H_safe above the terrain
+        """
+    @init_clearance_floor.setter
+    def init_clearance_floor(self, arg1: bool) -> None:
         ...
     @property
     def init_lateral_band(self) -> str:
         """
-        how y^R is kept in the mission band: 'clamp' (default) or 'truncate'
+        how y^R is kept in the mission band: 'clamp' onto its edges or 'truncate' the window
         """
     @init_lateral_band.setter
     def init_lateral_band(self, arg1: str) -> None:
         ...
     @property
-    def injection_decay(self) -> float:
+    def injection(self) -> bool | None:
+        """
+        injection of new particles (None: as the algorithm has it)
+        """
+    @injection.setter
+    def injection(self, arg1: bool | None) -> None:
         ...
+    @property
+    def injection_decay(self) -> float:
+        """
+        zeta of the injection count, eq. 33
+        """
     @injection_decay.setter
-    def injection_decay(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def injection_decay(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def mission_margin(self) -> float:
-        ...
+        """
+        Delta d of the mission band, eq. 24-25 (metres)
+        """
     @mission_margin.setter
-    def mission_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mission_margin(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mutation(self) -> bool | None:
+        """
+        Cauchy mutation of the worse half (None: as the algorithm has it)
+        """
+    @mutation.setter
+    def mutation(self, arg1: bool | None) -> None:
+        ...
+    @property
+    def penalty_schedule(self) -> bool | None:
+        """
+        the penalty schedule r = 10 alpha^2 / I_max^2 (None: as the algorithm has it)
+        """
+    @penalty_schedule.setter
+    def penalty_schedule(self, arg1: bool | None) -> None:
         ...
     @property
     def route_seed(self) -> bool:
@@ -1376,7 +1462,7 @@ class PsoOptions:
         seed part of the swarm with RouteSeed routes where the world needs them
         """
     @route_seed.setter
-    def route_seed(self, arg0: bool) -> None:
+    def route_seed(self, arg1: bool) -> None:
         ...
     @property
     def route_share(self) -> float:
@@ -1384,31 +1470,46 @@ class PsoOptions:
         fraction of the initial swarm drawn from the route seeds
         """
     @route_share.setter
-    def route_share(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def route_share(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def velocity_clamp(self) -> float:
-        ...
+        """
+        |v_d| <= velocity_clamp x the coordinate's range a step; 0 = no clamp (the paper's)
+        """
     @velocity_clamp.setter
-    def velocity_clamp(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def velocity_clamp(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def w(self) -> float:
-        ...
+        """
+        inertia (Table 1)
+        """
     @w.setter
-    def w(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def w(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class RefineOptions:
     """
     The local refinement each run ends with (a CMA-ES from the run's plan on the batch
-    evaluation that never returns a plan less strict than its start): enabled (off in
-    PlannerOptions.paper()), evaluations (a refinement's budget without a time or evaluation
-    budget; under one it runs until it converges), initial_step (the first step as a fraction of
-    each coordinate's box range), tolerance (stop below this step) and population (candidates a
-    generation).
+    evaluation that never returns a plan less strict than its start; off in
+    PlannerOptions.paper()). Under a time or evaluation budget it runs until it converges.
+    
+    Fields:
+      enabled: refine every run's plan (off in the paper configuration)
+      evaluations: a refinement's evaluations without a budget (>= 0)
+      initial_step: the first step as a fraction of each coordinate's range (in (0, 1])
+      tolerance: stop when the step is below this fraction of the ranges (> 0)
+      population: candidates a generation (in [1, 10000])
+      altitude_margin: the refinement's margins.altitude (it checks strictness itself) (>= 0)
+      budget_step: the first step under a budget (in (0, 1])
+      budget_population: candidates a generation under a budget (in [1, 10000])
     """
-    enabled: bool
-    def __init__(self) -> None:
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (RefineOptions.fields lists them).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def altitude_margin(self) -> float:
@@ -1416,288 +1517,426 @@ class RefineOptions:
         the refinement's margins.altitude (it checks strictness itself)
         """
     @altitude_margin.setter
-    def altitude_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def altitude_margin(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def budget_population(self) -> int:
-        ...
+        """
+        candidates a generation under a budget
+        """
     @budget_population.setter
-    def budget_population(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def budget_population(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def budget_step(self) -> float:
-        ...
+        """
+        the first step under a budget
+        """
     @budget_step.setter
-    def budget_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def budget_step(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def enabled(self) -> bool:
+        """
+        refine every run's plan (off in the paper configuration)
+        """
+    @enabled.setter
+    def enabled(self, arg1: bool) -> None:
         ...
     @property
     def evaluations(self) -> int:
-        ...
+        """
+        a refinement's evaluations without a budget
+        """
     @evaluations.setter
-    def evaluations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def evaluations(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def initial_step(self) -> float:
-        ...
+        """
+        the first step as a fraction of each coordinate's range
+        """
     @initial_step.setter
-    def initial_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def initial_step(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def population(self) -> int:
-        ...
+        """
+        candidates a generation
+        """
     @population.setter
-    def population(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def population(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def tolerance(self) -> float:
-        ...
+        """
+        stop when the step is below this fraction of the ranges
+        """
     @tolerance.setter
-    def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def tolerance(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class ResolutionOptions:
     """
     The refinement's finer resolutions: after a run's refinement its control polygon is doubled
     by knot insertion (the same curve, 4 -> 7 -> 13 decision control points) and refined again,
-    up to doublings times (0 = off); without a time or evaluation budget only the first
-    unbudgeted_doublings of them, evaluations each (under a budget each runs until it converges).
+    up to doublings times (under a budget each runs until it converges).
+    
+    Fields:
+      doublings: finer resolutions after the first (0 = off) (in [0, 4])
+      unbudgeted_doublings: the finer resolutions gone to without a budget (in [0, 4])
+      evaluations: each finer resolution's evaluations without a budget (>= 0)
     """
-    def __init__(self) -> None:
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (ResolutionOptions.fields lists them).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def doublings(self) -> int:
-        ...
+        """
+        finer resolutions after the first (0 = off)
+        """
     @doublings.setter
-    def doublings(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def doublings(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def evaluations(self) -> int:
-        ...
+        """
+        each finer resolution's evaluations without a budget
+        """
     @evaluations.setter
-    def evaluations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def evaluations(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def unbudgeted_doublings(self) -> int:
-        ...
+        """
+        the finer resolutions gone to without a budget
+        """
     @unbudgeted_doublings.setter
-    def unbudgeted_doublings(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def unbudgeted_doublings(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
 class GaOptions:
     """
-    Settings of the GA baseline [10] (Table 1: alpha = 0.5, beta = 0.5, fr = 10): crossover is
-    BLX-alpha's alpha, mutation the probability that a child is mutated, elite_percent the share
-    of the population kept as elites, mutation_scale the Gaussian sigma as a fraction of a range.
+    Settings of 'ga' (genetic algorithm [10]).
+    
+    Fields:
+      crossover: alpha of the BLX-alpha blend crossover (>= 0)
+      mutation: beta: probability that a child is mutated (in [0, 1])
+      elite_percent: fr: share of the population kept as elites (percent) (in [0, 100])
+      mutation_scale: Gaussian mutation sigma as a fraction of each coordinate's range (>= 0)
     """
-    def __init__(self) -> None:
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (GaOptions.fields lists them).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def crossover(self) -> float:
-        ...
+        """
+        alpha of the BLX-alpha blend crossover
+        """
     @crossover.setter
-    def crossover(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def crossover(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def elite_percent(self) -> float:
-        ...
+        """
+        fr: share of the population kept as elites (percent)
+        """
     @elite_percent.setter
-    def elite_percent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def elite_percent(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def mutation(self) -> float:
-        ...
+        """
+        beta: probability that a child is mutated
+        """
     @mutation.setter
-    def mutation(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mutation(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def mutation_scale(self) -> float:
-        ...
+        """
+        Gaussian mutation sigma as a fraction of each coordinate's range
+        """
     @mutation_scale.setter
-    def mutation_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mutation_scale(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class CipsoOptions:
     """
-    Settings of the CIPSO baseline [18] (Table 1: w in [0.4, 0.9], c in [0.5, 3.5]): inertia
-    falling from w_max to w_min, c1 falling from c_max to c_min and c2 rising from c_min to
-    c_max, the chaotic mutation's rate and scale, and the velocity clamp (fraction of a range).
+    Settings of 'cipso' (comprehensively improved PSO [18]).
+    
+    Fields:
+      w_max: inertia at the start (it falls linearly to w_min)
+      w_min: inertia at the end
+      c_max: c1 at the start and c2 at the end (>= 0)
+      c_min: c1 at the end and c2 at the start (>= 0)
+      mutation_rate: probability that a moved particle is chaotically mutated (in [0, 1])
+      mutation_scale: chaotic mutation amplitude, fraction of each range (>= 0)
+      velocity_clamp: |v_d| <= velocity_clamp x the coordinate's range (> 0)
     """
-    def __init__(self) -> None:
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (CipsoOptions.fields lists them).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def c_max(self) -> float:
-        ...
+        """
+        c1 at the start and c2 at the end
+        """
     @c_max.setter
-    def c_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def c_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def c_min(self) -> float:
-        ...
+        """
+        c1 at the end and c2 at the start
+        """
     @c_min.setter
-    def c_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def c_min(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def mutation_rate(self) -> float:
-        ...
+        """
+        probability that a moved particle is chaotically mutated
+        """
     @mutation_rate.setter
-    def mutation_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mutation_rate(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def mutation_scale(self) -> float:
-        ...
+        """
+        chaotic mutation amplitude, fraction of each range
+        """
     @mutation_scale.setter
-    def mutation_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mutation_scale(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def velocity_clamp(self) -> float:
-        ...
+        """
+        |v_d| <= velocity_clamp x the coordinate's range
+        """
     @velocity_clamp.setter
-    def velocity_clamp(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def velocity_clamp(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def w_max(self) -> float:
-        ...
+        """
+        inertia at the start (it falls linearly to w_min)
+        """
     @w_max.setter
-    def w_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def w_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def w_min(self) -> float:
-        ...
+        """
+        inertia at the end
+        """
     @w_min.setter
-    def w_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def w_min(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class JadeOptions:
     """
-    Settings of the JADE baseline [12] (Zhang & Sanderson 2009; Table 1: mu_CR = mu_F = 0.5):
-    the initial mu_cr and mu_f, the adaptation rate c, the pbest share p and the archive size
-    as a multiple of the population (0 = no archive).
+    Settings of 'jade' (adaptive DE with optional external archive [12]).
+    
+    Fields:
+      mu_cr: initial mu_CR (in [0, 1])
+      mu_f: initial mu_F (in (0, 1])
+      c: adaptation rate of mu_CR and mu_F (in [0, 1])
+      p: the guide is one of the best 100p % (at least one) (in (0, 1])
+      archive_factor: archive size as a multiple of the population (0 = no archive) (in [0, 100])
     """
-    def __init__(self) -> None:
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (JadeOptions.fields lists them).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def archive_factor(self) -> float:
-        ...
+        """
+        archive size as a multiple of the population (0 = no archive)
+        """
     @archive_factor.setter
-    def archive_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def archive_factor(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def c(self) -> float:
-        ...
+        """
+        adaptation rate of mu_CR and mu_F
+        """
     @c.setter
-    def c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def c(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def mu_cr(self) -> float:
-        ...
+        """
+        initial mu_CR
+        """
     @mu_cr.setter
-    def mu_cr(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mu_cr(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def mu_f(self) -> float:
-        ...
+        """
+        initial mu_F
+        """
     @mu_f.setter
-    def mu_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mu_f(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def p(self) -> float:
-        ...
+        """
+        the guide is one of the best 100p % (at least one)
+        """
     @p.setter
-    def p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def p(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class CipdeOptions:
     """
-    Settings of the CIPDE baseline [13] (Table 1: mu_F = 0.7, mu_CR = 0.5, c = 0.1): the
-    initial mu_f and mu_cr, the adaptation rate c, the number m of best individuals in the
-    collective vector, and the archive size as a multiple of the population.
+    Settings of 'cipde' (DE powered by collective information [13]).
+    
+    Fields:
+      mu_f: initial mu_F (in (0, 1])
+      mu_cr: initial mu_CR (in [0, 1])
+      c: adaptation rate of mu_CR and mu_F (in [0, 1])
+      collective: m: the best m individuals form the collective vector (at most N) (>= 1)
+      archive_factor: archive size as a multiple of the population (0 = no archive) (in [0, 100])
     """
-    def __init__(self) -> None:
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (CipdeOptions.fields lists them).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def archive_factor(self) -> float:
-        ...
+        """
+        archive size as a multiple of the population (0 = no archive)
+        """
     @archive_factor.setter
-    def archive_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def archive_factor(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def c(self) -> float:
-        ...
+        """
+        adaptation rate of mu_CR and mu_F
+        """
     @c.setter
-    def c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def c(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def collective(self) -> int:
-        ...
+        """
+        m: the best m individuals form the collective vector (at most N)
+        """
     @collective.setter
-    def collective(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def collective(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def mu_cr(self) -> float:
-        ...
+        """
+        initial mu_CR
+        """
     @mu_cr.setter
-    def mu_cr(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mu_cr(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def mu_f(self) -> float:
-        ...
+        """
+        initial mu_F
+        """
     @mu_f.setter
-    def mu_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mu_f(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class MwpsOptions:
     """
-    Settings of the mWPS baseline [17] (Table 1: Eliminated-Qty 5, Safari-Wolves-Qty 5): the
-    wolves replaced each cycle, the scout wolves, the directions a scout tries and the scouting
-    step as a fraction of a range.
+    Settings of 'mwps' (modified wolf pack search [17]).
+    
+    Fields:
+      eliminated: worst wolves replaced by new ones each cycle (at most N - 1) (>= 0)
+      scouts: safari (scout) wolves (at most N - 1) (>= 0)
+      directions: h: directions a scout tries (>= 1)
+      step_fraction: scouting step as a fraction of each range (raid 2x, siege 1/2x) (> 0)
     """
-    def __init__(self) -> None:
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (MwpsOptions.fields lists them).
+        """
+    def __repr__(self) -> str:
         ...
     @property
     def directions(self) -> int:
-        ...
+        """
+        h: directions a scout tries
+        """
     @directions.setter
-    def directions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def directions(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def eliminated(self) -> int:
-        ...
+        """
+        worst wolves replaced by new ones each cycle (at most N - 1)
+        """
     @eliminated.setter
-    def eliminated(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def eliminated(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def scouts(self) -> int:
-        ...
+        """
+        safari (scout) wolves (at most N - 1)
+        """
     @scouts.setter
-    def scouts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def scouts(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def step_fraction(self) -> float:
-        ...
+        """
+        scouting step as a fraction of each range (raid 2x, siege 1/2x)
+        """
     @step_fraction.setter
-    def step_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def step_fraction(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class PlannerOptions:
     """
     Options of plan(): the settings every algorithm shares (particles = population size,
     iterations, problem sizes, seed, time budget, restarts, threads, bounds handling and the
-    search layer's strict machinery), and one nested options object per algorithm family
-    (`pso`, `ga`, `cipso`, `jade`, `cipde`, `mwps`). Defaults are the paper's settings (30 particles, 25 iterations, 35
-    waypoints) plus the measured choices the paper leaves open and hhpso's strict-success
-    improvements; PlannerOptions.paper() turns the improvements off. `algorithm` is one of
-    algorithm_names(); `bounds` is "clamp", "reflect" or "random"; time_budget_ms = 0 means no
-    budget.
+    search layer's strict machinery), and one nested options object per options family
+    (OPTION_FIELDS lists each family's fields). Defaults are the paper's settings (30
+    particles, 25 iterations, 35 waypoints) plus the measured choices the paper leaves open and
+    hhpso's strict-success improvements; PlannerOptions.paper() turns the improvements off.
+    `algorithm` is one of algorithm_names(); `bounds` is "clamp", "reflect" or "random".
+    
+    Fields:
+      particles: population size N (every algorithm) (in [1, 10000])
+      iterations: I_max (without a time budget) (in [1, 1000000])
+      time_budget_ms: wall-clock budget of the whole plan (0 = off) (in [0, 86400000])
+      evaluation_budget: fitness evaluations for the whole plan (0 = off): the same plan on any machine (>= 0)
+      restarts: independent runs (the best wins) (in [1, 100000])
+      threads: threads the restarts run on (never changes the result) (in [1, 256])
+      auto_size: fit the waypoint count to the world (AutoSize)
+      until_strict: with a budget: spend it on the portfolio of refined runs even with refinement off
+      feasibility_first: compare points feasibility first (off: pure penalty)
+      segment_checks: check the flown segments during the search
+      strict_archive: keep the best strictly successful plan met
+      feasible_archive: keep the best feasible point met
+      repair: try a short local repair of a plan that is not strictly successful
     """
-    algorithm: str
     bounds: str
-    cipde: CipdeOptions
-    cipso: CipsoOptions
-    feasibility_first: bool
-    feasible_archive: bool
-    ga: GaOptions
-    jade: JadeOptions
     margins: ConstraintMargins
-    mwps: MwpsOptions
     pso: PsoOptions
     refine: RefineOptions
-    repair: bool
     resolution: ResolutionOptions
-    segment_checks: bool
-    strict_archive: bool
     @staticmethod
     def paper(algorithm: str = 'hhpso') -> PlannerOptions:
         """
@@ -1724,12 +1963,20 @@ class PlannerOptions:
         Raise ValueError naming the first bad option and its value.
         """
     @property
+    def algorithm(self) -> str:
+        """
+        the algorithm's name, one of algorithm_names()
+        """
+    @algorithm.setter
+    def algorithm(self, arg1: str) -> None:
+        ...
+    @property
     def auto_size(self) -> bool:
         """
-        fit the waypoint count to the world (AutoSize); off: problem.waypoints as given
+        fit the waypoint count to the world (AutoSize)
         """
     @auto_size.setter
-    def auto_size(self, arg0: bool) -> None:
+    def auto_size(self, arg1: bool) -> None:
         ...
     @property
     def cancel(self) -> CancelToken:
@@ -1740,24 +1987,84 @@ class PlannerOptions:
     def cancel(self, arg1: CancelToken) -> None:
         ...
     @property
+    def cipde(self) -> CipdeOptions:
+        """
+        the options of cipde
+        """
+    @cipde.setter
+    def cipde(self, arg0: CipdeOptions) -> None:
+        ...
+    @property
+    def cipso(self) -> CipsoOptions:
+        """
+        the options of cipso
+        """
+    @cipso.setter
+    def cipso(self, arg0: CipsoOptions) -> None:
+        ...
+    @property
     def evaluation_budget(self) -> int:
         """
-        fitness evaluations for the whole plan (0 = off): a budget that gives the same plan on any machine
+        fitness evaluations for the whole plan (0 = off): the same plan on any machine
         """
     @evaluation_budget.setter
-    def evaluation_budget(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def evaluation_budget(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def feasibility_first(self) -> bool:
+        """
+        compare points feasibility first (off: pure penalty)
+        """
+    @feasibility_first.setter
+    def feasibility_first(self, arg1: bool) -> None:
+        ...
+    @property
+    def feasible_archive(self) -> bool:
+        """
+        keep the best feasible point met
+        """
+    @feasible_archive.setter
+    def feasible_archive(self, arg1: bool) -> None:
+        ...
+    @property
+    def ga(self) -> GaOptions:
+        """
+        the options of ga
+        """
+    @ga.setter
+    def ga(self, arg0: GaOptions) -> None:
         ...
     @property
     def iterations(self) -> int:
-        ...
+        """
+        I_max (without a time budget)
+        """
     @iterations.setter
-    def iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def iterations(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def jade(self) -> JadeOptions:
+        """
+        the options of jade
+        """
+    @jade.setter
+    def jade(self, arg0: JadeOptions) -> None:
+        ...
+    @property
+    def mwps(self) -> MwpsOptions:
+        """
+        the options of mwps
+        """
+    @mwps.setter
+    def mwps(self, arg0: MwpsOptions) -> None:
         ...
     @property
     def particles(self) -> int:
-        ...
+        """
+        population size N (every algorithm)
+        """
     @particles.setter
-    def particles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def particles(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def problem(self) -> ProblemOptions:
@@ -1768,10 +2075,20 @@ class PlannerOptions:
     def problem(self, arg0: ProblemOptions) -> None:
         ...
     @property
-    def restarts(self) -> int:
+    def repair(self) -> bool:
+        """
+        try a short local repair of a plan that is not strictly successful
+        """
+    @repair.setter
+    def repair(self, arg1: bool) -> None:
         ...
+    @property
+    def restarts(self) -> int:
+        """
+        independent runs (the best wins)
+        """
     @restarts.setter
-    def restarts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def restarts(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def seed(self) -> int:
@@ -1782,24 +2099,74 @@ class PlannerOptions:
     def seed(self, arg1: typing.Any) -> None:
         ...
     @property
-    def threads(self) -> int:
+    def segment_checks(self) -> bool:
+        """
+        check the flown segments during the search
+        """
+    @segment_checks.setter
+    def segment_checks(self, arg1: bool) -> None:
         ...
+    @property
+    def strict_archive(self) -> bool:
+        """
+        keep the best strictly successful plan met
+        """
+    @strict_archive.setter
+    def strict_archive(self, arg1: bool) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        """
+        threads the restarts run on (never changes the result)
+        """
     @threads.setter
-    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def threads(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def time_budget_ms(self) -> float:
-        ...
+        """
+        wall-clock budget of the whole plan (0 = off)
+        """
     @time_budget_ms.setter
-    def time_budget_ms(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def time_budget_ms(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def until_strict(self) -> bool:
         """
-        with a budget: spend it on the portfolio of refined short runs even with refinement off (with refine.enabled every budgeted plan does)
+        with a budget: spend it on the portfolio of refined runs even with refinement off
         """
     @until_strict.setter
-    def until_strict(self, arg0: bool) -> None:
+    def until_strict(self, arg1: bool) -> None:
+        ...
+class OptionField:
+    """
+    One field of an options table (the C++ struct's field table, its one description): name,
+    kind ("real", "integer", "flag", "optional real" where None is allowed, "optional flag" or
+    "choice"), doc, the names a choice takes, and the range [minimum, maximum] (minimum
+    excluded when minimum_open).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def choices(self) -> list[str]:
+        ...
+    @property
+    def doc(self) -> str:
+        ...
+    @property
+    def kind(self) -> str:
+        ...
+    @property
+    def maximum(self) -> float:
+        ...
+    @property
+    def minimum(self) -> float:
+        ...
+    @property
+    def minimum_open(self) -> bool:
+        ...
+    @property
+    def name(self) -> str:
         ...
 class Result:
     """
@@ -2450,5 +2817,6 @@ FINAL_PENALTY: float = 10.0
 HAVE_LCM: bool = True
 HAVE_SIM: bool = True
 LIMITS: dict = {'max_map_coordinate': 10000000.0, 'min_map_extent': 0.001, 'world_margin': 10.0, 'max_coordinate': 10000000000.0, 'max_grid_nodes_per_side': 4096, 'max_perlin_layers': 16, 'max_perlin_node_layers': 16777216, 'max_radars': 10000, 'max_missiles': 10000, 'max_no_fly_zones': 10000, 'max_polygon_vertices': 1024, 'max_weight': 1000000.0, 'max_slope_coefficient': 1000000.0, 'min_sigma': 1e-12, 'max_sigma': 1000000000000.0, 'max_zeta1': 4.0, 'max_zeta2': 1000000000000.0, 'max_penalty': 1000000.0, 'max_waypoints': 10000, 'max_particles': 10000, 'max_iterations': 1000000, 'max_plan_waypoints': 10000, 'max_control_points': 100, 'max_lead_in': 8, 'max_restarts': 100000, 'max_threads': 256, 'max_time_budget_ms': 86400000.0, 'min_vehicle_scale': 1e-06, 'max_vehicle_scale': 1000000.0, 'max_vehicle_speed': 1000.0, 'max_vehicle_acceleration': 10000.0, 'max_vehicle_yaw_rate': 1000.0, 'max_vehicle_jerk': 1000000.0, 'max_vehicle_mass': 10000.0, 'min_vehicle_inertia': 1e-09, 'max_vehicle_inertia': 100000.0, 'max_vehicle_length': 100.0, 'max_rotor_coefficient': 1.0, 'max_rotor_speed': 100000.0, 'max_motor_time_constant': 10.0, 'max_drag_coefficient': 10000.0, 'max_controller_gain': 1000000.0, 'min_sim_step': 1e-05, 'max_sim_step': 0.05, 'max_flight_steps': 100000000.0, 'max_history_samples': 10000000.0, 'max_settle_time': 600.0, 'max_wind_speed': 100.0, 'max_gust_intensity': 50.0, 'min_gust_time_constant': 0.001, 'max_gust_time_constant': 10000.0, 'max_body_rate': 10000.0, 'max_body_speed': 10000.0, 'max_trajectory_grid_intervals': 1048576, 'max_trajectory_samples': 10000000.0, 'max_bench_runs': 1000000, 'ray_connect_seconds': 5, 'max_json_depth': 64, 'max_json_array_items': 10000, 'max_json_values': 17825792, 'max_document_bytes': 536870912}
+OPTION_FIELDS: dict
 SUCCESS_MAX_CONSTRAINT_VALUE: float = 0.1
 SUCCESS_MIN_CONDITIONS: int = 3

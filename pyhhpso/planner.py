@@ -12,6 +12,7 @@ import math
 import numbers
 from typing import Any, Mapping
 
+from ._core import OPTION_FIELDS as _TABLES
 from ._core import (
     Cancelled,
     CancelToken,
@@ -21,6 +22,7 @@ from ._core import (
     GaOptions,
     JadeOptions,
     MwpsOptions,
+    OptionField,
     PlannerOptions,
     PsoOptions,
     RefineOptions,
@@ -36,38 +38,21 @@ from .scenarios import ScenarioLike, load_scenario
 #: The algorithm names plan() accepts.
 ALGORITHMS = tuple(algorithm_names())
 
-_INT_OPTIONS = ("particles", "iterations", "restarts", "threads", "evaluation_budget")
-#: The problem sizes, set on PlannerOptions.problem.
+#: Every options family's fields as the C++ field tables describe them (OptionField: name,
+#: kind, doc, range), keyed as the PlannerOptions member that holds them: "planner" for the
+#: shared settings, "pso" for the PSO loop's (both given as plain keywords), and one dict
+#: keyword per other family (``margins``, ``refine``, ``resolution`` and each baseline's).
+OPTION_FIELDS = {family: {f.name: f for f in fields} for family, fields in _TABLES.items()}
+#: The keywords read apart from the tables: the problem sizes (set on PlannerOptions.problem),
+#: the bounds handling and the lead-in.
 _SIZE_OPTIONS = ("waypoints", "control_points")
-_BOOL_OPTIONS = ("feasibility_first", "segment_checks", "strict_archive", "feasible_archive",
-                 "repair", "until_strict")
-#: Settings of the PSO loop (hhpso, heuristic-pso, hybrid-pso), set on PlannerOptions.pso.
-_PSO_FLOATS = ("w", "c1", "c2", "velocity_clamp", "cauchy_scale", "injection_decay",
-               "mission_margin", "route_share")
-#: The pieces of HHPSO: None lets the algorithm decide, a bool overrides it.
-_PIECES = ("heuristic_init", "penalty_schedule", "mutation", "injection")
-_PSO_OPTIONS = _PSO_FLOATS + _PIECES + ("first_injection", "init_clearance_floor",
-                                         "init_lateral_band", "route_seed")
-_MARGIN_KEYS = ("altitude", "slope", "turn", "nfz")
-#: The baselines' settings, passed as one dict per algorithm (e.g. ``jade={"c": 0.1}``) and
-#: set on PlannerOptions.<name>: the integer fields, then the real ones.
-_BASELINE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
-    "ga": ((), ("crossover", "mutation", "elite_percent", "mutation_scale")),
-    "cipso": ((), ("w_max", "w_min", "c_max", "c_min", "mutation_rate", "mutation_scale",
-                   "velocity_clamp")),
-    "jade": ((), ("mu_cr", "mu_f", "c", "p", "archive_factor")),
-    "cipde": (("collective",), ("mu_f", "mu_cr", "c", "archive_factor")),
-    "mwps": (("eliminated", "scouts", "directions"), ("step_fraction",)),
-    # Not a baseline: the local refinement every algorithm's runs end with.
-    "refine": (("evaluations", "population", "budget_population"),
-               ("initial_step", "budget_step", "tolerance", "altitude_margin")),
-    # The refinement's finer resolutions (knot insertion, then refinement again).
-    "resolution": (("doublings", "unbudgeted_doublings", "evaluations"), ()),
-}
+#: The families given as one dict each (e.g. ``jade={"c": 0.1}``), set on PlannerOptions.<name>.
+_DICT_FAMILIES = tuple(f for f in OPTION_FIELDS if f not in ("planner", "pso"))
 _BOUNDS = ("clamp", "reflect", "random")
 
-OPTION_NAMES = tuple(sorted(_INT_OPTIONS + _SIZE_OPTIONS + _BOOL_OPTIONS + _PSO_OPTIONS +
-                            ("auto_size", "bounds", "margins", "lead_in") + tuple(_BASELINE_FIELDS)))
+OPTION_NAMES = tuple(sorted((set(OPTION_FIELDS["planner"]) - {"time_budget_ms"}) |
+                            set(OPTION_FIELDS["pso"]) | set(_SIZE_OPTIONS) | {"bounds", "lead_in"} |
+                            set(_DICT_FAMILIES)))
 
 
 _INT_MIN, _INT_MAX = -(2**31), 2**31 - 1
@@ -97,38 +82,39 @@ def _flag(name: str, value: Any) -> bool:
     return value
 
 
-def _margins(value: Any) -> ConstraintMargins:
-    if isinstance(value, ConstraintMargins):
-        return value
-    if not isinstance(value, Mapping):
-        raise ValueError("margins must be a ConstraintMargins or a dict with keys "
-                         f"{', '.join(_MARGIN_KEYS)}, got {value!r}")
-    unknown = sorted(set(value) - set(_MARGIN_KEYS))
-    if unknown:
-        raise ValueError(f"margins: unknown key {unknown[0]!r}; valid keys: "
-                         f"{', '.join(_MARGIN_KEYS)}")
-    m = ConstraintMargins()
-    for key, v in value.items():
-        setattr(m, key, _number(f"margins.{key}", v))
-    return m
+def _choice(name: str, value: Any, choices: list[str]) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"{name} must be one of {', '.join(choices)}, got {value!r}")
+    return value  # the C++ setter names a name it does not know
 
 
-def _baseline(o: PlannerOptions, name: str, value: Any) -> None:
-    integers, reals = _BASELINE_FIELDS[name]
+def _set_field(target: Any, field: OptionField, name: str, value: Any) -> None:
+    """Set ``field`` of ``target`` from a Python value checked by the field's kind (``name``
+    is how errors call it); the ranges are the C++ validate()'s."""
+    kind = field.kind
+    if kind.startswith("optional ") and value is None:
+        setattr(target, field.name, None)
+        return
+    check = {"real": _number, "integer": _integer, "flag": _flag}.get(kind.removeprefix("optional "))
+    if check is None:
+        value = _choice(name, value, field.choices)
+    else:
+        value = check(name, value)
+    setattr(target, field.name, value)
+
+
+def _family(o: PlannerOptions, name: str, value: Any) -> None:
+    fields = OPTION_FIELDS[name]
+    if name == "margins" and isinstance(value, ConstraintMargins):
+        o.margins = value
+        return
     if not isinstance(value, Mapping):
-        raise ValueError(f"{name} must be a dict with keys {', '.join(integers + reals)}, "
-                         f"got {value!r}")
+        raise ValueError(f"{name} must be a dict with keys {', '.join(fields)}, got {value!r}")
     target = getattr(o, name)
     for key, v in value.items():
-        if name == "refine" and key == "enabled":
-            target.enabled = _flag("refine.enabled", v)
-        elif key in integers:
-            setattr(target, key, _integer(f"{name}.{key}", v))
-        elif key in reals:
-            setattr(target, key, _number(f"{name}.{key}", v))
-        else:
-            raise ValueError(f"{name}: unknown key {key!r}; valid keys: "
-                             f"{', '.join(integers + reals + (('enabled',) if name == 'refine' else ()))}")
+        if key not in fields:
+            raise ValueError(f"{name}: unknown key {key!r}; valid keys: {', '.join(fields)}")
+        _set_field(target, fields[key], f"{name}.{key}", v)
 
 
 def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = False,
@@ -148,9 +134,7 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
             raise ValueError(f"time_budget_ms must be > 0 when given, got {time_budget_ms!r}")
         o.time_budget_ms = budget
     for name, value in options.items():
-        if name in _INT_OPTIONS:
-            setattr(o, name, _integer(name, value))
-        elif name in _SIZE_OPTIONS:  # a size given is used as given: no auto-sizing of it
+        if name in _SIZE_OPTIONS:  # a size given is used as given: no auto-sizing of it
             if value is None:  # not given: the default (waypoints fitted to the world)
                 continue
             setattr(o.problem, name, _integer(name, value))
@@ -158,28 +142,16 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
                 o.auto_size = False
         elif name == "auto_size":
             o.auto_size = _flag(name, value) and o.auto_size
-        elif name in _BOOL_OPTIONS:
-            setattr(o, name, _flag(name, value))
-        elif name in _PSO_FLOATS:
-            setattr(o.pso, name, _number(name, value))
-        elif name in ("init_clearance_floor", "route_seed"):
-            setattr(o.pso, name, _flag(name, value))
-        elif name == "init_lateral_band":
-            if value not in ("clamp", "truncate"):
-                raise ValueError(f"init_lateral_band must be 'clamp' or 'truncate', got {value!r}")
-            o.pso.init_lateral_band = value
-        elif name == "first_injection":  # None: half the swarm
-            o.pso.first_injection = None if value is None else _number(name, value)
-        elif name in _PIECES:
-            setattr(o.pso, name, None if value is None else _flag(name, value))
+        elif name in OPTION_FIELDS["planner"] and name != "time_budget_ms":
+            _set_field(o, OPTION_FIELDS["planner"][name], name, value)
+        elif name in OPTION_FIELDS["pso"]:
+            _set_field(o.pso, OPTION_FIELDS["pso"][name], name, value)
         elif name == "bounds":
             if value not in _BOUNDS:
                 raise ValueError(f"bounds must be one of {', '.join(_BOUNDS)}, got {value!r}")
             o.bounds = value
-        elif name == "margins":
-            o.margins = _margins(value)
-        elif name in _BASELINE_FIELDS:
-            _baseline(o, name, value)
+        elif name in _DICT_FAMILIES:
+            _family(o, name, value)
         elif name == "lead_in":
             o.problem.lead_in = as_lead_in(value)
         else:
@@ -201,33 +173,20 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     ``time_budget_ms`` (> 0) lets the planner iterate until the wall-clock budget is spent.
     ``paper=True`` starts from the paper-exact configuration (no margins, pure penalty,
     no segment checks, no archives, no repair). Other keywords set :class:`PlannerOptions`
-    fields. Shared by every algorithm: particles (the population size), iterations,
-    waypoints, control_points (set on ``options.problem``; waypoints given are used as
-    given, else their count is fitted to the world: :class:`AutoSize`), auto_size (False:
-    the default 35 waypoints), evaluation_budget (fitness evaluations for the whole plan:
-    a budget that gives the same plan on any machine), until_strict (with a budget: spend it
-    on the portfolio of refined short runs even with refinement off; every budgeted plan does
-    so while ``refine`` is on), restarts,
-    threads, bounds, margins (dict or ConstraintMargins), feasibility_first, segment_checks,
-    strict_archive, feasible_archive, repair, lead_in (a (k, 3) array of points flown before
-    the start, k <= LIMITS["max_lead_in"]: the turn at the start after them joins f5 and g3,
-    as in the paper's replanning). The PSO loop's (set on ``options.pso``): w, c1, c2,
-    velocity_clamp, cauchy_scale, injection_decay, first_injection (None: N/2),
-    mission_margin, init_clearance_floor, init_lateral_band ("clamp" or "truncate"),
-    route_seed (seed part of the swarm with :class:`RouteSeed` routes where the world needs
-    them; on by default, off with ``paper``), route_share (that part, 1/3), heuristic_init, penalty_schedule, mutation,
-    injection. The baselines' settings are one dict each, set on ``options.<name>``:
-    ``ga={"crossover", "mutation", "elite_percent", "mutation_scale"}``, ``cipso={"w_max",
-    "w_min", "c_max", "c_min", "mutation_rate", "mutation_scale", "velocity_clamp"}``,
-    ``jade={"mu_cr", "mu_f", "c", "p", "archive_factor"}``, ``cipde={"mu_f", "mu_cr", "c",
-    "collective", "archive_factor"}``, ``mwps={"eliminated", "scouts", "directions",
-    "step_fraction"}``, e.g. ``plan(s, "jade", 1, jade={"c": 0.1})``; the local refinement
-    every run ends with is ``refine={"enabled", "evaluations", "initial_step", "population",
-    "budget_step", "budget_population", "tolerance", "altitude_margin"}`` (off with ``paper``),
-    and its finer resolutions ``resolution={"doublings", "unbudgeted_doublings",
-    "evaluations"}`` (the plan's control
-    polygon doubled by knot insertion, the same curve, and refined again). A ready ``options``
-    object may be passed instead of keywords.
+    fields, each checked by its kind and range as the C++ field tables declare them
+    (:data:`OPTION_FIELDS`; every options class lists its own in its docstring and
+    ``.fields``): the shared settings (``OPTION_FIELDS["planner"]``: particles, iterations,
+    restarts, threads, evaluation_budget, until_strict, the strict machinery ...) and the
+    PSO loop's (``OPTION_FIELDS["pso"]``, set on ``options.pso``) as plain keywords; waypoints and
+    control_points (set on ``options.problem``; waypoints given are used as given, else
+    their count is fitted to the world: :class:`AutoSize`), auto_size (False: the default
+    35 waypoints), bounds ("clamp", "reflect" or "random") and lead_in (a (k, 3) array of
+    points flown before the start, k <= LIMITS["max_lead_in"]: the turn at the start after
+    them joins f5 and g3, as in the paper's replanning). Every other family is one dict,
+    set on ``options.<name>``: margins (or a ConstraintMargins), refine (the local
+    refinement every run ends with, off with ``paper``), resolution (its finer
+    resolutions) and each baseline's, e.g. ``plan(s, "jade", 1, jade={"c": 0.1})``. A
+    ready ``options`` object may be passed instead of keywords.
 
     Raises ValueError for a bad scenario or option (the message names it). The GIL is
     released while planning, so Python threads can plan in parallel.
@@ -261,8 +220,8 @@ def _plan_interruptibly(scenario, options: PlannerOptions) -> Result:
             options.cancel = None
 
 
-__all__ = ["ALGORITHMS", "OPTION_NAMES", "CancelToken", "Cancelled", "CipdeOptions",
+__all__ = ["ALGORITHMS", "OPTION_FIELDS", "OPTION_NAMES", "CancelToken", "Cancelled", "CipdeOptions",
            "CipsoOptions", "ConstraintMargins",
-           "GaOptions", "JadeOptions", "MwpsOptions", "PlannerOptions", "PsoOptions",
+           "GaOptions", "JadeOptions", "MwpsOptions", "OptionField", "PlannerOptions", "PsoOptions",
            "RefineOptions", "ResolutionOptions", "Result",
            "plan", "planner_options"]

@@ -311,6 +311,50 @@ def test_baseline_options_are_nested_dicts(scenarios):
         pyhhpso.planner_options("ga", ga=3)
 
 
+def test_keyword_options_are_the_cpp_field_tables():
+    # Every field of every table is bound, documented and taken as a keyword (the defaults,
+    # with each switch of the PSO loop and the families flipped): Python lists none itself.
+    defaults = pyhhpso.PlannerOptions()
+    flat, families = {}, {}
+    for family, fields in pyhhpso.OPTION_FIELDS.items():
+        target = defaults if family == "planner" else getattr(defaults, family)
+        values = {}
+        for name, field in fields.items():
+            assert field.name == name and field.doc, (family, name)
+            assert field.kind in ("real", "integer", "flag", "optional real", "optional flag",
+                                  "choice"), field.kind
+            assert (field.kind == "choice") == bool(field.choices), name
+            value = getattr(target, name)
+            if family != "planner" and field.kind.endswith("flag"):
+                value = not value
+            values[name] = value
+        if family in ("planner", "pso"):
+            flat.update(values)
+        else:
+            families[family] = values
+    flat.pop("time_budget_ms")  # its own argument, > 0 when given
+    o = pyhhpso.planner_options(**flat, **families)
+    for family, values in [("pso", {k: flat[k] for k in pyhhpso.OPTION_FIELDS["pso"]}),
+                           *families.items()]:
+        for name, value in values.items():
+            assert getattr(getattr(o, family), name) == value, (family, name)
+    assert o.pso.heuristic_init is True and o.refine.enabled is False
+    # The tables' ranges, checked in C++, name the field.
+    with pytest.raises(ValueError, match=r"^ga.mutation must be <= 1, got 1.5$"):
+        pyhhpso.planner_options("ga", ga={"mutation": 1.5})
+    with pytest.raises(ValueError, match=r"^refine.initial_step must be > 0, got 0$"):
+        pyhhpso.planner_options(refine={"initial_step": 0})
+    with pytest.raises(ValueError, match=r"got 'truncat' \(did you mean \"truncate\"\?\)"):
+        pyhhpso.planner_options(init_lateral_band="truncat")
+    # Each options class takes its fields as keywords and shows them all.
+    g = pyhhpso.GaOptions(mutation=0.25)
+    assert g.mutation == 0.25 and repr(g).startswith("GaOptions(crossover=0.5, mutation=0.25")
+    assert [f.name for f in pyhhpso.GaOptions.fields] == list(pyhhpso.OPTION_FIELDS["ga"])
+    with pytest.raises(ValueError, match=r"GaOptions: unknown field 'mutatoin' \(did you mean"):
+        pyhhpso.GaOptions(mutatoin=0.2)
+    assert "mutation: beta: probability that a child is mutated (in [0, 1])" in pyhhpso.GaOptions.__doc__
+
+
 def test_cli_plans_with_a_baseline(tmp_path):
     code, out, err = hhpso_cli("plan", "--scenario", 2, "--algorithm", "jade", "--seed", 3,
                                "--json", cwd=tmp_path)
