@@ -48,7 +48,6 @@ OPTION_FIELDS = {family: {f.name: f for f in fields} for family, fields in _TABL
 _SIZE_OPTIONS = ("waypoints", "control_points")
 #: The families given as one dict each (e.g. ``jade={"c": 0.1}``), set on PlannerOptions.<name>.
 _DICT_FAMILIES = tuple(f for f in OPTION_FIELDS if f not in ("planner", "pso"))
-_BOUNDS = ("clamp", "reflect", "random")
 
 OPTION_NAMES = tuple(sorted((set(OPTION_FIELDS["planner"]) - {"time_budget_ms"}) |
                             set(OPTION_FIELDS["pso"]) | set(_SIZE_OPTIONS) | {"bounds", "lead_in"} |
@@ -146,9 +145,9 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
             _set_field(o, OPTION_FIELDS["planner"][name], name, value)
         elif name in OPTION_FIELDS["pso"]:
             _set_field(o.pso, OPTION_FIELDS["pso"][name], name, value)
-        elif name == "bounds":
-            if value not in _BOUNDS:
-                raise ValueError(f"bounds must be one of {', '.join(_BOUNDS)}, got {value!r}")
+        elif name == "bounds":  # its names are the C++ setter's to check
+            if not isinstance(value, str):
+                raise ValueError(f"bounds must be a string, got {value!r}")
             o.bounds = value
         elif name in _DICT_FAMILIES:
             _family(o, name, value)
