@@ -28,8 +28,9 @@ if(HHPSO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The library: every cpp/src/*.cpp is part of it (one concept a file).
-file(GLOB HHPSO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
+# The library: every cpp/src/*.cpp and cpp/src/optimizers/*.cpp is part of it (one concept a file).
+file(GLOB HHPSO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/optimizers/*.cpp)
 # The built-in vehicle profiles (data/vehicles/*.json, neutral data that neither language owns)
 # compiled in, so C++ and Python read the same files; they are also installed beside the
 # package (share/hhpso/vehicles) and into the Python package (pyhhpso/data/vehicles).
