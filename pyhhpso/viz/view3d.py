@@ -147,26 +147,44 @@ def _window_max(grid: np.ndarray, kept: np.ndarray) -> np.ndarray:
     return np.stack([grid[a:b + 1].max(axis=0) for a, b in zip(lo, hi)])
 
 
-def zone_prism(zone, floor: float, ceiling: float, max_sides: int = ZONE_MAX_SIDES):
-    """A zone's prism as a triangle mesh: (vertices (2m, 3), triangles (k, 3)), its outline
-    cut to at most ``max_sides`` sides and its band clipped to [floor, ceiling]; a cap is
-    drawn only where the band ends inside that range (an open side: the zone goes on)."""
-    outline = np.asarray(zone.outline(), dtype=float)
-    if len(outline) > max_sides:
-        outline = outline[np.linspace(0, len(outline), max_sides, endpoint=False).astype(int)]
+def zone_prism(zone, floor: float, ceiling: float, max_sides: int = ZONE_MAX_SIDES,
+               pieces=()):
+    """A zone's prism as a triangle mesh: (vertices, triangles (k, 3)), the first 2m
+    vertices its outline's bottom and top rings, the outline cut to at most ``max_sides``
+    sides and its band clipped to [floor, ceiling]; a cap is drawn only where the band ends
+    inside that range (an open side: the zone goes on). A piece of a non-convex polygon
+    draws the whole polygon: its outline's walls, and caps of ``pieces`` (all the polygon's
+    convex pieces), one fan each."""
+    if zone.is_piece:
+        outline = np.asarray(zone.whole_vertices, dtype=float)
+        caps = [np.asarray(p.vertices, dtype=float) for p in pieces] or [outline]
+    else:
+        outline = np.asarray(zone.outline(), dtype=float)
+        if len(outline) > max_sides:
+            outline = outline[np.linspace(0, len(outline), max_sides, endpoint=False).astype(int)]
+        caps = [outline]
     m = len(outline)
     z_lo, z_hi = max(zone.z_min, floor), min(zone.z_max, ceiling)
-    vertices = np.vstack([np.column_stack([outline, np.full(m, z_lo)]),
-                          np.column_stack([outline, np.full(m, z_hi)])])
+    vertices = [np.column_stack([outline, np.full(m, z_lo)]),
+                np.column_stack([outline, np.full(m, z_hi)])]
     k = np.arange(m)
     nxt = (k + 1) % m
     triangles = [np.column_stack([k, nxt, m + nxt]), np.column_stack([k, m + nxt, m + k])]
-    fan = np.column_stack([np.zeros(m - 2, int), np.arange(1, m - 1), np.arange(2, m)])
-    if zone.z_min > floor:  # the outlines are convex (the core checks it): a fan covers them
-        triangles.append(fan[:, ::-1])
-    if zone.z_max < ceiling:
-        triangles.append(fan + m)
-    return vertices, np.vstack(triangles)
+    count = 2 * m
+    for cap in caps:  # convex (the core checks it): a fan covers each
+        c = len(cap)
+        fan = np.column_stack([np.zeros(c - 2, int), np.arange(1, c - 1), np.arange(2, c)])
+        for ends_inside, z, up in ((zone.z_min > floor, z_lo, False), (zone.z_max < ceiling, z_hi, True)):
+            if not ends_inside:
+                continue
+            if cap is outline:  # the ring itself
+                first = m if up else 0
+            else:
+                first = count
+                vertices.append(np.column_stack([cap, np.full(c, z)]))
+                count += c
+            triangles.append(fan + first if up else fan[:, ::-1] + first)
+    return np.vstack(vertices), np.vstack(triangles)
 
 
 def sphere_mesh(center, radius: float, dome: bool = True, bands: int = DOME_BANDS,
@@ -401,20 +419,27 @@ def _zone_traces(go, s: Scenario, floor: float, ceiling: float):
     zones = list(s.no_fly_zones)
     if not zones:
         return []
+    # One prism a zone of the scenario file: a non-convex polygon's pieces draw as its whole
+    # outline (Scenario.zone_sources), as the 2D plots do.
+    by_source: dict[int, list] = {}
+    for zone, source in zip(zones, s.zone_sources()):
+        by_source.setdefault(source, []).append(zone)
     parts, loops = [], []
-    for k, zone in enumerate(zones):
-        v, t = zone_prism(zone, floor, ceiling)
+    for k, pieces in by_source.items():
+        zone = pieces[0]
+        v, t = zone_prism(zone, floor, ceiling, pieces=pieces if zone.is_piece else ())
         band = (f"z {'-inf' if zone.z_min <= -1e4 else f'{zone.z_min:g}'} to "
                 f"{'+inf' if zone.z_max >= 1e4 else f'{zone.z_max:g}'} m")
-        parts.append((v, t, f"no-fly zone {k} ({zone.shape_name}), {band}"))
-        m = len(v) // 2
-        loops += [np.vstack([v[:m], v[:1]]), np.vstack([v[m:], v[m:m + 1]])]
+        name = "polygon" if zone.is_piece else zone.shape_name
+        parts.append((v, t, f"no-fly zone {k} ({name}), {band}"))
+        m = len(zone.whole_vertices) if zone.is_piece else min(len(zone.outline()), ZONE_MAX_SIDES)
+        loops += [np.vstack([v[:m], v[:1]]), np.vstack([v[m:2 * m], v[m:m + 1]])]
     v, t, hover = _merged(parts)
-    return [_mesh(go, v, t, name=f"no-fly zones ({len(zones)})", color=_ZONE, opacity=0.35,
-                  layer="zones", count=len(zones), hover=hover),
+    return [_mesh(go, v, t, name=f"no-fly zones ({len(by_source)})", color=_ZONE, opacity=0.35,
+                  layer="zones", count=len(by_source), hover=hover),
             _lines(go, loops, line={"color": "#3b2a55", "width": 2}, legendgroup="zones",
                    showlegend=False, hoverinfo="skip", name="zone edges",
-                   meta={"layer": "zone edges", "count": len(zones)})]
+                   meta={"layer": "zone edges", "count": len(by_source)})]
 
 
 def _threat_traces(go, s: Scenario):
