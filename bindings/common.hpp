@@ -29,6 +29,7 @@ void bind_no_fly_zone(py::module_& m);
 void bind_scenario(py::module_& m);
 void bind_bspline(py::module_& m);
 void bind_collision(py::module_& m);
+void bind_certification(py::module_& m);
 void bind_cost(py::module_& m);
 void bind_violations(py::module_& m);
 void bind_problem(py::module_& m);

@@ -22,6 +22,7 @@ PYBIND11_MODULE(_core, m) {
   bind_scenario(m);
   bind_bspline(m);
   bind_collision(m);
+  bind_certification(m);
   bind_cost(m);
   bind_violations(m);
   bind_problem(m);

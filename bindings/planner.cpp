@@ -272,8 +272,9 @@ budget.
   py::class_<Result>(m, "Result", R"doc(
 A plan: the algorithm and seed, the control polygon [S, xi, T] and the sampled waypoints
 ((m + 1, 3) and (n, 3) read-only numpy arrays), the full Evaluation on the scenario as
-given (fitness at r = 10, success, strict_success), the per-iteration history of the
-global best's fitness and constraint value, the fitness evaluations and the wall time.
+given (fitness at r = 10, success, strict_success), FCL's certification of the waypoints'
+polyline (certified, certification), the per-iteration history of the global best's fitness
+and constraint value, the fitness evaluations and the wall time.
 )doc")
       .def(py::init<>())
       .def_readonly("algorithm", &Result::algorithm)
@@ -302,13 +303,16 @@ global best's fitness and constraint value, the fitness evaluations and the wall
       .def_property_readonly("fitness", &Result::fitness, "F + 10 CV")
       .def_property_readonly("success", &Result::success)
       .def_property_readonly("strict_success", &Result::strict_success)
+      .def_property_readonly("certified", &Result::certified,
+                             "FCL finds the flown polyline clear of the zones and the terrain")
+      .def_readonly("certification", &Result::certification)
       .def_property_readonly("constraint_value",
                              [](const Result& r) { return r.evaluation.constraint_value; })
       .def_property_readonly("objective", [](const Result& r) { return r.evaluation.objective; })
       .def("to_json", &Result::to_json, py::arg("indent") = 2,
-           "JSON with the keys algorithm seed scenario success strict_success fitness "
-           "constraint_value objectives constraints waypoints control_points evaluations "
-           "time_s history; indent < 0 for one line.")
+           "JSON with the keys algorithm seed scenario success strict_success certified fitness "
+           "constraint_value objectives constraints certification waypoints control_points "
+           "evaluations time_s history; indent < 0 for one line.")
       .def_static("from_json", &Result::from_json, py::arg("text"))
       .def("to_dict",
            [](const Result& r) { return py::module_::import("json").attr("loads")(r.to_json(-1)); },

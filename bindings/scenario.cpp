@@ -36,13 +36,18 @@ void bind_scenario(py::module_& m) {
   py::class_<VehicleLimits>(m, "VehicleLimits", "The vehicle limits of eq. 13-19.")
       .def(py::init<>())
       .def_readwrite("h_safe", &VehicleLimits::h_safe, "minimum clearance above terrain (m)")
+      .def_readwrite("collision_radius", &VehicleLimits::collision_radius,
+                     "the vehicle's collision radius (m): the plan keeps it from every zone and "
+                     "h_safe plus it from the terrain")
+      .def_property_readonly("terrain_clearance", &VehicleLimits::terrain_clearance,
+                             "h_safe + collision_radius: what every flown point keeps above the terrain")
       .def_readwrite("theta_max", &VehicleLimits::theta_max, "maximum horizontal turn (rad)")
       .def_readwrite("climb", &VehicleLimits::climb, "alpha(z) = c0 z^2 + c1 z + c2 (eq. 15)")
       .def_readwrite("glide", &VehicleLimits::glide, "beta(z) = c0 z^2 + c1 z + c2 (eq. 16)")
       .def("max_climb", &VehicleLimits::max_climb, py::arg("z"), "alpha(z), max climb slope")
       .def("min_glide", &VehicleLimits::min_glide, py::arg("z"), "beta(z), min glide slope")
       .def("__repr__", [](const VehicleLimits& v) {
-        return "VehicleLimits(h_safe=" + number_str(v.h_safe) +
+        return "VehicleLimits(h_safe=" + number_str(v.h_safe) + ", collision_radius=" + number_str(v.collision_radius) +
                ", theta_max=" + number_str(v.theta_max) + ")";
       });
 

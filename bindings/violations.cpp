@@ -91,6 +91,8 @@ exact segment-zone test). The largest of each is the evaluation's g.)doc")
       .def_readonly("zone", &ConstraintTerms::zone)
       .def_readonly("segment_clearance", &ConstraintTerms::segment_clearance)
       .def_readonly("zone_segments", &ConstraintTerms::zone_segments)
+      .def_readonly("zone_source", &ConstraintTerms::zone_source,
+                    "per zone k, its index in the scenario file (violations name zones by it)")
       .def_readonly("h_safe", &ConstraintTerms::h_safe)
       .def_readonly("theta_max", &ConstraintTerms::theta_max)
       .def("violations", [](const ConstraintTerms& t) { return hhpso::violations(t); },

@@ -57,6 +57,7 @@ from .viz.explain import Reason, explain, violations
 from ._core import ConstraintTerms, Violation, ViolationKind
 from ._core import AutoSize, AutoSizeScale
 from ._core import RouteSeed
+from ._core import CERTIFICATION_TOLERANCE, Certification, Certifier, certify, zone_distance
 from ._core import active_isa, best_isa, set_active_isa
 from .geo import import_scenario  # its GIS libraries (the geo extra) load when it runs
 

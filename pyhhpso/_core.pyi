@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CONTROLLERS', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'ConstraintTerms', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'FlightExposure', 'FlightHistory', 'FlightReport', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MotionPeaks', 'MwpsOptions', 'NoFlyZone', 'Outcome', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'ResolutionOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'Violation', 'ViolationKind', 'active_isa', 'algorithm_names', 'best_isa', 'check_sim_options', 'constraint_terms', 'flight_exposure', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'motion_components', 'motion_peaks', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'violations', 'waypoint_times', 'world_violations', 'worst_violation', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CERTIFICATION_TOLERANCE', 'CONTROLLERS', 'CancelToken', 'Cancelled', 'Certification', 'Certifier', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'ConstraintTerms', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'FlightExposure', 'FlightHistory', 'FlightReport', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MotionPeaks', 'MwpsOptions', 'NoFlyZone', 'Outcome', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'ResolutionOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'Violation', 'ViolationKind', 'active_isa', 'algorithm_names', 'best_isa', 'certify', 'check_sim_options', 'constraint_terms', 'flight_exposure', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'motion_components', 'motion_peaks', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'violations', 'waypoint_times', 'world_violations', 'worst_violation', 'write_file_atomically', 'zone_distance']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -478,6 +478,14 @@ class VehicleLimits:
     def climb(self, arg0: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"]) -> None:
         ...
     @property
+    def collision_radius(self) -> float:
+        """
+        the vehicle's collision radius (m): the plan keeps it from every zone and h_safe plus it from the terrain
+        """
+    @collision_radius.setter
+    def collision_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def glide(self) -> typing.Annotated[list[float], "FixedSize(3)"]:
         """
         beta(z) = c0 z^2 + c1 z + c2 (eq. 16)
@@ -493,6 +501,11 @@ class VehicleLimits:
     @h_safe.setter
     def h_safe(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def terrain_clearance(self) -> float:
+        """
+        h_safe + collision_radius: what every flown point keeps above the terrain
+        """
     @property
     def theta_max(self) -> float:
         """
@@ -717,6 +730,53 @@ class CollisionWorld:
     @property
     def size(self) -> int:
         ...
+class Certification:
+    """
+    FCL's check of a flown polyline (docs/model.md, "Certification"): certified when every
+    segment, as a capsule of the vehicle's collision radius, is clear of every zone and of the
+    terrain's triangle mesh; the smallest Euclidean distances to a zone (inf without zones;
+    nearest_zone its index in the scenario file) and to the terrain's surface.
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def certified(self) -> bool:
+        ...
+    @property
+    def nearest_zone(self) -> int:
+        ...
+    @property
+    def terrain_clearance(self) -> float:
+        ...
+    @property
+    def zone_clearance(self) -> float:
+        ...
+class Certifier:
+    """
+    FCL certification of plans on one scenario: its zones as FCL prisms and its terrain as a
+    triangle mesh (built once per terrain, shared by the scenario's copies).
+    """
+    def __init__(self, scenario: Scenario) -> None:
+        ...
+    def certify(self, polyline: typing.Any) -> Certification:
+        """
+        Certify the flown polyline (n, 3).
+        """
+    def terrain_distance(self, a: typing.Any, b: typing.Any) -> float:
+        """
+        FCL's distance from segment a -> b to the terrain's surface.
+        """
+    def zone_distance(self, a: typing.Any, b: typing.Any) -> tuple[float, int]:
+        """
+        FCL's distance from segment a -> b to the nearest zone, and that zone's index (inf, -1 without zones).
+        """
+    @property
+    def terrain_triangles(self) -> int:
+        """
+        triangles in the terrain's mesh (grid and skirts)
+        """
 class Evaluation:
     """
     The full breakdown of one path: objectives f1..f5 (eq. 8-12), constraints g1..g4 (each
@@ -1065,6 +1125,11 @@ class ConstraintTerms:
     @property
     def zone_segments(self) -> list[list[int]]:
         ...
+    @property
+    def zone_source(self) -> list[int]:
+        """
+        per zone k, its index in the scenario file (violations name zones by it)
+        """
     @property
     def zone_waypoints(self) -> list[list[int]]:
         ...
@@ -1805,8 +1870,9 @@ class Result:
     """
     A plan: the algorithm and seed, the control polygon [S, xi, T] and the sampled waypoints
     ((m + 1, 3) and (n, 3) read-only numpy arrays), the full Evaluation on the scenario as
-    given (fitness at r = 10, success, strict_success), the per-iteration history of the
-    global best's fitness and constraint value, the fitness evaluations and the wall time.
+    given (fitness at r = 10, success, strict_success), FCL's certification of the waypoints'
+    polyline (certified, certification), the per-iteration history of the global best's fitness
+    and constraint value, the fitness evaluations and the wall time.
     """
     @staticmethod
     def from_json(text: str) -> Result:
@@ -1821,11 +1887,19 @@ class Result:
         """
     def to_json(self, indent: typing.SupportsInt | typing.SupportsIndex = 2) -> str:
         """
-        JSON with the keys algorithm seed scenario success strict_success fitness constraint_value objectives constraints waypoints control_points evaluations time_s history; indent < 0 for one line.
+        JSON with the keys algorithm seed scenario success strict_success certified fitness constraint_value objectives constraints certification waypoints control_points evaluations time_s history; indent < 0 for one line.
         """
     @property
     def algorithm(self) -> str:
         ...
+    @property
+    def certification(self) -> Certification:
+        ...
+    @property
+    def certified(self) -> bool:
+        """
+        FCL finds the flown polyline clear of the zones and the terrain
+        """
     @property
     def constraint_value(self) -> float:
         ...
@@ -2346,6 +2420,10 @@ def best_isa() -> str:
     """
     The widest instruction set of the batch kernels this CPU supports: 'avx2' or 'baseline'.
     """
+def certify(scenario: Scenario, polyline: typing.Any) -> Certification:
+    """
+    FCL's certification of a flown polyline on the scenario.
+    """
 def check_sim_options(step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.Any = 0, controller: str = '') -> None:
     """
     ValueError naming the first bad option of a flight (SimOptions::validate, the one place they are checked), before anything is flown; the arguments of simulate_flight.
@@ -2445,6 +2523,11 @@ def write_file_atomically(path: str, text: str) -> None:
     """
     Write text to path whole or not at all (temporary file + rename).
     """
+def zone_distance(zone: NoFlyZone, a: typing.Any, b: typing.Any) -> float:
+    """
+    The exact Euclidean distance from segment a -> b to the zone's prism (the strict check's, hhpso/zone_clearance.hpp).
+    """
+CERTIFICATION_TOLERANCE: float = 1e-05
 CONTROLLERS: tuple = ('se3', 'mellinger')
 FINAL_PENALTY: float = 10.0
 HAVE_LCM: bool = True

@@ -12,8 +12,10 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 #include <fcl/narrowphase/collision_object.h>
 
+#include "fcl_distance.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/limits.hpp"
 
@@ -84,6 +86,38 @@ bool collide_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
   return true;  // one hit is enough
 }
 
+struct DistanceData {
+  double best = INFINITY;
+  int zone = -1;
+  fcl::DistanceRequestd request = detail::fcl_distance_request();
+};
+
+bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
+  auto* query = static_cast<DistanceData*>(data);
+  fcl::DistanceResultd result;
+  fcl::distance(a, b, query->request, result);
+  const double d = std::max(result.min_distance, 0.0);  // in contact: FCL's value is -1
+  if (d < query->best) {
+    query->best = d;
+    void* tag = a->getUserData() ? a->getUserData() : b->getUserData();
+    query->zone = static_cast<int>(reinterpret_cast<std::intptr_t>(tag)) - 1;
+  }
+  dist = query->best;
+  return query->best <= 0.0;  // touching: nothing is nearer
+}
+
+/// The segment a→b as an FCL capsule of radius r (a sphere when it has no length).
+Object segment_probe(const Vector3& a, const Vector3& b, double r) {
+  const Vector3 d = b - a;
+  const double length = d.norm();
+  if (length < 1e-12) return Object(std::make_shared<fcl::Sphered>(r), fcl::Transform3d(Eigen::Translation3d(a)));
+  // FCL's capsule lies along its local z axis, centred at the origin.
+  fcl::Transform3d pose = fcl::Transform3d::Identity();
+  pose.translation() = (a + b) / 2;
+  pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / length).toRotationMatrix();
+  return Object(std::make_shared<fcl::Capsuled>(r, length), pose);
+}
+
 }  // namespace
 
 // The FCL objects are built on the first query (std::call_once: queries may come from several
@@ -103,6 +137,16 @@ struct CollisionWorld::Impl {
     QueryData data;
     manager.collide(&probe, &data, collide_callback);
     return data.hit;
+  }
+  double distance(Object& probe, int* zone) {
+    std::call_once(built, [this] { build(); });
+    DistanceData data;
+    if (!objects.empty()) {
+      probe.computeAABB();
+      manager.distance(&probe, &data, distance_callback);
+    }
+    if (zone) *zone = data.zone;
+    return data.best;
   }
 };
 
@@ -156,19 +200,17 @@ int CollisionWorld::zone_hit_by_segment(const Vector3& a, const Vector3& b, doub
   check_query_point(b, "b");
   if (!(radius >= 0) || !(radius <= Limits::kMaxCoordinate))
     throw InvalidInput("radius must be in [0, 1e10], got " + std::to_string(radius));
-  const Vector3 d = b - a;
-  const double length = d.norm();
-  const double r = std::max(radius, 1e-9);
-  if (length < 1e-12) {
-    Object probe(std::make_shared<fcl::Sphered>(r), fcl::Transform3d(Eigen::Translation3d(a)));
-    return impl_->query(probe);
-  }
-  // FCL's capsule lies along its local z axis, centred at the origin.
-  fcl::Transform3d pose = fcl::Transform3d::Identity();
-  pose.translation() = (a + b) / 2;
-  pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / length).toRotationMatrix();
-  Object probe(std::make_shared<fcl::Capsuled>(r, length), pose);
+  Object probe = segment_probe(a, b, std::max(radius, 1e-9));
   return impl_->query(probe);
+}
+
+double CollisionWorld::capsule_distance(const Vector3& a, const Vector3& b, double radius, int* zone) const {
+  check_query_point(a, "a");
+  check_query_point(b, "b");
+  if (!(radius >= 0) || !(radius <= Limits::kMaxCoordinate))
+    throw InvalidInput("radius must be in [0, 1e10], got " + std::to_string(radius));
+  Object probe = segment_probe(a, b, std::max(radius, 1e-9));
+  return impl_->distance(probe, zone);
 }
 
 int CollisionWorld::first_segment_hit(const Points& polyline, double radius) const {

@@ -16,7 +16,11 @@
 namespace hhpso {
 
 CostModel::CostModel(const Scenario& scenario)
-    : scenario_(scenario), world_(scenario.no_fly_zones), segment_test_(scenario.no_fly_zones) {
+    : scenario_(scenario),
+      world_(scenario.no_fly_zones),
+      segment_test_(scenario.no_fly_zones),
+      clearance_test_(scenario.limits.collision_radius > 0 ? scenario.no_fly_zones : std::vector<NoFlyZone>{},
+                      scenario.limits.collision_radius) {
   // A scenario built in code has not been through from_json: check it here, once.
   scenario_.validate();
   world_box_ = scenario_.bounds.world();

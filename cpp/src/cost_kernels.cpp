@@ -249,7 +249,7 @@ HHPSO_ALWAYS_INLINE inline void evaluate_lanes(const Scenario& scenario, const B
     e.g1_climb = g1[p];
     e.g2_glide = g2[p];
     e.g3_turn = turn_max[p] - limits.theta_max;
-    e.g4_altitude = limits.h_safe - min_clearance[p];
+    e.g4_altitude = limits.terrain_clearance() - min_clearance[p];
     e.h1_nfz = in_zones[p];
     detail::combine_terms(scenario, e);
     e.strict_success = false;

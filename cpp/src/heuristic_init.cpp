@@ -132,7 +132,7 @@ void HeuristicInitializer::sample(std::mt19937_64& rng, double* xi) const {
     double z = z_prev + (h - h_prev) + dh * standard_normal(rng);
     double zlo = lower[3 * (j - 1) + 2];
     const double zhi = upper[3 * (j - 1) + 2];
-    if (options_.clearance_floor) zlo = std::max(zlo, h + s.limits.h_safe);
+    if (options_.clearance_floor) zlo = std::max(zlo, h + s.limits.terrain_clearance());
     if (zlo > zhi) zlo = zhi;
     z = std::min(std::max(z, zlo), zhi);
 

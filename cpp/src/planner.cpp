@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hhpso/bspline.hpp"
+#include "hhpso/certification.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/cipde.hpp"
 #include "hhpso/cipso.hpp"
@@ -355,6 +356,8 @@ Result plan(const Scenario& scenario, const PlannerOptions& given) {
   best.algorithm = to_string(options.algorithm);
   best.seed = options.seed;
   best.scenario = scenario.name;
+  // FCL checks the returned plan (docs/model.md, "Certification"); part of its time.
+  best.certification = certify(scenario, best.waypoints);
   best.time_s = seconds(Clock::now() - t0);
   return best;
 }

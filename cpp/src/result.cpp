@@ -1,5 +1,7 @@
 #include "hhpso/result.hpp"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "hhpso/error.hpp"
@@ -77,6 +79,7 @@ std::string Result::to_json(int indent) const {
   j["scenario"] = scenario;
   j["success"] = e.success;
   j["strict_success"] = e.strict_success;
+  j["certified"] = certification.certified;
   j["fitness"] = fitness();
   j["constraint_value"] = e.constraint_value;
   j["objectives"] = {{"f1_length", e.f1_length},     {"f2_altitude", e.f2_altitude},
@@ -89,6 +92,10 @@ std::string Result::to_json(int indent) const {
                       {"h1_nfz", e.h1_nfz},
                       {"first_segment_in_nfz", e.first_segment_in_nfz},
                       {"min_polyline_clearance", e.min_polyline_clearance}};
+  const auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  j["certification"] = {{"zone_clearance", finite_or_null(certification.zone_clearance)},
+                        {"nearest_zone", certification.nearest_zone},
+                        {"terrain_clearance", finite_or_null(certification.terrain_clearance)}};
   j["waypoints"] = points_json(waypoints);
   j["control_points"] = points_json(control_points);
   j["evaluations"] = evaluations;
@@ -147,6 +154,20 @@ Result Result::from_json(const std::string& text) {
   e.first_segment_in_nfz = static_cast<int>(number(c, "first_segment_in_nfz", wc));
   e.min_polyline_clearance = number(c, "min_polyline_clearance", wc);
 
+  // A result written before certification existed reads as not certified.
+  if (j.contains("certified")) r.certification.certified = boolean(j, "certified", w);
+  if (j.contains("certification")) {
+    const json& cj = j["certification"];
+    const std::string wz = "result.certification";
+    if (!cj.is_object()) throw InvalidInput(wz + " must be an object");
+    // null: no zone (+inf) for the zones' clearance; not measured for the terrain's.
+    const auto clearance = [&](const char* key, double if_null) {
+      return cj.contains(key) && cj[key].is_null() ? if_null : number(cj, key, wz);
+    };
+    r.certification.zone_clearance = clearance("zone_clearance", r.certification.certified ? INFINITY : NAN);
+    r.certification.terrain_clearance = clearance("terrain_clearance", NAN);
+    r.certification.nearest_zone = static_cast<int>(number(cj, "nearest_zone", wz));
+  }
   r.waypoints = points_from(j, "waypoints", w);
   r.control_points = points_from(j, "control_points", w);
   r.evaluations = static_cast<long>(number(j, "evaluations", w));

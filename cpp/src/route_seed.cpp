@@ -282,7 +282,7 @@ Points with_altitudes(const Scenario& s, const std::vector<Eigen::Vector2d>& xy,
     const double t = arc[k] / total;
     double z = s.start.z() + t * (s.goal.z() - s.start.z());
     if (k > 0 && k + 1 < dense.size())
-      z = std::max(z, s.terrain.height(dense[k].x(), dense[k].y()) + s.limits.h_safe + kAltitudeMargin);
+      z = std::max(z, s.terrain.height(dense[k].x(), dense[k].y()) + s.limits.terrain_clearance() + kAltitudeMargin);
     out.row(static_cast<Eigen::Index>(k)) << dense[k].x(), dense[k].y(), z;
   }
   out.row(0) = s.start.transpose();
@@ -357,7 +357,7 @@ void fit_profile(const Problem& problem, double u, Eigen::VectorXd& xi) {
   const Scenario& s = problem.scenario();
   const VehicleLimits& lim = s.limits;
   // The limits read at the ends of the altitude range (as AutoSize::scale does).
-  const double z_low = std::min({s.start.z(), s.goal.z(), s.terrain.min_height() + lim.h_safe});
+  const double z_low = std::min({s.start.z(), s.goal.z(), s.terrain.min_height() + lim.terrain_clearance()});
   const double z_high = std::max(s.start.z(), s.goal.z());
   const double climb = u * std::min(lim.max_climb(z_low), lim.max_climb(z_high));
   const double glide = u * std::min(-lim.min_glide(z_low), -lim.min_glide(z_high));
@@ -368,7 +368,7 @@ void fit_profile(const Problem& problem, double u, Eigen::VectorXd& xi) {
     if (!(arc[n - 1] > 0)) return;
     Eigen::VectorXd rhs(n);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double floor = s.terrain.height(w(i, 0), w(i, 1)) + lim.h_safe + kAltitudeMargin;
+      const double floor = s.terrain.height(w(i, 0), w(i, 1)) + lim.terrain_clearance() + kAltitudeMargin;
       const double z = u > 0 ? std::max({floor, s.start.z() - glide * arc[i],
                                          s.goal.z() - climb * (arc[n - 1] - arc[i])})
                              : s.start.z() + (s.goal.z() - s.start.z()) * arc[i] / arc[n - 1];

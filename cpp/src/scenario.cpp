@@ -133,6 +133,9 @@ void Scenario::validate() const {
   const VehicleLimits& v = limits;
   if (!(v.h_safe >= 0) || !(v.h_safe <= world.extent()))
     throw InvalidInput("vehicle.h_safe must be in [0, " + num(world.extent()) + "] m, got " + num(v.h_safe));
+  if (!(v.collision_radius >= 0) || !(v.collision_radius <= world.extent()))
+    throw InvalidInput("vehicle.collision_radius must be in [0, " + num(world.extent()) + "] m, got " +
+                       num(v.collision_radius));
   if (!(v.theta_max > 0 && v.theta_max <= M_PI))
     throw InvalidInput("vehicle.theta_max must be in (0, 180] degrees, got " + num(v.theta_max / kDeg) + " degrees");
   for (const char* key : {"climb", "glide"}) {

@@ -218,6 +218,7 @@ Scenario Scenario::parse(const std::string& text) {
     v.expect_object();
     s.limits.h_safe = v.number("h_safe", s.limits.h_safe);
     s.limits.theta_max = v.angle("theta_max", s.limits.theta_max);
+    s.limits.collision_radius = v.number("collision_radius", s.limits.collision_radius);
     for (const char* key : {"climb", "glide"}) {
       if (!v.has(key)) continue;
       const auto c = v.child(key).numbers(3, 3);
@@ -305,6 +306,8 @@ std::string Scenario::to_json(bool frozen, int indent) const {
   j["no_fly_zones"] = zones;
   j["vehicle"] = {{"h_safe", limits.h_safe}, {"theta_max", limits.theta_max},
                   {"climb", limits.climb}, {"glide", limits.glide}};
+  // Written only when set: a point vehicle's files stay as they were.
+  if (limits.collision_radius != 0.0) j["vehicle"]["collision_radius"] = limits.collision_radius;
   j["radar_model"] = {{"sigma", radar_model.sigma}, {"zeta1", radar_model.zeta1}, {"zeta2", radar_model.zeta2}};
   j["weights"] = weights;
   if (!geo.empty()) j["geo"] = Json::parse(geo);

@@ -28,9 +28,13 @@ double scheduled_penalty(double progress, bool schedule) {
 
 namespace {
 std::unique_ptr<Problem> tightened_problem(const Scenario& scenario, const PlannerOptions& o) {
-  if (!(o.margins.nfz > 0.0)) return nullptr;  // the other margins offset g1..g4
+  // The vehicle's collision radius inflates the zones the search sees as a margin does (the
+  // offset footprint holds every point within the radius: the search keeps the clearance,
+  // and the strict check on the scenario as given measures it exactly).
+  const double inflation = o.margins.nfz + scenario.limits.collision_radius;
+  if (!(inflation > 0.0)) return nullptr;  // the other margins offset g1..g4
   ConstraintMargins zones_only;
-  zones_only.nfz = o.margins.nfz;
+  zones_only.nfz = inflation;
   return std::make_unique<Problem>(tightened_scenario(scenario, zones_only), o.problem);
 }
 }  // namespace
@@ -138,7 +142,7 @@ void Search::segment_checks(const double* w, int stride, int count, int* cuts, d
   // Clearance at the segments' midpoints too: the terrain can rise between waypoints, and a
   // flown segment must clear it (strict success). The margin covers the rest.
   const Terrain& terrain = search_->scenario().terrain;
-  const double h_safe = search_->scenario().limits.h_safe;
+  const double h_safe = search_->scenario().limits.terrain_clearance();
   if (terrain.is_flat()) return;
   // Whole vectors where the stride has room (the lanes after `count` hold finite values and
   // are dropped), as in the cost kernel.
@@ -233,11 +237,11 @@ double Search::strict_violation(const double* xi) {
   ++evaluations_;
   const Points& w = report_ws_.waypoints;
   const int n = static_cast<int>(w.rows());
-  double v = e.constraint_value + report_->cost().segment_test().segments_hit(w.data(), n);
+  double v = e.constraint_value + report_->cost().segments_in_zones(w.data(), n);
   const Scenario& s = report_->scenario();
   const double lowest = s.terrain.min_clearance_along(w.data(), n);
-  if (lowest < s.limits.h_safe) {
-    const double gap = s.limits.h_safe - lowest;
+  if (lowest < s.limits.terrain_clearance()) {
+    const double gap = s.limits.terrain_clearance() - lowest;
     v += gap * gap + 1e-9;
   }
   return v;
@@ -248,7 +252,7 @@ bool Search::repair(Eigen::VectorXd& xi) {
   const int dim = p.dimension();
   const double* lower = p.lower().data();
   const double* upper = p.upper().data();
-  const double h_safe = p.scenario().limits.h_safe;
+  const double h_safe = p.scenario().limits.terrain_clearance();
   double v_best = strict_violation(xi.data());
   Eigen::VectorXd cand(dim);
   // Keep the candidate if it is closer to strict success.

@@ -50,7 +50,7 @@ ConstraintTerms constraint_terms(const CostModel& model, const Points& waypoints
   const int n = static_cast<int>(waypoints.rows());
   const double* w = waypoints.data();
   ConstraintTerms t;
-  t.h_safe = s.limits.h_safe;
+  t.h_safe = s.limits.terrain_clearance();
   t.theta_max = s.limits.theta_max;
   t.climb.resize(n - 1), t.glide.resize(n - 1), t.climb_limit.resize(n - 1), t.glide_limit.resize(n - 1);
   t.segment_clearance.resize(n - 1);
@@ -59,6 +59,7 @@ ConstraintTerms constraint_terms(const CostModel& model, const Points& waypoints
   t.zone = Eigen::VectorXi::Constant(n, -1);
   t.zone_segments.assign(s.no_fly_zones.size(), {});
   t.zone_waypoints.assign(s.no_fly_zones.size(), {});
+  t.zone_source = zone_sources(s.no_fly_zones);
   // Each term is the model's evaluation of the waypoints it depends on: a segment's slopes
   // of the path of its two ends, a turn of the waypoint and its neighbours (docs/model.md,
   // eq. 12–19), so the largest of them is the model's g to the last bit.
@@ -71,7 +72,7 @@ ConstraintTerms constraint_terms(const CostModel& model, const Points& waypoints
     const Vector3 a = waypoints.row(i).transpose(), b = waypoints.row(i + 1).transpose();
     t.segment_clearance[i] = s.terrain.min_clearance_along(a, b);
     for (std::size_t k = 0; k < s.no_fly_zones.size(); ++k)
-      if (model.segment_test().hits(static_cast<int>(k), a, b)) t.zone_segments[k].push_back(i);
+      if (model.segment_in_zone(static_cast<int>(k), a, b)) t.zone_segments[k].push_back(i);
   }
   for (int i = 1; i + 1 < n; ++i) t.turn[i] = evaluate_points(model, w + 3 * (i - 1), 3).g3_turn;
   if (lead_in.rows() > 0) {  // the turn at the start after the lead-in (CostModel::add_lead_in_turn)
@@ -108,12 +109,21 @@ std::vector<Violation> violations(const ConstraintTerms& t) {
   for (int i = first; i <= last; ++i)
     if (t.altitude[i] > 0)
       out.push_back({ViolationKind::Altitude, i, -1, t.altitude[i], t.h_safe - t.altitude[i], t.h_safe});
+  // Zones by the index the scenario file gives them: the pieces of a non-convex polygon are
+  // one zone there (zone_sources), named once.
+  const auto source = [&](std::size_t k) { return k < t.zone_source.size() ? t.zone_source[k] : static_cast<int>(k); };
   for (int i = 1; i + 1 < n; ++i)
-    if (t.zone[i] >= 0) out.push_back({ViolationKind::ZoneWaypoint, i, t.zone[i], 1.0, kNaN, kNaN});
+    if (t.zone[i] >= 0)
+      out.push_back({ViolationKind::ZoneWaypoint, i, source(static_cast<std::size_t>(t.zone[i])), 1.0, kNaN, kNaN});
   for (int i = 0; i + 1 < n; ++i)
     for (std::size_t k = 0; k < t.zone_segments.size(); ++k)
-      if (std::binary_search(t.zone_segments[k].begin(), t.zone_segments[k].end(), i))
-        out.push_back({ViolationKind::ZoneSegment, i, static_cast<int>(k), 1.0, kNaN, kNaN});
+      if (std::binary_search(t.zone_segments[k].begin(), t.zone_segments[k].end(), i)) {
+        const int zone = source(k);
+        if (!out.empty() && out.back().kind == ViolationKind::ZoneSegment && out.back().index == i &&
+            out.back().zone == zone)
+          continue;  // another piece of the same polygon
+        out.push_back({ViolationKind::ZoneSegment, i, zone, 1.0, kNaN, kNaN});
+      }
   for (int i = 0; i + 1 < n; ++i)
     if (!(t.segment_clearance[i] >= t.h_safe))  // as the strict check: NaN fails
       out.push_back({ViolationKind::TerrainSegment, i, -1, t.h_safe - t.segment_clearance[i], t.segment_clearance[i],
@@ -133,7 +143,7 @@ std::vector<Violation> world_violations(const CostModel& model) {
                                                             {ViolationKind::GoalClearance, &s.goal}};
   for (const auto& [kind, p] : ends) {
     const double g4 = evaluate_point(model, p->data()).g4_altitude;
-    if (g4 > 0) out.push_back({kind, -1, -1, g4, lim.h_safe - g4, lim.h_safe});
+    if (g4 > 0) out.push_back({kind, -1, -1, g4, lim.terrain_clearance() - g4, lim.terrain_clearance()});
   }
   // The straight horizontal distance S–T against the least the slope limits at the two ends'
   // altitudes need for the height difference (eq. 15–17).

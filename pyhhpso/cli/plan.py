@@ -10,7 +10,7 @@ import click
 import pyhhpso
 from pyhhpso.cli.inputs import SCENARIO
 from pyhhpso.io.files import STANDARD_STREAM, Outputs
-from pyhhpso.viz.report import evaluation_report
+from pyhhpso.viz.report import certification_report, evaluation_report
 
 from .outputs import DPI_OPTION, image_file, output_file
 from .view import VIEW_OPTION
@@ -77,8 +77,10 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
     Prints whether the plan succeeds (the paper's criterion and hhpso's strict one) and,
     if not, which constraint fails and by how much, then F and each objective, the time
     and the number of fitness evaluations. With --json it prints the result JSON (keys
-    algorithm seed scenario success strict_success fitness constraint_value objectives
-    constraints waypoints control_points evaluations time_s history, and explanations when
+    algorithm seed scenario success strict_success certified fitness constraint_value
+    objectives constraints certification (FCL's zone_clearance, nearest_zone and
+    terrain_clearance of the flown path) waypoints control_points evaluations time_s
+    history, and explanations when
     the plan is not strictly successful: a list of {kind, message, where, value}).
 
     \b
@@ -146,6 +148,7 @@ def command(scenario: str, algorithm: str, seed: int, particles: int, iterations
     echo(f"size          {len(result.waypoints)} waypoints, "
          f"{len(result.control_points) - 2} control points")
     echo(evaluation_report(result.evaluation, s, result.waypoints))
+    echo(certification_report(result.certification, s))
     if reasons:
         echo("not strict because:")
         for r in reasons:

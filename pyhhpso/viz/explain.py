@@ -145,19 +145,31 @@ def _path_reasons(s, w: np.ndarray, terms: ConstraintTerms,
                        f"H_safe = {v.limit:g} m", i, v.value))
     length = float(np.linalg.norm(np.diff(w, axis=0), axis=1).sum())
     zone_reasons: list[Reason] = []
-    for k, zone in enumerate(s.no_fly_zones):
-        inside = [i for i in terms.zone_waypoints[k] if 0 < i < n - 1]
+    # Zones by their index in the scenario file: the convex pieces of a non-convex polygon
+    # are one zone there (Scenario.zone_sources).
+    pieces: dict[int, list[int]] = {}
+    for k, source in enumerate(s.zone_sources()):
+        pieces.setdefault(source, []).append(k)
+    radius = s.limits.collision_radius
+    for source, ks in pieces.items():
+        zone = s.no_fly_zones[ks[0]]
+        name = "polygon" if len(ks) > 1 else zone.shape_name
+        inside = sorted({i for k in ks for i in terms.zone_waypoints[k] if 0 < i < n - 1})
+        cuts = sorted({i for k in ks for i in terms.zone_segments[k]})
         if inside:
             zone_reasons.append(Reason(
-                "zone_waypoint", f"waypoint {inside[0]} is inside zone {k} ({zone.shape_name}) "
+                "zone_waypoint", f"waypoint {inside[0]} is inside zone {source} ({name}) "
                                  f"({len(inside)} waypoint(s) inside it)", inside[0],
                 float(len(inside))))
-        elif terms.zone_segments[k]:  # no waypoint inside: the segment cuts it in between
-            i = terms.zone_segments[k][0]
+        elif cuts:  # no waypoint inside: the segment cuts it in between
+            i = cuts[0]
+            width = max(_zone_width(s.no_fly_zones[k]) for k in ks)
+            how = (f"comes within the collision radius {radius:g} m of zone {source}" if radius > 0
+                   else f"cuts zone {source}")
             zone_reasons.append(Reason(
-                "zone_cut", f"segment {i} cuts zone {k} ({zone.shape_name}, "
-                            f"{_zone_width(zone):.1f} m wide) between waypoints: try "
-                            f"--waypoints {_suggest_waypoints(n, length, _zone_width(zone))}",
+                "zone_cut", f"segment {i} {how} ({name}, "
+                            f"{width:.1f} m wide) between waypoints: try "
+                            f"--waypoints {_suggest_waypoints(n, length, width)}",
                 i, None))
     if len(zone_reasons) > _MAX_ZONE_REASONS:
         more = len(zone_reasons) - _MAX_ZONE_REASONS

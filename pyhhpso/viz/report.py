@@ -78,7 +78,8 @@ def scenario_summary(scenario: Scenario) -> str:
             zr = f", z {z.z_min:g}..{z.z_max:g} m"
         lines.append(f"    [{k}] {shape} at ({c[0]:.1f}, {c[1]:.1f}), area {z.area():.1f} m^2{zr}")
     lines += [
-        f"  vehicle       H_safe {v.h_safe:g} m, theta_max {math.degrees(v.theta_max):g} deg, "
+        f"  vehicle       H_safe {v.h_safe:g} m, collision radius {v.collision_radius:g} m, "
+        f"theta_max {math.degrees(v.theta_max):g} deg, "
         f"climb {list(v.climb)}, glide {list(v.glide)}",
         f"  radar model   sigma {rm.sigma:.4g} m^2 ({10 * math.log10(rm.sigma):.1f} dBsm), "
         f"zeta1 {rm.zeta1:g}, zeta2 {rm.zeta2:g}",
@@ -153,9 +154,9 @@ def evaluation_report(ev: Evaluation, scenario: Scenario | None = None,
             why.append(f"{5 - met} condition(s) violated")
         if ev.first_segment_in_nfz >= 0:
             why.append(f"segment {ev.first_segment_in_nfz} touches a no-fly zone")
-        if scenario is not None and ev.min_polyline_clearance < scenario.limits.h_safe:
+        if scenario is not None and ev.min_polyline_clearance < scenario.limits.terrain_clearance:
             why.append(f"clearance along the path drops to {ev.min_polyline_clearance:.2f} m "
-                       f"< H_safe {scenario.limits.h_safe:g} m")
+                       f"< H_safe + collision radius {scenario.limits.terrain_clearance:g} m")
         lines.append("strict        NO: " + "; ".join(why or ["not checked"]))
 
     details = _violation_details(scenario, w, ev) if scenario is not None and w is not None \
@@ -184,4 +185,18 @@ def evaluation_report(ev: Evaluation, scenario: Scenario | None = None,
     return "\n".join(lines)
 
 
-__all__ = ["evaluation_report", "scenario_summary"]
+def certification_report(certification, scenario: Scenario | None = None) -> str:
+    """One line: FCL's certification of the flown polyline and its smallest clearances
+    (docs/model.md, "Certification")."""
+    c = certification
+
+    def metres(d: float) -> str:
+        return "no zone" if math.isinf(d) else "not measured" if math.isnan(d) else f"{d:.2f} m"
+
+    radius = f" (collision radius {scenario.limits.collision_radius:g} m)" if scenario is not None else ""
+    zone = f" (zone {c.nearest_zone})" if c.nearest_zone >= 0 else ""
+    return (f"certified     {'yes' if c.certified else 'NO'} by FCL{radius}: nearest zone "
+            f"{metres(c.zone_clearance)}{zone}, terrain {metres(c.terrain_clearance)} (Euclidean)")
+
+
+__all__ = ["certification_report", "evaluation_report", "scenario_summary"]

@@ -88,10 +88,12 @@ TEST(Result, JsonHasTheIssuesTopLevelKeys) {
   std::set<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.insert(it.key());
   const std::set<std::string> expected = {
-      "algorithm", "seed",        "scenario",       "success",    "strict_success",
-      "fitness",   "constraint_value", "objectives", "constraints", "waypoints",
+      "algorithm", "seed",        "scenario",       "success",    "strict_success", "certified",
+      "fitness",   "constraint_value", "objectives", "constraints", "certification", "waypoints",
       "control_points", "evaluations", "time_s",   "history"};
   EXPECT_EQ(keys, expected);
+  for (const char* k : {"zone_clearance", "nearest_zone", "terrain_clearance"})
+    EXPECT_TRUE(j["certification"].contains(k)) << k;
   for (const char* k : {"f1_length", "f2_altitude", "f3_radar", "f4_missile", "f5_smoothness"})
     EXPECT_TRUE(j["objectives"].contains(k)) << k;
   for (const char* k : {"g1_climb", "g2_glide", "g3_turn", "g4_altitude", "h1_nfz"})

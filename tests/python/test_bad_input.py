@@ -61,6 +61,12 @@ DOC_CASES = [
     ("negative-spacing", _set(["terrain"], {"type": "flat", "spacing": -1}),
      ["terrain.spacing"]),
     ("negative-h-safe", _set(["vehicle"], {"h_safe": -1}), ["vehicle.h_safe"]),
+    ("negative-collision-radius", _set(["vehicle"], {"collision_radius": -1}),
+     ["vehicle.collision_radius", "-1"]),
+    ("mistyped-collision-radius", _set(["vehicle"], {"collision_radius": "wide"}),
+     ["vehicle.collision_radius"]),
+    ("huge-collision-radius", _set(["vehicle"], {"collision_radius": 1e9}),
+     ["vehicle.collision_radius", "1000000000"]),
     ("negative-weight", _set(["weights"], [0.2, -0.1, 0.3, 0.3, 0.1]), ["weights[1]"]),
     ("negative-sigma", _set(["radar_model"], {"sigma": -1}), ["radar_model.sigma"]),
     ("start-outside-map", _set(["start"], [-5, 5, 10]), ["start", "outside"]),
@@ -121,6 +127,9 @@ NONFINITE = [
      ["malformed"]),
     ("huge-number", lambda t: t.replace('"range": 10.0', '"range": 1e999', 1), ["1e999"]),
     ("json-dumps-nan", None, ["malformed"]),
+    ("nan-collision-radius",
+     lambda t: t.replace('"name": "mini"', '"vehicle": {"collision_radius": NaN}, "name": "mini"'),
+     ["malformed", "vehicle.collision_radius"]),
 ]
 
 

@@ -109,15 +109,16 @@ def test_fly_cli_plans_then_flies():
     assert report["scenario"] == "scenario1" and report["seed"] == 0
     assert report["vehicle"] == "crazyflie" and report["scale"] == 0.1
     assert report["outcome"] == "completed"
-    # Planned with the Crazyflie's collision radius (0.07 m at 1:10) around every zone, and
+    # Planned for the Crazyflie's collision radius (0.07 m at 1:10), certified by FCL, and
     # flown with its firmware's Mellinger controller.
-    assert report["zone_margin_m"] == pytest.approx(0.7)
+    assert report["collision_radius_m"] == pytest.approx(0.7)
+    assert report["plan_certified"] is True
     assert report["controller"] == "mellinger"
     human = run("fly", "--scenario", "1", "--iterations", "5")
     assert human.code == 0 and "tracking error" in human.out and "exposure" in human.out
-    assert "zone margin 0.27 m" in human.out
-    off = run("fly", "--scenario", "1", "--iterations", "5", "--zone-margin", "0", "--json")
-    assert off.code == 0 and json.loads(off.out)["zone_margin_m"] == 0.0
+    assert "collision radius 0.27 m" in human.out
+    off = run("fly", "--scenario", "1", "--iterations", "5", "--collision-radius", "0", "--json")
+    assert off.code == 0 and json.loads(off.out)["collision_radius_m"] == 0.0
 
 
 @pytest.mark.parametrize("args, needle", [
@@ -145,8 +146,8 @@ def test_wind_parsing():
 
 
 @pytest.mark.parametrize("args, needle", [
-    (("--zone-margin", "wide"), "--zone-margin"),
-    (("--zone-margin", "-1"), "--zone-margin"),
+    (("--collision-radius", "wide"), "--collision-radius"),
+    (("--collision-radius", "-1"), "--collision-radius"),
     (("--gusts", "-0.5"), "--gusts"),
     (("--controller", "lqr"), "--controller"),
 ])
@@ -199,9 +200,10 @@ def test_controller_choice_and_mellinger_tracking():
 
 def test_exposure_of_the_flown_path_beside_the_plan():
     world = pyhhpso.load_scenario("4")
-    # Planned as `hhpso fly` plans: clear of the zones by the vehicle's size (a point's plan
-    # may graze a zone, which the vehicle's body then touches).
-    result = pyhhpso.plan(world, seed=2, margins=sim.flight_margins(sim.nfz_margin("generic")))
+    # Planned as `hhpso fly` plans: for the vehicle's collision radius (a point's plan may
+    # graze a zone, which the vehicle's body then touches).
+    world.limits.collision_radius = sim.nfz_margin("generic")
+    result = pyhhpso.plan(world, seed=2)
     flight = sim.simulate(result, world, "generic", history_rate=50.0)
     r = flight.report
     # The plan's own f3/f4, from its waypoints, exactly.

@@ -28,6 +28,11 @@ class CollisionWorld {
   int zone_hit_by_segment(const Vector3& a, const Vector3& b, double radius = 0.0) const;
   /// Index of the first segment of the polyline that touches a zone, or −1.
   int first_segment_hit(const Points& polyline, double radius = 0.0) const;
+  /// FCL's distance from the capsule of the given radius (at least 1e-9) along a→b to the
+  /// nearest zone: 0 when it touches one, +inf with no zone; that zone's index in `zone`
+  /// (−1 with none). FCL's GJK runs to 1e-9 m: the distance is within 1e-6 m of the exact one
+  /// (zone_clearance.hpp).
+  double capsule_distance(const Vector3& a, const Vector3& b, double radius, int* zone = nullptr) const;
 
  private:
   struct Impl;

@@ -6,6 +6,7 @@
 #include "hhpso/evaluation.hpp"
 #include "hhpso/scenario.hpp"
 #include "hhpso/segment_zone_intersector.hpp"
+#include "hhpso/zone_clearance.hpp"
 
 namespace hhpso {
 
@@ -19,8 +20,9 @@ struct BroadPhaseGrid;
 /// (the broad phase) lists for each cell the threats and zones that can reach it, so a
 /// waypoint is tested exactly only against those. The segment-level checks of strict success
 /// use the exact analytic SegmentZoneIntersector (FCL's CollisionWorld, which gives the same
-/// answers ~50 times slower, stays for cross-checks and queries). Safe to use from several
-/// threads at once.
+/// answers ~50 times slower, stays for cross-checks and queries); for a vehicle with a
+/// collision radius r, the exact distance test (ZoneClearanceTest) and H_safe + r above the
+/// terrain. Safe to use from several threads at once.
 class CostModel {
  public:
   explicit CostModel(const Scenario& scenario);
@@ -48,6 +50,11 @@ class CostModel {
   /// The strict checks alone; fills first_segment_in_nfz and min_polyline_clearance and
   /// returns whether both pass. Validates the array like evaluate().
   bool polyline_clear(const Points& waypoints, Evaluation& out) const;
+  /// The strict zone check of one segment against zone k (an index of the scenario's
+  /// no_fly_zones): does a→b touch it, or come within the vehicle's collision radius of it?
+  bool segment_in_zone(int zone, const Vector3& a, const Vector3& b) const;
+  /// How many segments of the polyline (n points, row-major n × 3) fail the strict zone check.
+  int segments_in_zones(const double* waypoints, int n) const;
   /// The box every waypoint must lie in (MapBounds::world()).
   const WorldBox& world_box() const { return world_box_; }
   /// Throws InvalidInput unless waypoints are 2..Limits::kMaxWaypoints finite points inside
@@ -88,6 +95,8 @@ class CostModel {
   WorldBox world_box_;
   CollisionWorld world_;
   SegmentZoneIntersector segment_test_;
+  // With a collision radius: the exact distance test (the intersector answers for radius 0).
+  ZoneClearanceTest clearance_test_;
   // The broad phase (cpp/src/cost_grid.hpp): built once, read-only, shared by copies.
   std::shared_ptr<const detail::BroadPhaseGrid> grid_;
 };

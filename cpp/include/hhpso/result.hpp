@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "hhpso/certification.hpp"
 #include "hhpso/evaluation.hpp"
 #include "hhpso/types.hpp"
 
@@ -22,6 +23,8 @@ struct Result {
   Points waypoints;
   /// Full breakdown on the scenario as given (strict checks included).
   Evaluation evaluation;
+  /// FCL's check of the waypoints' polyline (set by plan(): the returned plan).
+  Certification certification;
   /// Per iteration: the global best's fitness at r = 10 and its constraint value
   /// (on the scenario as given).
   std::vector<double> history_fitness;
@@ -35,10 +38,12 @@ struct Result {
   double fitness() const { return evaluation.fitness(kFinalPenalty); }
   bool success() const { return evaluation.success; }
   bool strict_success() const { return evaluation.strict_success; }
+  bool certified() const { return certification.certified; }
 
-  /// JSON with top-level keys algorithm seed scenario success strict_success fitness
-  /// constraint_value objectives constraints waypoints control_points evaluations time_s
-  /// history. Numbers are written so that from_json gives the same doubles back.
+  /// JSON with top-level keys algorithm seed scenario success strict_success certified
+  /// fitness constraint_value objectives constraints certification (zone_clearance,
+  /// nearest_zone, terrain_clearance: null when infinite or not certified) waypoints
+  /// control_points evaluations time_s history. Numbers are written so that from_json gives the same doubles back.
   std::string to_json(int indent = 2) const;
   /// Parse what to_json wrote; InvalidInput naming the field on malformed input.
   static Result from_json(const std::string& text);

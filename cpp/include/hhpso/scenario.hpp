@@ -48,12 +48,17 @@ struct WorldBox {
 /// hhpso's choice.
 struct VehicleLimits {
   double h_safe = 5.0;                          ///< minimum clearance above terrain (m)
+  /// The vehicle's collision radius (m): the plan keeps this clearance from every zone and
+  /// H_safe plus it from the terrain (docs/model.md). 0, the default, is a point vehicle.
+  double collision_radius = 0.0;
   double theta_max = 0.7853981633974483;        ///< maximum horizontal turn (rad), 45°
   /// Max climb slope α(z) = c[0] z² + c[1] z + c[2] (eq. 15), z absolute altitude.
   std::array<double, 3> climb = {-1.5377e-10, -2.6997e-5, 0.4211};
   /// Min glide slope β(z) = c[0] z² + c[1] z + c[2] (eq. 16).
   std::array<double, 3> glide = {2.5063e-9, -6.3014e-6, -0.3257};
 
+  /// The clearance above the terrain every flown point keeps: H_safe + the collision radius.
+  double terrain_clearance() const { return h_safe + collision_radius; }
   double max_climb(double z) const { return (climb[0] * z + climb[1]) * z + climb[2]; }
   double min_glide(double z) const { return (glide[0] * z + glide[1]) * z + glide[2]; }
 };

@@ -24,7 +24,8 @@ double scheduled_penalty(double progress, bool schedule);
 /// The problems of one plan, built once and shared (read-only) by all its runs: `report`
 /// on the scenario as given, on which results are evaluated, and `search`, the one the
 /// optimizers see: the same object, or the scenario with its zones inflated by
-/// margins.nfz. The other margins are offsets of g1..g4 inside Search::evaluate.
+/// margins.nfz plus the vehicle's collision radius. The other margins are offsets of g1..g4
+/// inside Search::evaluate.
 class SearchProblems {
  public:
   SearchProblems(const Scenario& scenario, const PlannerOptions& options);

@@ -41,7 +41,7 @@ std::string violation_kind_name(ViolationKind kind);
 struct Violation {
   ViolationKind kind = ViolationKind::Climb;
   int index = -1;  ///< the waypoint or segment (segment i joins waypoints i and i + 1); −1: the world
-  int zone = -1;   ///< the zone of ZoneWaypoint and ZoneSegment, else −1
+  int zone = -1;   ///< the zone of ZoneWaypoint and ZoneSegment (its index in the scenario file), else −1
   double value = 0.0;
   double measured = 0.0;
   double limit = 0.0;
@@ -68,8 +68,13 @@ struct ConstraintTerms {
   std::vector<std::vector<int>> zone_waypoints;
   /// Segment i (n − 1): the lowest clearance above the terrain along it (exact).
   Eigen::VectorXd segment_clearance;
-  /// Per zone k, the segments that touch it (the planner's exact segment–zone test).
+  /// Per zone k, the segments that touch it, or come within the vehicle's collision radius of
+  /// it (the planner's exact test, CostModel::segment_in_zone).
   std::vector<std::vector<int>> zone_segments;
+  /// Per zone k, the index of the zone in the scenario file (zone_sources: the convex pieces
+  /// of a non-convex polygon share it). Violations name zones by it.
+  std::vector<int> zone_source;
+  /// H_safe plus the vehicle's collision radius (VehicleLimits::terrain_clearance).
   double h_safe = 0.0, theta_max = 0.0;
 };
 
