@@ -14,8 +14,9 @@ import pytest
 import pyhhpso
 from pyhhpso.bench.hard_worlds import generate_world
 
-TOP_LEVEL_KEYS = {"algorithm", "seed", "scenario", "success", "strict_success", "fitness",
-                  "constraint_value", "objectives", "constraints", "waypoints",
+TOP_LEVEL_KEYS = {"algorithm", "seed", "scenario", "success", "strict_success", "certified",
+                  "fitness", "constraint_value", "objectives", "constraints", "certification",
+                  "waypoints",
                   "control_points", "evaluations", "time_s", "history"}
 
 
