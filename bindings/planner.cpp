@@ -93,8 +93,8 @@ The local refinement each run ends with (a CMA-ES from the run's plan on the bat
 evaluation that never returns a plan less strict than its start): enabled (off in
 PlannerOptions.paper()), evaluations (a refinement's budget without a time or evaluation
 budget; under one it runs until it converges), initial_step (the first step as a fraction of
-each coordinate's box range), tolerance (stop below this step) and population (candidates a
-generation).
+each coordinate's box range), tolerance (stop below this step), population (candidates a
+generation) and swarm_runs (without a budget: swarm runs a plan starts, the best refined).
 )doc")
       .def(py::init<>())
       .def_readwrite("enabled", &RefineOptions::enabled)
@@ -104,6 +104,7 @@ generation).
       .def_readwrite("population", &RefineOptions::population)
       .def_readwrite("budget_step", &RefineOptions::budget_step)
       .def_readwrite("budget_population", &RefineOptions::budget_population)
+      .def_readwrite("swarm_runs", &RefineOptions::swarm_runs)
       .def_readwrite("altitude_margin", &RefineOptions::altitude_margin,
                      "the refinement's margins.altitude (it checks strictness itself)");
 
@@ -111,12 +112,14 @@ generation).
 The refinement's finer resolutions: after a run's refinement its control polygon is doubled
 by knot insertion (the same curve, 4 -> 7 -> 13 decision control points) and refined again,
 up to doublings times (0 = off); without a time or evaluation budget only the first
-unbudgeted_doublings of them, evaluations each (under a budget each runs until it converges).
+unbudgeted_doublings of them, evaluations each (under a budget each runs until it converges);
+none with more than max_control_points decision control points.
 )doc")
       .def(py::init<>())
       .def_readwrite("doublings", &ResolutionOptions::doublings)
       .def_readwrite("unbudgeted_doublings", &ResolutionOptions::unbudgeted_doublings)
-      .def_readwrite("evaluations", &ResolutionOptions::evaluations);
+      .def_readwrite("evaluations", &ResolutionOptions::evaluations)
+      .def_readwrite("max_control_points", &ResolutionOptions::max_control_points);
 
   py::class_<GaOptions>(m, "GaOptions", R"doc(
 Settings of the GA baseline [10] (Table 1: alpha = 0.5, beta = 0.5, fr = 10): crossover is

@@ -1404,8 +1404,8 @@ class RefineOptions:
     evaluation that never returns a plan less strict than its start): enabled (off in
     PlannerOptions.paper()), evaluations (a refinement's budget without a time or evaluation
     budget; under one it runs until it converges), initial_step (the first step as a fraction of
-    each coordinate's box range), tolerance (stop below this step) and population (candidates a
-    generation).
+    each coordinate's box range), tolerance (stop below this step), population (candidates a
+    generation) and swarm_runs (without a budget: swarm runs a plan starts, the best refined).
     """
     enabled: bool
     def __init__(self) -> None:
@@ -1449,6 +1449,12 @@ class RefineOptions:
     def population(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def swarm_runs(self) -> int:
+        ...
+    @swarm_runs.setter
+    def swarm_runs(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def tolerance(self) -> float:
         ...
     @tolerance.setter
@@ -1459,7 +1465,8 @@ class ResolutionOptions:
     The refinement's finer resolutions: after a run's refinement its control polygon is doubled
     by knot insertion (the same curve, 4 -> 7 -> 13 decision control points) and refined again,
     up to doublings times (0 = off); without a time or evaluation budget only the first
-    unbudgeted_doublings of them, evaluations each (under a budget each runs until it converges).
+    unbudgeted_doublings of them, evaluations each (under a budget each runs until it converges);
+    none with more than max_control_points decision control points.
     """
     def __init__(self) -> None:
         ...
@@ -1474,6 +1481,12 @@ class ResolutionOptions:
         ...
     @evaluations.setter
     def evaluations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_control_points(self) -> int:
+        ...
+    @max_control_points.setter
+    def max_control_points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def unbudgeted_doublings(self) -> int:

@@ -59,10 +59,10 @@ _BASELINE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "cipde": (("collective",), ("mu_f", "mu_cr", "c", "archive_factor")),
     "mwps": (("eliminated", "scouts", "directions"), ("step_fraction",)),
     # Not a baseline: the local refinement every algorithm's runs end with.
-    "refine": (("evaluations", "population", "budget_population"),
+    "refine": (("evaluations", "population", "budget_population", "swarm_runs"),
                ("initial_step", "budget_step", "tolerance", "altitude_margin")),
     # The refinement's finer resolutions (knot insertion, then refinement again).
-    "resolution": (("doublings", "unbudgeted_doublings", "evaluations"), ()),
+    "resolution": (("doublings", "unbudgeted_doublings", "evaluations", "max_control_points"), ()),
 }
 _BOUNDS = ("clamp", "reflect", "random")
 
@@ -223,9 +223,10 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     "collective", "archive_factor"}``, ``mwps={"eliminated", "scouts", "directions",
     "step_fraction"}``, e.g. ``plan(s, "jade", 1, jade={"c": 0.1})``; the local refinement
     every run ends with is ``refine={"enabled", "evaluations", "initial_step", "population",
-    "budget_step", "budget_population", "tolerance", "altitude_margin"}`` (off with ``paper``),
+    "budget_step", "budget_population", "tolerance", "altitude_margin", "swarm_runs"}`` (off with
+    ``paper``),
     and its finer resolutions ``resolution={"doublings", "unbudgeted_doublings",
-    "evaluations"}`` (the plan's control
+    "evaluations", "max_control_points"}`` (the plan's control
     polygon doubled by knot insertion, the same curve, and refined again). A ready ``options``
     object may be passed instead of keywords.
 

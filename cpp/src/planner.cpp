@@ -112,15 +112,15 @@ namespace {
 using Clock = Search::Clock;
 
 /// The options of the doubled resolutions of `options`' encoding (ResolutionOptions): the
-/// decision control points k → 2k − 1, at most resolution.doublings times and within the
-/// limits; none without the refinement.
+/// decision control points k → 2k − 1, at most resolution.doublings times and up to
+/// resolution.max_control_points; none without the refinement.
 std::vector<PlannerOptions> finer_options(const PlannerOptions& options) {
   std::vector<PlannerOptions> out;
   if (!options.refine.enabled) return out;
   PlannerOptions o = options;
   for (int level = 0; level < options.resolution.doublings; ++level) {
     const int k = 2 * o.problem.control_points - 1;
-    if (k > Limits::kMaxControlPoints) break;
+    if (k > Limits::kMaxControlPoints || k > options.resolution.max_control_points) break;
     o.problem.control_points = k;
     out.push_back(o);
   }
@@ -212,9 +212,16 @@ class FinerStages {
   std::vector<std::unique_ptr<Refiner>> refiners_;
 };
 
+/// The seed of swarm run j > 0 of a run seeded `seed` (RefineOptions::swarm_runs): a stream
+/// of its own, apart from the restarts' (restart_seed).
+std::uint64_t swarm_run_seed(std::uint64_t seed, int j) {
+  return splitmix64(seed ^ splitmix64(0x5357524Dull + static_cast<std::uint64_t>(j)));
+}
+
 /// One run of `options.algorithm` on `plan` from `seed`, until `deadline`
-/// (Clock::time_point::max(): the iteration count), then its refinement of
-/// options.refine.evaluations evaluations when on, and that of the first
+/// (Clock::time_point::max(): the iteration count), then, when the refinement is on, the best
+/// of it and options.refine.swarm_runs − 1 more swarm runs (without a budget) refined by
+/// options.refine.evaluations evaluations, and that of the first
 /// options.resolution.unbudgeted_doublings finer resolutions, options.resolution.evaluations
 /// each.
 Result single_run(const PlanProblems& plan, const PlannerOptions& options,
@@ -226,6 +233,17 @@ Result single_run(const PlanProblems& plan, const PlannerOptions& options,
       make_optimizer(problems.search(), options, plan.route_seeds());
   Result r = search.run(*optimizer, seed, Clock::now(), deadline);
   if (!options.refine.enabled || options.refine.evaluations == 0) return r;
+  if (deadline == Clock::time_point::max()) {
+    for (int j = 1; j < options.refine.swarm_runs; ++j) {
+      if (options.cancelled()) throw Cancelled();
+      const std::unique_ptr<Optimizer> other =
+          make_optimizer(problems.search(), options, plan.route_seeds());
+      Result o = search.run(*other, swarm_run_seed(seed, j), Clock::now(), deadline);
+      const long both = r.evaluations + o.evaluations;
+      if (better_result(o, r)) r = std::move(o);
+      r.evaluations = both;
+    }
+  }
   Search polish(problems.search(), problems.report(), refine_options(options));
   polish.reset(splitmix64(seed));  // its own stream, not the run's again
   Refiner refiner(search.dimension(), options.refine);

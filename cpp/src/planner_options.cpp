@@ -162,6 +162,7 @@ void PlannerOptions::validate() const {
   require_at_least("margins.turn", margins.turn, 0.0);
   require_at_least("margins.nfz", margins.nfz, 0.0);
   if (refine.evaluations < 0) bad("refine.evaluations", ">= 0", std::to_string(refine.evaluations));
+  in_range("refine.swarm_runs", refine.swarm_runs, 1, Limits::kMaxRestarts);
   require_at_least("refine.initial_step", refine.initial_step, 0.0, true);
   require_at_most("refine.initial_step", refine.initial_step, 1.0);
   require_at_least("refine.tolerance", refine.tolerance, 0.0, true);
@@ -172,6 +173,7 @@ void PlannerOptions::validate() const {
   in_range("refine.budget_population", refine.budget_population, 1, Limits::kMaxParticles);
   in_range("resolution.doublings", resolution.doublings, 0, 4);
   in_range("resolution.unbudgeted_doublings", resolution.unbudgeted_doublings, 0, 4);
+  in_range("resolution.max_control_points", resolution.max_control_points, 1, Limits::kMaxControlPoints);
   if (resolution.evaluations < 0)
     bad("resolution.evaluations", ">= 0", std::to_string(resolution.evaluations));
   validate_pso(pso, particles);

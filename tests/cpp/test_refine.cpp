@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
+#include "hhpso/error.hpp"
 #include "hhpso/hhpso.hpp"
 #include "hhpso/refine.hpp"
 #include "hhpso/search.hpp"
@@ -109,6 +110,30 @@ TEST(Resolution, FinerResolutionsNeverLoseToTheFirst) {
       EXPECT_LT((p.spline().evaluate(fine.control_points) - fine.waypoints).cwiseAbs().maxCoeff(), 1e-9);
     }
   }
+}
+
+TEST(Resolution, NoFinerResolutionAboveTheCap) {
+  PlannerOptions o;
+  o.evaluation_budget = 8000;
+  EXPECT_EQ(plan(paper(2), o).control_points.rows(), 15);  // 13 decision points won here
+  o.resolution.max_control_points = 12;  // 4 -> 7, not 13
+  const Result r = plan(paper(2), o);
+  EXPECT_TRUE(r.control_points.rows() == 6 || r.control_points.rows() == 9) << r.control_points.rows();
+  o.resolution.max_control_points = 0;
+  EXPECT_THROW(o.validate(), InvalidInput);
+}
+
+TEST(Refine, SwarmRunsRefineTheBestOfThemAndCountEveryEvaluation) {
+  PlannerOptions o;
+  o.refine.swarm_runs = 3;
+  const Result three = plan(paper(2), o);
+  // Three swarm runs, one refinement of at most its evaluations (and its few checks).
+  const long swarms = 3 * o.matched_evaluations();
+  EXPECT_GT(three.evaluations, swarms);
+  EXPECT_LE(three.evaluations, swarms + o.refine.evaluations + 100);
+  EXPECT_TRUE(three.strict_success());
+  o.refine.swarm_runs = 0;
+  EXPECT_THROW(o.validate(), InvalidInput);
 }
 
 TEST(Portfolio, ALargerEvaluationBudgetIsNeverWorse) {

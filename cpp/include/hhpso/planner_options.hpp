@@ -71,6 +71,11 @@ struct RefineOptions {
   /// `initial_step` with `population` candidates a generation (a short, local search: a
   /// wider one gained less in so few evaluations; docs/refinement-and-budgets.md).
   long evaluations = 3000;
+  /// Without a budget: swarm runs a plan starts (the first from the plan's seed, the others
+  /// from seeds derived from it), of which only the best (better_result) is refined: the
+  /// first run's basin is what a local refinement cannot leave, and a second basin costs a
+  /// swarm run, not a refinement (docs/refinement-and-budgets.md). 1 = one run.
+  int swarm_runs = 1;
   double initial_step = 0.01;  ///< σ0 as a fraction of each coordinate's box range
   int population = 16;         ///< λ, candidates a generation (at least 4 + 3 ln n)
   /// Under a budget each refinement runs until it converges, wider: from budget_step with
@@ -106,6 +111,10 @@ struct ResolutionOptions {
   /// closely, the finer resolutions are for budgets (docs/refinement-and-budgets.md).
   int unbudgeted_doublings = 0;
   long evaluations = 1200;
+  /// No finer resolution with more decision control points than this: the CMA-ES's
+  /// covariance work grows as the dimension's square to cube, and a loop world's 10 → 19 → 37
+  /// points cost far more in it than in their evaluations (docs/refinement-and-budgets.md).
+  int max_control_points = 24;
 };
 
 /// GA [10] (Table 1: α = 0.5, β = 0.5, fr = 10): real-coded, generational, elitist. How each
