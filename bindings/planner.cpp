@@ -94,7 +94,8 @@ evaluation that never returns a plan less strict than its start): enabled (off i
 PlannerOptions.paper()), evaluations (a refinement's budget without a time or evaluation
 budget; under one it runs until it converges), initial_step (the first step as a fraction of
 each coordinate's box range), tolerance (stop below this step), population (candidates a
-generation) and swarm_runs (without a budget: swarm runs a plan starts, the best refined).
+generation), swarm_runs (without a budget: swarm runs a plan starts, the best refined) and
+strict_swarm_runs (without a budget: more swarm runs while none is strict, up to this many).
 )doc")
       .def(py::init<>())
       .def_readwrite("enabled", &RefineOptions::enabled)
@@ -105,6 +106,7 @@ generation) and swarm_runs (without a budget: swarm runs a plan starts, the best
       .def_readwrite("budget_step", &RefineOptions::budget_step)
       .def_readwrite("budget_population", &RefineOptions::budget_population)
       .def_readwrite("swarm_runs", &RefineOptions::swarm_runs)
+      .def_readwrite("strict_swarm_runs", &RefineOptions::strict_swarm_runs)
       .def_readwrite("altitude_margin", &RefineOptions::altitude_margin,
                      "the refinement's margins.altitude (it checks strictness itself)");
 

@@ -1405,7 +1405,8 @@ class RefineOptions:
     PlannerOptions.paper()), evaluations (a refinement's budget without a time or evaluation
     budget; under one it runs until it converges), initial_step (the first step as a fraction of
     each coordinate's box range), tolerance (stop below this step), population (candidates a
-    generation) and swarm_runs (without a budget: swarm runs a plan starts, the best refined).
+    generation), swarm_runs (without a budget: swarm runs a plan starts, the best refined) and
+    strict_swarm_runs (without a budget: more swarm runs while none is strict, up to this many).
     """
     enabled: bool
     def __init__(self) -> None:
@@ -1447,6 +1448,12 @@ class RefineOptions:
         ...
     @population.setter
     def population(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def strict_swarm_runs(self) -> int:
+        ...
+    @strict_swarm_runs.setter
+    def strict_swarm_runs(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def swarm_runs(self) -> int:

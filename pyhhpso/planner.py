@@ -59,7 +59,7 @@ _BASELINE_FIELDS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "cipde": (("collective",), ("mu_f", "mu_cr", "c", "archive_factor")),
     "mwps": (("eliminated", "scouts", "directions"), ("step_fraction",)),
     # Not a baseline: the local refinement every algorithm's runs end with.
-    "refine": (("evaluations", "population", "budget_population", "swarm_runs"),
+    "refine": (("evaluations", "population", "budget_population", "swarm_runs", "strict_swarm_runs"),
                ("initial_step", "budget_step", "tolerance", "altitude_margin")),
     # The refinement's finer resolutions (knot insertion, then refinement again).
     "resolution": (("doublings", "unbudgeted_doublings", "evaluations", "max_control_points"), ()),
@@ -223,8 +223,8 @@ def plan(scenario: ScenarioLike, algorithm: str = "hhpso", seed: int = 0, *,
     "collective", "archive_factor"}``, ``mwps={"eliminated", "scouts", "directions",
     "step_fraction"}``, e.g. ``plan(s, "jade", 1, jade={"c": 0.1})``; the local refinement
     every run ends with is ``refine={"enabled", "evaluations", "initial_step", "population",
-    "budget_step", "budget_population", "tolerance", "altitude_margin", "swarm_runs"}`` (off with
-    ``paper``),
+    "budget_step", "budget_population", "tolerance", "altitude_margin", "swarm_runs",
+    "strict_swarm_runs"}`` (off with ``paper``),
     and its finer resolutions ``resolution={"doublings", "unbudgeted_doublings",
     "evaluations", "max_control_points"}`` (the plan's control
     polygon doubled by knot insertion, the same curve, and refined again). A ready ``options``

@@ -220,7 +220,8 @@ std::uint64_t swarm_run_seed(std::uint64_t seed, int j) {
 
 /// One run of `options.algorithm` on `plan` from `seed`, until `deadline`
 /// (Clock::time_point::max(): the iteration count), then, when the refinement is on, the best
-/// of it and options.refine.swarm_runs − 1 more swarm runs (without a budget) refined by
+/// of it and options.refine.swarm_runs − 1 more swarm runs (without a budget; more while none
+/// is strict, up to options.refine.strict_swarm_runs in all) refined by
 /// options.refine.evaluations evaluations, and that of the first
 /// options.resolution.unbudgeted_doublings finer resolutions, options.resolution.evaluations
 /// each.
@@ -234,7 +235,9 @@ Result single_run(const PlanProblems& plan, const PlannerOptions& options,
   Result r = search.run(*optimizer, seed, Clock::now(), deadline);
   if (!options.refine.enabled || options.refine.evaluations == 0) return r;
   if (deadline == Clock::time_point::max()) {
-    for (int j = 1; j < options.refine.swarm_runs; ++j) {
+    const int most = std::max(options.refine.swarm_runs, options.refine.strict_swarm_runs);
+    for (int j = 1; j < most; ++j) {
+      if (j >= options.refine.swarm_runs && r.strict_success()) break;
       if (options.cancelled()) throw Cancelled();
       const std::unique_ptr<Optimizer> other =
           make_optimizer(problems.search(), options, plan.route_seeds());

@@ -163,6 +163,7 @@ void PlannerOptions::validate() const {
   require_at_least("margins.nfz", margins.nfz, 0.0);
   if (refine.evaluations < 0) bad("refine.evaluations", ">= 0", std::to_string(refine.evaluations));
   in_range("refine.swarm_runs", refine.swarm_runs, 1, Limits::kMaxRestarts);
+  in_range("refine.strict_swarm_runs", refine.strict_swarm_runs, 1, Limits::kMaxRestarts);
   require_at_least("refine.initial_step", refine.initial_step, 0.0, true);
   require_at_most("refine.initial_step", refine.initial_step, 1.0);
   require_at_least("refine.tolerance", refine.tolerance, 0.0, true);

@@ -70,3 +70,18 @@ def test_cli_evaluation_budget_is_the_api_budget():
     bad = run("plan", "--scenario", 3, "--evaluation-budget", 0)
     assert bad.code == 2 and "--evaluation-budget" in bad.err and "must be > 0, got 0" in bad.err
     assert len(bad.err.strip().splitlines()) == 1
+
+
+def test_the_defaults_start_more_swarm_runs_only_while_none_is_strict():
+    # A steep climb whose first swarm run ends outside the strict set: another run makes it.
+    s = generate_world("climb", 0.9, 3).scenario
+    one = pyhhpso.plan(s, seed=1, refine={"strict_swarm_runs": 1})
+    more = pyhhpso.plan(s, seed=1)
+    assert not one.strict_success and more.strict_success
+    assert more.evaluations > one.evaluations
+    # Where the first run is strict, nothing changes.
+    a = pyhhpso.plan("4", seed=0, refine={"strict_swarm_runs": 1})
+    b = pyhhpso.plan("4", seed=0)
+    assert a.fitness == b.fitness and a.evaluations == b.evaluations
+    with pytest.raises(ValueError, match="refine.strict_swarm_runs"):
+        pyhhpso.planner_options(refine={"strict_swarm_runs": 0})

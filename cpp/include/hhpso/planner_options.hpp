@@ -76,6 +76,11 @@ struct RefineOptions {
   /// first run's basin is what a local refinement cannot leave, and a second basin costs a
   /// swarm run, not a refinement (docs/refinement-and-budgets.md). 1 = one run.
   int swarm_runs = 1;
+  /// Without a budget: more swarm runs while none is strict, up to this many in all (at
+  /// least swarm_runs): a run that ends outside the strict set is rarely made strict by a
+  /// local refinement, another run usually is, and a world whose first run is strict pays
+  /// nothing (docs/refinement-and-budgets.md). 1 = none more.
+  int strict_swarm_runs = 3;
   double initial_step = 0.01;  ///< σ0 as a fraction of each coordinate's box range
   int population = 16;         ///< λ, candidates a generation (at least 4 + 3 ln n)
   /// Under a budget each refinement runs until it converges, wider: from budget_step with
