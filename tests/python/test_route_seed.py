@@ -20,8 +20,11 @@ def test_route_seed_makes_the_world_strict(family, difficulty, seed, need):
     route = pyhhpso.RouteSeed(w.scenario)
     assert route.need == need
     assert pyhhpso.plan(w.scenario, seed=0).strict_success
-    # Without the seeds the heuristic initialization misses it (what the seed is for).
-    assert not pyhhpso.plan(w.scenario, seed=0, route_seed=False).strict_success
+    # Without the seeds the heuristic initialization misses it (what the seed is for) in
+    # one swarm run (the defaults start more while none is strict: refine.strict_swarm_runs).
+    one_run = {"strict_swarm_runs": 1}
+    assert not pyhhpso.plan(w.scenario, seed=0, route_seed=False, refine=one_run).strict_success
+    assert pyhhpso.plan(w.scenario, seed=0, refine=one_run).strict_success
 
 
 def test_blocked_route_sizes_the_plan_and_fits_the_problem():
