@@ -332,10 +332,17 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options,
     const bool refine = options.refine.enabled && (r.strict_success() || !best || !best->strict_success());
     if (refine && (k == 0 || !spent())) {
       const long before = r.evaluations;
+      // A plan that is not strict gets the defaults' refinement length, not a convergence:
+      // seeking strictness from outside the strict set rarely ends in it, and another run
+      // usually does (RefineOptions::strict_swarm_runs). A fixed length keeps the stages
+      // independent of the budget but for where it cuts.
+      const bool strict = r.strict_success();
+      long length = left();
+      if (!strict) length = cap > 0 ? std::min(length, options.refine.evaluations) : options.refine.evaluations;
       polish.reset(splitmix64(seed));
-      r = refine_result(polish, refiner, std::move(r), left(), end, false);
+      r = refine_result(polish, refiner, std::move(r), length, end, false);
       evaluations += r.evaluations - before;
-      if (!spent()) {
+      if (!spent() && r.strict_success()) {
         const long coarse = r.evaluations;
         r = finer.run(std::move(r), seed, 0, left(), end, false, plan.fine.size());
         evaluations += r.evaluations - coarse;
