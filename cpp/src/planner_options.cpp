@@ -52,6 +52,11 @@ const OptionFields<RefineOptions>& RefineOptions::fields() {
       {"budget_step", &O::budget_step, "the first step under a budget", FieldRange::above_up_to(0, 1)},
       {"budget_population", &O::budget_population, "candidates a generation under a budget",
        FieldRange::between(1, Limits::kMaxParticles)},
+      {"swarm_runs", &O::swarm_runs, "swarm runs without a budget, the best of them refined",
+       FieldRange::between(1, Limits::kMaxRestarts)},
+      {"strict_swarm_runs", &O::strict_swarm_runs,
+       "without a budget: more swarm runs while none is strict, up to this many",
+       FieldRange::between(1, Limits::kMaxRestarts)},
   };
   return table;
 }
@@ -66,6 +71,9 @@ const OptionFields<ResolutionOptions>& ResolutionOptions::fields() {
        "the finer resolutions gone to without a budget", FieldRange::between(0, 4)},
       {"evaluations", &O::evaluations, "each finer resolution's evaluations without a budget",
        FieldRange::at_least(0)},
+      {"max_control_points", &O::max_control_points,
+       "no finer resolution with more decision control points than this",
+       FieldRange::between(1, Limits::kMaxControlPoints)},
   };
   return table;
 }

@@ -40,6 +40,16 @@ struct RefineOptions {
   /// `initial_step` with `population` candidates a generation (a short, local search: a
   /// wider one gained less in so few evaluations; docs/refinement-and-budgets.md).
   long evaluations = 3000;
+  /// Without a budget: swarm runs a plan starts (the first from the plan's seed, the others
+  /// from seeds derived from it), of which only the best (better_result) is refined: the
+  /// first run's basin is what a local refinement cannot leave, and a second basin costs a
+  /// swarm run, not a refinement (docs/refinement-and-budgets.md). 1 = one run.
+  int swarm_runs = 1;
+  /// Without a budget: more swarm runs while none is strict, up to this many in all (at
+  /// least swarm_runs): a run that ends outside the strict set is rarely made strict by a
+  /// local refinement, another run usually is, and a world whose first run is strict pays
+  /// nothing (docs/refinement-and-budgets.md). 1 = none more.
+  int strict_swarm_runs = 3;
   double initial_step = 0.01;  ///< σ0 as a fraction of each coordinate's box range
   int population = 16;         ///< λ, candidates a generation (at least 4 + 3 ln n)
   /// Under a budget each refinement runs until it converges, wider: from budget_step with
@@ -79,6 +89,10 @@ struct ResolutionOptions {
   /// closely, the finer resolutions are for budgets (docs/refinement-and-budgets.md).
   int unbudgeted_doublings = 0;
   long evaluations = 1200;
+  /// No finer resolution with more decision control points than this: the CMA-ES's
+  /// covariance work grows as the dimension's square to cube, and a loop world's 10 → 19 → 37
+  /// points cost far more in it than in their evaluations (docs/refinement-and-budgets.md).
+  int max_control_points = 24;
 
   /// The field table: names, docs and ranges (validation and the bindings read it).
   static const OptionFields<ResolutionOptions>& fields();
