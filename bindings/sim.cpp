@@ -5,10 +5,14 @@
 #include "hhpso/vehicle_profile.hpp"
 
 #ifdef HHPSO_PY_WITH_SIM
+#include <type_traits>
+
 #include <Eigen/Geometry>
 
 #include "hhpso/error.hpp"
 #include "hhpso/flight_exposure.hpp"
+#include "hhpso/path_deviation.hpp"
+#include "hhpso/polynomial_trajectory.hpp"
 #include "hhpso/simulator.hpp"
 #endif
 
@@ -81,8 +85,10 @@ py::dict state_dict(const hhpso::Simulator& sim) {
 
 /// Fly with the GIL released; the callback (if any) runs with it, at callback_rate Hz of
 /// simulated time. A Python exception in the callback ends the flight and is raised.
-hhpso::FlightReport fly_with_callback(hhpso::Simulator& sim, const hhpso::Trajectory& trajectory,
-                                      const py::object& callback, double callback_rate, bool on) {
+/// `on`: fly on from the current state (a Trajectory only).
+template <class Timed>
+hhpso::FlightReport fly_with_callback(hhpso::Simulator& sim, const Timed& trajectory, const py::object& callback,
+                                      double callback_rate, bool on) {
   if (!callback.is_none() && !(callback_rate > 0 && std::isfinite(callback_rate)))
     throw hhpso::InvalidInput("callback_rate must be > 0 and finite (Hz), got " + std::to_string(callback_rate));
   hhpso::Simulator::StepHook hook;
@@ -104,7 +110,10 @@ hhpso::FlightReport fly_with_callback(hhpso::Simulator& sim, const hhpso::Trajec
   hhpso::FlightReport r;
   {
     py::gil_scoped_release release;
-    r = on ? sim.fly_on(trajectory, hook) : sim.fly(trajectory, hook);
+    if constexpr (std::is_same_v<Timed, hhpso::Trajectory>)
+      r = on ? sim.fly_on(trajectory, hook) : sim.fly(trajectory, hook);
+    else
+      r = sim.fly(trajectory, hook);
   }
   if (failure) throw std::move(*failure);
   return r;
@@ -218,6 +227,35 @@ world box), exposure_points (the waypoints reached). to_dict(): the JSON form.)d
       "The FlightExposure of a flight (its trajectory and history) under the model of its "
       "scenario; plan_waypoints (n, 3) or None for a plan given by its control points (35 "
       "waypoints of the planned trajectory).");
+  m.def(
+      "flight_exposure",
+      [](const hhpso::CostModel& model, const hhpso::Trajectory& planned, const hhpso::PolynomialTrajectory& flown,
+         const FlightHistory& history, const py::handle& plan_waypoints) {
+        const hhpso::Points plan =
+            plan_waypoints.is_none() ? hhpso::Points(0, 3) : to_points(plan_waypoints, "plan_waypoints", 2);
+        py::gil_scoped_release release;
+        return hhpso::flight_exposure(model, planned, flown, history, plan);
+      },
+      py::arg("model"), py::arg("planned"), py::arg("flown"), py::arg("history"),
+      py::arg("plan_waypoints") = py::none(),
+      "The FlightExposure of a flight of the polynomials `flown` fitted to the `planned` "
+      "trajectory: the flown path taken where the polynomials pass the plan's waypoints (at the "
+      "planned trajectory's fraction of the arc length).");
+  py::class_<hhpso::PathDeviation>(m, "PathDeviation", R"doc(
+How far a flown path strayed from the planned one, whatever the clock (vehicle metres): max
+and rms over the history of each flown position's distance to the planned path.
+to_dict(): the JSON form (plan_deviation_max_m, plan_deviation_rms_m).)doc")
+      .def_readonly("max", &hhpso::PathDeviation::max)
+      .def_readonly("rms", &hhpso::PathDeviation::rms)
+      .def("to_dict", &fields_dict<hhpso::PathDeviation>, "The fields as a dict.");
+  m.def(
+      "path_deviation",
+      [](const FlightHistory& history, const hhpso::Trajectory& planned) {
+        py::gil_scoped_release release;
+        return hhpso::path_deviation(history, planned);
+      },
+      py::arg("history"), py::arg("planned"),
+      "The PathDeviation of a flight's history from the planned trajectory's path.");
   py::class_<Simulator>(m, "Simulator", R"doc(
 A quadrotor in an ODE world over the scenario scaled by `scale` (the trajectory's metres),
 kept between flights: fly() places the vehicle at the trajectory's start, fly_on() flies a
@@ -254,6 +292,13 @@ raises ValueError before any step.)doc")
           py::arg("trajectory"), py::arg("callback") = py::none(), py::arg("callback_rate") = 50.0,
           "Fly the trajectory from its start, at rest. Returns a FlightReport.")
       .def(
+          "fly",
+          [](Simulator& sim, const hhpso::PolynomialTrajectory& polynomials, const py::object& callback,
+             double callback_rate) { return fly_with_callback(sim, polynomials, callback, callback_rate, false); },
+          py::arg("polynomials"), py::arg("callback") = py::none(), py::arg("callback_rate") = 50.0,
+          "Fly Crazyflie polynomials (vehicle metres) from their start, at rest, holding their end "
+          "after it. Returns a FlightReport.")
+      .def(
           "fly_on",
           [](Simulator& sim, const hhpso::Trajectory& trajectory, const py::object& callback, double callback_rate) {
             return fly_with_callback(sim, trajectory, callback, callback_rate, true);
@@ -282,6 +327,26 @@ raises ValueError before any step.)doc")
       py::arg("gust_time_constant") = 2.0, py::arg("gust_seed") = 0, py::arg("controller") = "",
       "ValueError naming the first bad option of a flight (SimOptions::validate, the one place "
       "they are checked), before anything is flown; the arguments of simulate_flight.");
+  m.def(
+      "simulate_polynomials",
+      [](const hhpso::Scenario& scenario, const hhpso::PolynomialTrajectory& polynomials,
+         const hhpso::VehicleProfile& vehicle, double scale, double step, double history_rate, const py::object& wind,
+         double settle_time, double goal_tolerance, double gust_intensity, double gust_time_constant,
+         const py::object& gust_seed, const std::string& controller, std::shared_ptr<hhpso::CancelToken> cancel) {
+        const GustArgs extra{gust_intensity, gust_time_constant, as_seed(gust_seed, "gust_seed"), controller,
+                             std::move(cancel)};
+        const SimOptions o = sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra);
+        py::gil_scoped_release release;
+        Simulator sim(scenario, vehicle, scale, o);
+        return sim.fly(polynomials);
+      },
+      py::arg("scenario"), py::arg("polynomials"), py::arg("vehicle"), py::arg("scale"), py::arg("step") = 0.001,
+      py::arg("history_rate") = 100.0, py::arg("wind") = py::none(), py::arg("settle_time") = 1.0,
+      py::arg("goal_tolerance") = 0.0, py::arg("gust_intensity") = 0.0, py::arg("gust_time_constant") = 2.0,
+      py::arg("gust_seed") = 0, py::arg("controller") = "", py::arg("cancel") = nullptr,
+      "simulate_flight for Crazyflie polynomials (a PolynomialTrajectory in the vehicle's metres) "
+      "flown by `vehicle` over the scenario scaled by `scale`: the same simulator, controller "
+      "and checks. Returns a FlightReport.");
   m.def(
       "simulate_flight",
       [](const hhpso::Scenario& scenario, const hhpso::Trajectory& trajectory, double step, double history_rate,

@@ -1,15 +1,17 @@
-// Bindings of hhpso/vehicle_profile.hpp, hhpso/trajectory.hpp and hhpso/motion_peaks.hpp: VehicleProfile,
-// Trajectory, MotionPeaks.
+// Bindings of hhpso/vehicle_profile.hpp, hhpso/trajectory.hpp, hhpso/polynomial_trajectory.hpp and
+// hhpso/motion_peaks.hpp: VehicleProfile, Trajectory, PolynomialTrajectory, MotionPeaks.
 
 #include "common.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/motion_peaks.hpp"
+#include "hhpso/polynomial_trajectory.hpp"
 #include "hhpso/trajectory.hpp"
 #include "hhpso/vehicle_profile.hpp"
 
 namespace hhpso_py {
 
 using hhpso::MotionPeaks;
+using hhpso::PolynomialTrajectory;
 using hhpso::Trajectory;
 using hhpso::TrajectoryTiming;
 using hhpso::TrajectorySamples;
@@ -29,7 +31,88 @@ py::dict samples_dict(const TrajectorySamples& s) {
   return d;
 }
 
+Eigen::VectorXd as_vector(const py::handle& values, const char* name) {
+  Array a = as_array(values, name);
+  Eigen::VectorXd v(a.size());
+  std::copy(a.data(), a.data() + a.size(), v.data());
+  return v;
+}
+
 }  // namespace
+
+static void bind_polynomial_trajectory(py::module_& m) {
+  py::class_<PolynomialTrajectory>(m, "PolynomialTrajectory", R"doc(
+Piecewise 7th-degree polynomials in x, y, z and yaw, each piece with its duration (s): the
+Crazyflie firmware's poly4d, what `hhpso export --format crazyflie` writes. durations (k,),
+coefficients (k, 32): per piece x^0..x^7, y^0..y^7, z^0..z^7, yaw^0..yaw^7, ascending powers
+of the time since the piece began (the CSV's columns). ValueError naming the piece, the
+column and the value for a duration <= 0 or a non-finite number. The simulator flies it
+(Simulator.fly, simulate_polynomials); evaluate() and sample() are its one evaluation.)doc")
+      .def(py::init([](const py::handle& durations, const Eigen::MatrixXd& coefficients) {
+             return PolynomialTrajectory(as_vector(durations, "durations"), coefficients);
+           }),
+           py::arg("durations"), py::arg("coefficients"))
+      .def_static(
+          "piece_problem",
+          [](double duration, const Eigen::RowVectorXd& coefficients) {
+            return PolynomialTrajectory::piece_problem(duration, coefficients);
+          },
+          py::arg("duration"), py::arg("coefficients"),
+          "What is wrong with one piece (its duration and 32 coefficients), named by the CSV's "
+          "column, or '' when nothing is: the one check of a piece.")
+      .def_property_readonly_static("COLUMNS",
+                                    [](const py::object&) {
+                                      std::vector<std::string> names;
+                                      for (int j = 0; j < PolynomialTrajectory::kCoefficients; ++j)
+                                        names.push_back(PolynomialTrajectory::column_name(j));
+                                      return names;
+                                    },
+                                    "The coefficient columns, x^0 .. yaw^7.")
+      .def_property_readonly("pieces", &PolynomialTrajectory::pieces)
+      .def_property_readonly("duration", &PolynomialTrajectory::duration, "s")
+      .def_property_readonly("durations", [](const PolynomialTrajectory& p) { return Eigen::VectorXd(p.durations()); })
+      .def_property_readonly("coefficients",
+                             [](const PolynomialTrajectory& p) { return Eigen::MatrixXd(p.coefficients()); })
+      .def_property_readonly("starts", [](const PolynomialTrajectory& p) { return Eigen::VectorXd(p.starts()); })
+      .def(
+          "evaluate",
+          [](const PolynomialTrajectory& p, const py::handle& times, int order) {
+            const Eigen::VectorXd t = as_vector(times, "times");
+            py::gil_scoped_release release;
+            return p.evaluate(t, order);
+          },
+          py::arg("times"), py::arg("order") = 0,
+          "The order-th time derivative of x, y, z, yaw at each time (clamped to [0, duration]; a "
+          "joint belongs to the piece it starts): an (n, 4) array.")
+      .def(
+          "evaluate_in_pieces",
+          [](const PolynomialTrajectory& p, const Eigen::VectorXi& pieces, const py::handle& tau, int order) {
+            const Eigen::VectorXd t = as_vector(tau, "tau");
+            py::gil_scoped_release release;
+            return p.evaluate_in_pieces(pieces, t, order);
+          },
+          py::arg("pieces"), py::arg("tau"), py::arg("order") = 0,
+          "The same at times tau within the given pieces (clamped to [0, duration_i]): a piece "
+          "up to its own end.")
+      .def(
+          "sample",
+          [](const PolynomialTrajectory& p, const py::handle& times) {
+            const Eigen::VectorXd t = as_vector(times, "times");
+            TrajectorySamples samples;
+            {
+              py::gil_scoped_release release;  // the dict is built with the GIL held
+              samples = p.sample(t);
+            }
+            return samples_dict(samples);
+          },
+          py::arg("times"),
+          "The reference at each time, as Trajectory.sample gives it: t, position, velocity, "
+          "acceleration, jerk (n, 3), yaw (wrapped to [-pi, pi]), yaw_rate (n,).")
+      .def("__repr__", [](const PolynomialTrajectory& p) {
+        return "<PolynomialTrajectory: " + std::to_string(p.pieces()) + " pieces, " + number_str(p.duration()) +
+               " s>";
+      });
+}
 
 void bind_trajectory(py::module_& m) {
   py::class_<VehicleProfile>(m, "VehicleProfile", R"doc(
@@ -233,6 +316,7 @@ slowing the motion uniformly in time brings them within.
       py::arg("velocity"), py::arg("acceleration"),
       "Per sample: speed |v|, tangential acceleration a.v/|v| (signed) and normal acceleration "
       "(at rest along the nearest moving sample's direction).");
+  bind_polynomial_trajectory(m);
 }
 
 }  // namespace hhpso_py

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CONTROLLERS', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'ConstraintTerms', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'FlightExposure', 'FlightHistory', 'FlightReport', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MotionPeaks', 'MwpsOptions', 'NoFlyZone', 'Outcome', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'ResolutionOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'Violation', 'ViolationKind', 'active_isa', 'algorithm_names', 'best_isa', 'check_sim_options', 'constraint_terms', 'flight_exposure', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'motion_components', 'motion_peaks', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'violations', 'waypoint_times', 'world_violations', 'worst_violation', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CONTROLLERS', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'ConstraintTerms', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'FlightExposure', 'FlightHistory', 'FlightReport', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MotionPeaks', 'MwpsOptions', 'NoFlyZone', 'Outcome', 'PathDeviation', 'PerlinLayer', 'PlannerOptions', 'PolynomialTrajectory', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'ResolutionOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'Violation', 'ViolationKind', 'active_isa', 'algorithm_names', 'best_isa', 'check_sim_options', 'constraint_terms', 'flight_exposure', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'motion_components', 'motion_peaks', 'paper_scenario_options', 'path_deviation', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'simulate_polynomials', 'tightened_scenario', 'violations', 'waypoint_times', 'world_violations', 'worst_violation', 'write_file_atomically']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -2071,6 +2071,54 @@ class MotionPeaks:
     @property
     def yaw_rate(self) -> float:
         ...
+class PolynomialTrajectory:
+    """
+    Piecewise 7th-degree polynomials in x, y, z and yaw, each piece with its duration (s): the
+    Crazyflie firmware's poly4d, what `hhpso export --format crazyflie` writes. durations (k,),
+    coefficients (k, 32): per piece x^0..x^7, y^0..y^7, z^0..z^7, yaw^0..yaw^7, ascending powers
+    of the time since the piece began (the CSV's columns). ValueError naming the piece, the
+    column and the value for a duration <= 0 or a non-finite number. The simulator flies it
+    (Simulator.fly, simulate_polynomials); evaluate() and sample() are its one evaluation.
+    """
+    COLUMNS: typing.ClassVar[list] = ['x^0', 'x^1', 'x^2', 'x^3', 'x^4', 'x^5', 'x^6', 'x^7', 'y^0', 'y^1', 'y^2', 'y^3', 'y^4', 'y^5', 'y^6', 'y^7', 'z^0', 'z^1', 'z^2', 'z^3', 'z^4', 'z^5', 'z^6', 'z^7', 'yaw^0', 'yaw^1', 'yaw^2', 'yaw^3', 'yaw^4', 'yaw^5', 'yaw^6', 'yaw^7']
+    @staticmethod
+    def piece_problem(duration: typing.SupportsFloat | typing.SupportsIndex, coefficients: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[1, n]"]) -> str:
+        """
+        What is wrong with one piece (its duration and 32 coefficients), named by the CSV's column, or '' when nothing is: the one check of a piece.
+        """
+    def __init__(self, durations: typing.Any, coefficients: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def evaluate(self, times: typing.Any, order: typing.SupportsInt | typing.SupportsIndex = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]:
+        """
+        The order-th time derivative of x, y, z, yaw at each time (clamped to [0, duration]; a joint belongs to the piece it starts): an (n, 4) array.
+        """
+    def evaluate_in_pieces(self, pieces: typing.Annotated[numpy.typing.ArrayLike, numpy.int32, "[m, 1]"], tau: typing.Any, order: typing.SupportsInt | typing.SupportsIndex = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]:
+        """
+        The same at times tau within the given pieces (clamped to [0, duration_i]): a piece up to its own end.
+        """
+    def sample(self, times: typing.Any) -> dict:
+        """
+        The reference at each time, as Trajectory.sample gives it: t, position, velocity, acceleration, jerk (n, 3), yaw (wrapped to [-pi, pi]), yaw_rate (n,).
+        """
+    @property
+    def coefficients(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def duration(self) -> float:
+        """
+        s
+        """
+    @property
+    def durations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def pieces(self) -> int:
+        ...
+    @property
+    def starts(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
 class Outcome:
     """
     How a flight ended: Completed (flown to the end), Crashed (the body touched the terrain or
@@ -2288,6 +2336,22 @@ class FlightExposure:
     @property
     def plan_f4_missile(self) -> float:
         ...
+class PathDeviation:
+    """
+    How far a flown path strayed from the planned one, whatever the clock (vehicle metres): max
+    and rms over the history of each flown position's distance to the planned path.
+    to_dict(): the JSON form (plan_deviation_max_m, plan_deviation_rms_m).
+    """
+    def to_dict(self) -> dict:
+        """
+        The fields as a dict.
+        """
+    @property
+    def max(self) -> float:
+        ...
+    @property
+    def rms(self) -> float:
+        ...
 class Simulator:
     """
     A quadrotor in an ODE world over the scenario scaled by `scale` (the trajectory's metres),
@@ -2311,9 +2375,15 @@ class Simulator:
         """
         ValueError saying why a flight may not start at `position` (vehicle metres): off the map, under the terrain, in a zone; what fly() and fly_on() check before any step.
         """
+    @typing.overload
     def fly(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> FlightReport:
         """
         Fly the trajectory from its start, at rest. Returns a FlightReport.
+        """
+    @typing.overload
+    def fly(self, polynomials: PolynomialTrajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> FlightReport:
+        """
+        Fly Crazyflie polynomials (vehicle metres) from their start, at rest, holding their end after it. Returns a FlightReport.
         """
     def fly_on(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> FlightReport:
         """
@@ -2354,9 +2424,15 @@ def constraint_terms(model: CostModel, waypoints: typing.Any, lead_in: typing.An
     """
     The ConstraintTerms of an (n, 3) waypoint array flown after lead_in ((k, 3) or None).
     """
+@typing.overload
 def flight_exposure(model: CostModel, trajectory: Trajectory, history: FlightHistory, plan_waypoints: typing.Any = None) -> FlightExposure:
     """
     The FlightExposure of a flight (its trajectory and history) under the model of its scenario; plan_waypoints (n, 3) or None for a plan given by its control points (35 waypoints of the planned trajectory).
+    """
+@typing.overload
+def flight_exposure(model: CostModel, planned: Trajectory, flown: PolynomialTrajectory, history: FlightHistory, plan_waypoints: typing.Any = None) -> FlightExposure:
+    """
+    The FlightExposure of a flight of the polynomials `flown` fitted to the `planned` trajectory: the flown path taken where the polynomials pass the plan's waypoints (at the planned trajectory's fraction of the arc length).
     """
 def generate_scenario(options: GeneratorOptions) -> Scenario:
     """
@@ -2387,6 +2463,10 @@ def motion_peaks(velocity: typing.Any, acceleration: typing.Any, jerk: typing.An
 def paper_scenario_options(k: typing.SupportsInt | typing.SupportsIndex) -> GeneratorOptions:
     """
     Generator options of the paper's scenario k (1..4), from fixed seeds.
+    """
+def path_deviation(history: FlightHistory, planned: Trajectory) -> PathDeviation:
+    """
+    The PathDeviation of a flight's history from the planned trajectory's path.
     """
 def penalty_factor(alpha: typing.SupportsFloat | typing.SupportsIndex, i_max: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
@@ -2420,6 +2500,10 @@ def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.Sup
     first-order Gauss-Markov gusts on top of wind (the same seed, the same flight). controller:
     "se3", "mellinger" or "" for the profile's. cancel: a CancelToken whose cancel() (from
     another thread) ends the flight within a step with Cancelled.
+    """
+def simulate_polynomials(scenario: Scenario, polynomials: PolynomialTrajectory, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.Any = 0, controller: str = '', cancel: CancelToken = None) -> FlightReport:
+    """
+    simulate_flight for Crazyflie polynomials (a PolynomialTrajectory in the vehicle's metres) flown by `vehicle` over the scenario scaled by `scale`: the same simulator, controller and checks. Returns a FlightReport.
     """
 def tightened_scenario(scenario: Scenario, margins: ConstraintMargins) -> Scenario:
     """

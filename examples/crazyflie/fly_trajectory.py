@@ -56,7 +56,7 @@ def pack(pieces: list[Poly4D]) -> bytes:
 def load(path: str, memory_bytes: int = TRAJECTORY_MEMORY_BYTES):
     """The CSV's polynomials, their cflib elements and packed bytes; ValueError (one line)
     when they do not fit the trajectory memory."""
-    polynomials = read_csv(path)
+    polynomials = read_csv(path, max_pieces=None)  # the memory checked below, on cflib's bytes
     pieces = poly4d_pieces(polynomials)
     data = pack(pieces)
     if len(data) > memory_bytes:

@@ -12,6 +12,7 @@ from typing import Callable, Iterable, Sequence
 import click
 
 from pyhhpso._core import CONTROLLERS, LIMITS
+from pyhhpso.trajectory import PROFILES
 
 from .outputs import DPI_OPTION, image_file, output_file
 from .view import VIEW_OPTION
@@ -158,6 +159,11 @@ SIM_OPTIONS = [
     click.option("--rate", "history_rate", type=float, default=100.0, show_default=True,
                  metavar="HZ",
                  help="States kept per second (history, CSV, zone checks)."),
+    click.option("--profile", "profile", type=click.Choice(PROFILES), default="time-optimal",
+                 show_default=True,
+                 help="How the plan is timed: time-optimal (bang-bang, as fast as the limits "
+                      "allow) or smooth (hover to hover within the vehicle's j_max, what "
+                      "`hhpso export` fits by default); see docs/flying-the-plan.md."),
 ] + [
     # Live: the state on LCM during the flight, real-time pacing, a progress bar.
     click.option("--lcm-url", "lcm_url", default=None, metavar="URL",
@@ -187,7 +193,8 @@ def sim_options(f):
 
 def live_callback(plan, vehicle: str, lcm_url: str | None = None, state_rate: float = 50.0,
                   state_channel: str = "HHPSO_STATE", realtime: bool = False,
-                  progress: bool | None = None, settle_time: float = 1.0):
+                  progress: bool | None = None, settle_time: float = 1.0,
+                  profile: str = "time-optimal"):
     """The flight's (callback, callback_rate, finish) for the live options: states
     published on LCM, a progress bar; (None, rate, finish) when neither is wanted.
     ``finish(report)`` ends the bar and returns what to add to the report."""
@@ -204,17 +211,17 @@ def live_callback(plan, vehicle: str, lcm_url: str | None = None, state_rate: fl
     if realtime and lcm_url is None:
         raise click.BadParameter("needs --lcm-url (it paces the published states)",
                                  param_hint="--realtime")
-    profile = load_vehicle(vehicle)
+    vehicle_profile = load_vehicle(vehicle)
     publisher = None
     if lcm_url is not None:
         try:
-            publisher = StatePublisher(lcm_url, profile.name, profile.scale, state_channel,
+            publisher = StatePublisher(lcm_url, vehicle_profile.name, vehicle_profile.scale, state_channel,
                                        realtime)
         except ValueError as exc:
             raise click.BadParameter(str(exc), param_hint="--lcm-url") from None
     bar = None
     if progress or (progress is None and sys.stderr.isatty()):
-        total = make_trajectory(plan, profile).duration + settle_time
+        total = make_trajectory(plan, vehicle_profile, profile=profile).duration + settle_time
         bar = flight_progress(total, force=bool(progress))
 
     def finish(report: dict) -> dict:
@@ -244,19 +251,22 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
                    extra: dict | None = None, live: dict | None = None, *,
                    gusts: float = 0.0, gust_time: float = 2.0, seed: int = 0,
                    controller: str | None = None, view: str | None = None,
-                   files: dict | None = None,
+                   files: dict | None = None, profile: str = "time-optimal",
+                   polynomials: str | None = None,
                    preamble: tuple[str, ...] = ()) -> int:
     """Simulate, write what was asked and print the report; exit status 0 if the flight
     completed, 1 if it did not. ``live``: the LIVE_OPTIONS; ``files``: more outputs (path:
-    text) written with the flight's, all of them at the end or none; ``preamble``: lines
-    printed before the report."""
+    text) written with the flight's, all of them at the end or none; ``polynomials``: a
+    Crazyflie CSV flown instead of the plan's trajectory (timed with ``profile``);
+    ``preamble``: lines printed before the report."""
     from pyhhpso.flight import sim
     from pyhhpso.io.files import Outputs
 
-    callback, callback_rate, finish = live_callback(plan, vehicle, **(live or {}))
+    callback, callback_rate, finish = live_callback(plan, vehicle, **(live or {}), profile=profile)
     flight = sim.simulate(plan, scenario, vehicle, wind=wind, step=step,
                           history_rate=history_rate, gusts=gusts, gust_time=gust_time,
-                          seed=seed, controller=controller, callback=callback,
+                          seed=seed, controller=controller, profile=profile,
+                          polynomials=polynomials, callback=callback,
                           callback_rate=callback_rate)
     report = dict(extra or {}, **flight.report, **finish(flight.report))
     with Outputs() as out:
@@ -283,8 +293,10 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
     unit = length_unit(r["scale"])
     gust_text = (f", gusts {r['gust_intensity_m_s']:g} m/s seed {r['seed']}"
                  if r["gust_intensity_m_s"] > 0 else "")
+    flown_what = (f"{r['profile']} trajectory" if r["reference"] == "trajectory" else
+                  f"{r['polynomial_pieces']} polynomial pieces of {polynomials}")
     headline = [f"{r['vehicle']} ({r['controller']}{gust_text}): {r['outcome']} after "
-                f"{r['flight_time_s']:.3f} s (trajectory {r['trajectory_duration_s']:.3f} s, "
+                f"{r['flight_time_s']:.3f} s ({flown_what} {r['trajectory_duration_s']:.3f} s, "
                 f"{r['steps']} steps of {r['step_s'] * 1e3:g} ms), goal "
                 f"{'reached' if r['reached_goal'] else 'NOT reached'}"]
     if r["outcome"] != "completed":
@@ -294,6 +306,8 @@ def fly_and_report(plan, scenario, vehicle: str, wind: tuple | None, step: float
     flown = ("n/a" if r["flown_f3_radar"] is None else
              f"{r['flown_f3_radar']:.4f}, missile f4 {r['flown_f4_missile']:.4f}")
     echo_report(report, as_json, headline, [
+        f"  deviation from the planned path: RMS {r['plan_deviation_rms_m']:.4f}, max "
+        f"{r['plan_deviation_max_m']:.4f} {unit}",
         f"  motor saturation {r['saturation_time_s']:.3f} s",
         f"  exposure at the plan's {r['exposure_points']} waypoints: radar f3 {flown} flown; "
         f"plan radar f3 {r['plan_f3_radar']:.4f}, missile f4 {r['plan_f4_missile']:.4f}"])

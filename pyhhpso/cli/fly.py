@@ -42,7 +42,7 @@ def zone_margin(text: str, vehicle: str) -> float:
 def command(vehicle: str, wind: tuple | None, gusts: float, gust_time: float,
             controller: str | None, step: float, history_rate: float,
             output: str | None, plot: str | None, view: str | None, as_json: bool,
-            zone_margin_text: str, save_plan: str | None, **plan_options) -> int:
+            zone_margin_text: str, save_plan: str | None, profile: str, **plan_options) -> int:
     """Plan a path (as `hhpso plan`, same options) and fly it on the simulated quadrotor
     (as `hhpso simulate`). The plan keeps the vehicle's collision radius from every
     no-fly zone (--zone-margin). --seed seeds the plan and the gusts. Exit status 1 when
@@ -78,7 +78,7 @@ def command(vehicle: str, wind: tuple | None, gusts: float, gust_time: float,
                "success" if result.success else "failed")
     return fly_and_report(result, s, vehicle, wind, step, history_rate, output, plot, as_json,
                           extra, live, gusts=gusts, gust_time=gust_time, seed=seed,
-                          controller=controller, view=view,
+                          controller=controller, view=view, profile=profile,
                           files={save_plan: result.to_json() + "\n"} if save_plan else None,
                           preamble=(f"{s.name}: {algorithm} seed {seed}: plan {verdict}, "
                                     f"fitness {result.fitness:.4f}, zone margin {margin:g} m",))

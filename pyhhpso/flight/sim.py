@@ -24,6 +24,7 @@ import numpy as np
 
 from .. import _core
 from ..interruptible import run_interruptibly
+from ..io.crazyflie import Polynomials, read_csv
 from ..io.files import PathLike, parse_number, write_text_atomic
 from ..scenarios import load_scenario
 from ..trajectory import PlanLike, VehicleLike, load_vehicle, make_trajectory, read_plan
@@ -42,6 +43,10 @@ class Flight:
     trajectory flown, the scenario, and the options the report states that the core does
     not (``inputs``: wind, gust time constant, seed).
 
+    ``polynomials`` are the Crazyflie polynomials flown instead of the trajectory (None for
+    a flight of the trajectory), ``deviation`` the flown path's from the planned one (a
+    :class:`pyhhpso._core.PathDeviation`).
+
     ``report`` is the JSON form (a dict, see :func:`simulate`), ``history`` the state history
     as a dict of numpy arrays at the history rate: both formatted from the typed objects."""
 
@@ -50,10 +55,13 @@ class Flight:
     trajectory: _core.Trajectory
     scenario: _core.Scenario
     inputs: dict = field(default_factory=dict)
+    deviation: _core.PathDeviation | None = None
+    polynomials: Polynomials | None = None
 
     @cached_property
     def report(self) -> dict:
-        return {**self.flown.to_dict(), **self.inputs, **self.exposure.to_dict()}
+        deviation = self.deviation.to_dict() if self.deviation is not None else {}
+        return {**self.flown.to_dict(), **self.inputs, **self.exposure.to_dict(), **deviation}
 
     @cached_property
     def history(self) -> dict:
@@ -127,12 +135,36 @@ def waypoint_times(trajectory: _core.Trajectory, waypoints: int) -> np.ndarray:
     return np.asarray(_core.waypoint_times(trajectory, int(waypoints)))
 
 
+def polynomials_of(polynomials, trajectory: _core.Trajectory, tolerance: float) -> Polynomials:
+    """The Crazyflie polynomials to fly (a CSV path or :class:`Polynomials`), checked to be
+    the planned trajectory's: starting and ending within ``tolerance`` (vehicle metres) of
+    its start and end, else ValueError naming the file (another plan's, or exported at
+    another scale)."""
+    source = polynomials if isinstance(polynomials, Polynomials) else None
+    if source is None:
+        source = read_csv(polynomials)
+    name = "the polynomials" if isinstance(polynomials, Polynomials) else str(polynomials)
+    ends = source.evaluate([0.0, source.duration])[:, :3]
+    planned = np.asarray(trajectory.sample([0.0, trajectory.duration])["position"])
+    for which, got, want in (("start", ends[0], planned[0]), ("end", ends[1], planned[1])):
+        if np.linalg.norm(got - want) > tolerance:
+            raise ValueError(f"{name}: its {which} {np.round(got, 4).tolist()} is "
+                             f"{np.linalg.norm(got - want):.4g} m from the plan's "
+                             f"{np.round(want, 4).tolist()} (vehicle metres, scale "
+                             f"{trajectory.scale:g}): not this plan's file at this scale")
+    return source
+
+
 def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
              scale: float | None = None, wind=None, step: float = 0.001,
              history_rate: float = 100.0, settle_time: float = 1.0, gusts: float = 0.0,
              gust_time: float = 2.0, seed: int = 0, controller: str | None = None,
+             profile: str = "time-optimal", polynomials=None,
              callback=None, callback_rate: float = 50.0) -> Flight:
-    """Time the plan for the vehicle (:func:`pyhhpso.make_trajectory`) and fly it.
+    """Time the plan for the vehicle (:func:`pyhhpso.make_trajectory`, ``profile``
+    time-optimal or smooth) and fly it; or, with ``polynomials`` (a Crazyflie polynomial CSV
+    as ``hhpso export --format crazyflie`` writes it, or :class:`Polynomials`, in the
+    vehicle's metres at ``scale``), fly those in the plan's world instead.
 
     ``gusts`` (m/s, 0: none) adds seeded first-order Gauss–Markov gusts with correlation
     time ``gust_time`` (s) to the constant ``wind``; the same ``seed`` gives the same flight,
@@ -141,13 +173,18 @@ def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
     The report: ``outcome`` (completed; crashed: the terrain touched or below its surface;
     entered_zone; left_map; diverged: see ``pyhhpso._core.Simulator``), ``reached_goal`` and
     ``final_distance_m``, ``flight_time_s``, ``rms_tracking_error_m`` and
-    ``max_tracking_error_m``, ``min_clearance_scenario_m`` (lowest height above the terrain,
-    scenario metres), ``zone_intrusions`` (flown segments at the history rate touching a
-    no-fly zone), ``saturation_time_s``, the exposure (plan and flown f3/f4 at the plan's
-    waypoints, :class:`pyhhpso._core.FlightExposure`), ``controller``,
-    ``gust_intensity_m_s``, ``seed``, and for a crash or divergence ``event`` (what was hit,
-    or why), ``event_time_s`` and ``event_position_m``. They are the JSON form of the typed
-    ``Flight.flown`` and ``Flight.exposure`` (their keys listed once, in C++).
+    ``max_tracking_error_m`` (against the reference flown: the trajectory or the
+    polynomials), ``plan_deviation_max_m`` and ``plan_deviation_rms_m`` (the flown path's
+    distance to the planned path, whatever the clock), ``min_clearance_scenario_m`` (lowest
+    height above the terrain, scenario metres), ``zone_intrusions`` (flown segments at the
+    history rate touching a no-fly zone), ``saturation_time_s``, the exposure (plan and
+    flown f3/f4 at the plan's waypoints, :class:`pyhhpso._core.FlightExposure`),
+    ``controller``, ``gust_intensity_m_s``, ``seed``, ``profile``, ``reference``
+    ("trajectory" or "polynomials", with ``polynomial_pieces`` and
+    ``polynomial_duration_s``), and for a crash or divergence ``event`` (what was hit, or
+    why), ``event_time_s`` and ``event_position_m``. They are the JSON form of the typed
+    ``Flight.flown``, ``Flight.exposure`` and ``Flight.deviation`` (their keys listed once,
+    in C++).
 
     ``callback(t, state)``, when given, is called at ``callback_rate`` Hz of simulated time
     with the state dict (position, velocity, quaternion, body_rates, motor_speeds); True
@@ -160,8 +197,12 @@ def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
     if not isinstance(plan, (_core.Result, np.ndarray)):
         plan = read_plan(plan)  # once: the scenario, trajectory and waypoints all come from it
     world = scenario_of(plan, scenario)
-    profile = load_vehicle(vehicle)
-    trajectory = make_trajectory(plan, profile, scale)
+    profile_ = load_vehicle(vehicle)
+    trajectory = make_trajectory(plan, profile_, scale, profile=profile)
+    pieces = reference = None
+    if polynomials is not None:  # checked against the plan at the goal tolerance's distance
+        pieces = polynomials_of(polynomials, trajectory, 0.5 * trajectory.scale)
+        reference = pieces.core()
     # Every option is checked once, by the core (SimOptions::validate, ValueError naming it).
     physics = dict(step=step, history_rate=history_rate, wind=wind, settle_time=settle_time,
                    gust_intensity=gusts, gust_time_constant=gust_time,
@@ -169,18 +210,31 @@ def simulate(plan: PlanLike, scenario=None, vehicle: VehicleLike = "generic", *,
                    controller=controller or "")
 
     def fly(token):  # Ctrl-C ends the flight within a step
-        if callback is None:
+        if callback is None and reference is None:
             return _core.simulate_flight(world, trajectory, cancel=token, **physics)
+        if callback is None:
+            return _core.simulate_polynomials(world, reference, trajectory.vehicle, trajectory.scale,
+                                              cancel=token, **physics)
         simulator = _core.Simulator(world, trajectory.vehicle, trajectory.scale, cancel=token,
                                     **physics)
-        return simulator.fly(trajectory, callback, callback_rate)
+        return simulator.fly(reference if reference is not None else trajectory, callback,
+                             callback_rate)
 
     flown = run_interruptibly(fly)
-    exposure = _core.flight_exposure(_core.CostModel(world), trajectory, flown.history,
-                                     plan_waypoints_of(plan))
+    model = _core.CostModel(world)
+    waypoints = plan_waypoints_of(plan)
+    if reference is None:
+        exposure = _core.flight_exposure(model, trajectory, flown.history, waypoints)
+    else:
+        exposure = _core.flight_exposure(model, trajectory, reference, flown.history, waypoints)
     inputs = {"wind_m_s": [float(v) for v in wind] if wind is not None else [0.0, 0.0, 0.0],
-              "gust_time_constant_s": float(gust_time), "seed": int(seed)}
-    return Flight(flown, exposure, trajectory, world, inputs)
+              "gust_time_constant_s": float(gust_time), "seed": int(seed),
+              "profile": trajectory.profile,
+              "reference": "trajectory" if reference is None else "polynomials"}
+    if reference is not None:
+        inputs.update(polynomial_pieces=reference.pieces, polynomial_duration_s=reference.duration)
+    return Flight(flown, exposure, trajectory, world, inputs,
+                  _core.path_deviation(flown.history, trajectory), pieces)
 
 
 def write_flight_csv(path: PathLike, flight: Flight) -> None:
@@ -224,6 +278,6 @@ def save_flight_plot(flight: Flight, out: PathLike, *, outputs=None, **kwargs) -
     save_figure(plot_flight(flight, **kwargs), out, outputs=outputs)
 
 
-__all__ = ["CONTROLLERS", "HAVE_SIM", "Flight", "parse_wind", "plan_waypoints_of",
+__all__ = ["CONTROLLERS", "HAVE_SIM", "Flight", "parse_wind", "plan_waypoints_of", "polynomials_of",
            "plot_flight", "save_flight_plot", "scenario_of", "simulate", "waypoint_times",
            "write_flight_csv", "flight_margins", "nfz_margin"]

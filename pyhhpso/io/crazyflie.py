@@ -27,14 +27,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._core import LIMITS, MotionPeaks, Trajectory, VehicleProfile, motion_peaks
-from .files import PathLike, write_text_atomic
+from .._core import LIMITS, MotionPeaks, PolynomialTrajectory, Trajectory, VehicleProfile, motion_peaks
+from .files import PathLike, display_name, parse_number, read_text_file, write_text_atomic
 
 DEGREE = 7
 MAX_PIECES = 31          # the firmware's trajectory memory: 4096 B / 132 B a piece
 CONTINUITY = 2           # position, velocity and acceleration continuous at the joints
 AXES = ("x", "y", "z", "yaw")
-HEADER = ["Duration"] + [f"{a}^{j}" for a in AXES for j in range(DEGREE + 1)]
+HEADER = ["Duration"] + list(PolynomialTrajectory.COLUMNS)  # x^0 .. yaw^7, the core's order
 
 
 @dataclass
@@ -52,17 +52,15 @@ class Polynomials:
     def duration(self) -> float:
         return float(self.durations.sum())
 
+    def core(self) -> PolynomialTrajectory:
+        """The core's :class:`pyhhpso._core.PolynomialTrajectory` of the pieces: their one
+        evaluation, what the simulator flies (ValueError naming the piece and column of a
+        duration <= 0 or a non-finite number)."""
+        return PolynomialTrajectory(self.durations, self.coefficients.reshape(self.pieces, -1))
+
     def evaluate(self, t, derivative: int = 0) -> np.ndarray:
         """The ``derivative``-th time derivative at times ``t``: an (n, 4) array (x, y, z, yaw)."""
-        t = np.atleast_1d(np.asarray(t, dtype=np.float64))
-        starts = np.concatenate([[0.0], np.cumsum(self.durations)[:-1]])
-        piece = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, self.pieces - 1)
-        tau = np.clip(t - starts[piece], 0.0, self.durations[piece])
-        out = np.zeros((len(t), 4))
-        for j in range(derivative, DEGREE + 1):
-            factor = np.prod(np.arange(j - derivative + 1, j + 1)) if derivative else 1.0
-            out += factor * self.coefficients[piece, :, j] * (tau ** (j - derivative))[:, None]
-        return out
+        return self.core().evaluate(np.atleast_1d(np.asarray(t, dtype=np.float64)), derivative)
 
     def stretched(self, factor: float) -> "Polynomials":
         """The same path flown ``factor`` (>= 1) times slower: t -> factor t, so speed / factor,
@@ -202,13 +200,8 @@ def polynomial_peaks(polynomials: Polynomials, samples_per_second: float = 2000.
     piece = np.repeat(np.arange(polynomials.pieces), counts)
     tau = np.concatenate([np.linspace(0.0, d, c) for d, c in zip(polynomials.durations, counts)])
 
-    def derivative(order):
-        out = np.zeros((len(tau), 4))
-        for j in range(order, DEGREE + 1):
-            factor = np.prod(np.arange(j - order + 1, j + 1)) if order else 1.0
-            out += factor * polynomials.coefficients[piece, :, j] * (tau ** (j - order))[:, None]
-        return out
-    velocity, acceleration, jerk = derivative(1), derivative(2), derivative(3)
+    core = polynomials.core()
+    velocity, acceleration, jerk = (core.evaluate_in_pieces(piece, tau, order) for order in (1, 2, 3))
     return motion_peaks(velocity[:, :3], acceleration[:, :3], jerk[:, :3], velocity[:, 3])
 
 
@@ -224,6 +217,9 @@ class LimitedPolynomials:
     stretch: float
     trajectory_duration: float
     max_error_m: float  # largest position error against the (re-)timed path fitted
+    #: the trajectory fitted: the one given, or its path re-timed with the lowered limits
+    #: (vehicle metres, scale 1): what the pieces follow within max_error_m before a stretch
+    fitted: Trajectory | None = None
 
     def report(self) -> dict:
         """The peaks beside the limits, for ``--json``."""
@@ -292,7 +288,7 @@ def fit_within_limits(trajectory: Trajectory, *, max_rounds: int = 3, max_refits
         poly = poly.stretched(stretch)
         peaks = polynomial_peaks(poly)
     return LimitedPolynomials(poly, peaks, vehicle, cap, rounds, stretch, trajectory.duration,
-                              error)
+                              error, timed)
 
 
 def limits_text(report: dict) -> str:
@@ -314,16 +310,45 @@ def write_csv(path: PathLike, polynomials: Polynomials) -> None:
     write_text_atomic(path, polynomials.to_csv())
 
 
-def read_csv(path: PathLike) -> Polynomials:
-    """Read a Crazyflie polynomial CSV (the layout :func:`write_csv` writes)."""
-    with open(path, encoding="utf-8") as f:
-        header = f.readline().strip().split(",")
-        if header != HEADER:
-            raise ValueError(f"{path}: not a Crazyflie polynomial CSV (header {header[:3]}...)")
-        rows = np.loadtxt(f, delimiter=",", ndmin=2)
-    if rows.shape[1] != len(HEADER):
-        raise ValueError(f"{path}: rows must hold {len(HEADER)} values, got {rows.shape[1]}")
-    return Polynomials(rows[:, 0].copy(), rows[:, 1:].reshape(-1, 4, DEGREE + 1).copy())
+def read_csv(path: PathLike, max_pieces: int | None = MAX_PIECES) -> Polynomials:
+    """Read a Crazyflie polynomial CSV (the layout :func:`write_csv` writes). ValueError in
+    one line naming the file, the line (the header is line 1) and the column for a wrong
+    header, a malformed row, a non-finite number, a duration <= 0 (each piece checked by the
+    core, :meth:`pyhhpso._core.PolynomialTrajectory.piece_problem`), no pieces, or more
+    than ``max_pieces`` (the firmware's trajectory memory holds 31; None: no limit, for a
+    caller that checks the memory itself)."""
+    lines = read_text_file(path).splitlines()
+    path = display_name(path)
+    header = lines[0].strip().split(",") if lines else []
+    if header != HEADER:
+        raise ValueError(f"{path}: line 1: not a Crazyflie polynomial CSV header "
+                         f"(Duration,x^0,...,yaw^7), got {','.join(header[:3])!r}...")
+    rows = []
+    for number, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        where = f"{path}: line {number} (piece {len(rows)})"
+        if max_pieces is not None and len(rows) == max_pieces:
+            raise ValueError(f"{where}: more than {max_pieces} pieces, the most the Crazyflie's "
+                             f"trajectory memory (4096 bytes) holds")
+        fields = line.split(",")
+        if len(fields) != len(HEADER):
+            raise ValueError(f"{where}: {len(HEADER)} values expected (Duration, x^0 .. yaw^7), "
+                             f"got {len(fields)}")
+        values = []
+        for column, text in zip(HEADER, fields):
+            try:
+                values.append(parse_number(text))
+            except ValueError as exc:
+                raise ValueError(f"{where}: {column}: {exc}") from None
+        problem = PolynomialTrajectory.piece_problem(values[0], np.asarray(values[1:]))
+        if problem:
+            raise ValueError(f"{where}: {problem}")
+        rows.append(values)
+    if not rows:
+        raise ValueError(f"{path}: no pieces (only the header)")
+    table = np.asarray(rows, dtype=np.float64)
+    return Polynomials(table[:, 0].copy(), table[:, 1:].reshape(-1, 4, DEGREE + 1).copy())
 
 
 __all__ = ["AXES", "CONTINUITY", "DEGREE", "HEADER", "MAX_PIECES", "LimitedPolynomials",

@@ -194,9 +194,11 @@ void Simulator::check_start(const Vector3& at) const {
   }
 }
 
-/// The reference a trajectory gives: itself over its duration, then its end at rest (the
-/// last sample still carries the braking acceleration of its final instant).
-static Simulator::Reference reference_of(const Trajectory& trajectory) {
+/// The reference a trajectory (a timed plan or its Crazyflie polynomials) gives: itself over
+/// its duration, then its end at rest (the last sample still carries the braking
+/// acceleration of its final instant).
+template <class Timed>
+static Simulator::Reference reference_of(const Timed& trajectory) {
   const TrajectorySample end = trajectory.sample(trajectory.duration());
   TrajectorySample rest;
   rest.position = end.position;
@@ -205,10 +207,19 @@ static Simulator::Reference reference_of(const Trajectory& trajectory) {
   return [&trajectory, rest, duration](double t) { return t < duration ? trajectory.sample(t) : rest; };
 }
 
-FlightReport Simulator::fly(const Trajectory& trajectory, const StepHook& hook) {
+template <class Timed>
+static FlightReport fly_from_start(Simulator& sim, const Timed& trajectory, const Simulator::StepHook& hook) {
   const TrajectorySample start = trajectory.sample(0.0);
-  return fly(reference_of(trajectory), trajectory.duration(), start.position, start.yaw,
-             trajectory.sample(trajectory.duration()).position, hook);
+  return sim.fly(reference_of(trajectory), trajectory.duration(), start.position, start.yaw,
+                 trajectory.sample(trajectory.duration()).position, hook);
+}
+
+FlightReport Simulator::fly(const Trajectory& trajectory, const StepHook& hook) {
+  return fly_from_start(*this, trajectory, hook);
+}
+
+FlightReport Simulator::fly(const PolynomialTrajectory& polynomials, const StepHook& hook) {
+  return fly_from_start(*this, polynomials, hook);
 }
 
 FlightReport Simulator::fly_on(const Trajectory& trajectory, const StepHook& hook) {

@@ -294,13 +294,17 @@ def test_the_flight_report_is_typed_and_its_json_form_is_the_cores(plan_file):
     assert isinstance(flown, pyhhpso._core.FlightReport)
     assert flown.outcome == pyhhpso._core.Outcome.Completed and flight.completed
     # The JSON form: the core's keys (one list, FlightReport::visit_fields) as to_json and
-    # to_dict write them, then the options the report states and the exposure.
+    # to_dict write them, then the options the report states, the exposure and the deviation
+    # from the planned path.
     form = flown.to_dict()
     assert json.loads(flown.to_json()) == form
     assert form["outcome"] == flown.outcome.key == "completed"
     assert form["flight_time_s"] == flown.flight_time and form["event"] is None
-    assert list(flight.report) == (list(form) + ["wind_m_s", "gust_time_constant_s", "seed"]
-                                   + list(flight.exposure.to_dict()))
+    assert list(flight.report) == (list(form) + ["wind_m_s", "gust_time_constant_s", "seed",
+                                                 "profile", "reference"]
+                                   + list(flight.exposure.to_dict())
+                                   + ["plan_deviation_max_m", "plan_deviation_rms_m"])
+    assert flight.report["reference"] == "trajectory" and flight.polynomials is None
     # The history: typed numpy arrays, and the dict of them.
     h = flown.history
     assert isinstance(h.position, np.ndarray) and h.position.shape == (len(h.t), 3)

@@ -6,6 +6,7 @@
 
 #include "hhpso/cost.hpp"
 #include "hhpso/flight_report.hpp"
+#include "hhpso/polynomial_trajectory.hpp"
 #include "hhpso/trajectory.hpp"
 #include "hhpso/types.hpp"
 
@@ -45,6 +46,12 @@ constexpr int kDefaultPlanWaypoints = 35;
 /// grid, on which u and t both increase).
 Eigen::VectorXd waypoint_times(const Trajectory& trajectory, int n);
 
+/// When polynomials fitted to the planned trajectory (its Crazyflie file) pass the plan's n
+/// waypoints: the times at which their arc length reaches the planned trajectory's fraction
+/// of its own at each waypoint. They follow the same path within the fit, on a clock of their
+/// own (a file re-timed or slowed to hold the limits).
+Eigen::VectorXd waypoint_times(const PolynomialTrajectory& flown, const Trajectory& planned, int n);
+
 /// `values` (one per x of xs, xs increasing) linearly interpolated at x, held constant
 /// beyond the ends: numpy.interp's arithmetic, to the bit.
 double interpolate(const Eigen::VectorXd& xs, const Eigen::VectorXd& values, double x);
@@ -56,5 +63,9 @@ double interpolate(const Eigen::VectorXd& xs, const Eigen::VectorXd& values, dou
 /// times. InvalidInput when the plan's waypoints are not valid for the model.
 FlightExposure flight_exposure(const CostModel& model, const Trajectory& trajectory, const FlightHistory& history,
                                const Points& plan_waypoints = Points(0, 3));
+/// The same for a flight of the polynomials `flown` fitted to `planned`: the flown path taken
+/// where the polynomials pass the plan's waypoints (waypoint_times above).
+FlightExposure flight_exposure(const CostModel& model, const Trajectory& planned, const PolynomialTrajectory& flown,
+                               const FlightHistory& history, const Points& plan_waypoints = Points(0, 3));
 
 }  // namespace hhpso

@@ -16,6 +16,7 @@
 #include "hhpso/cancel.hpp"
 #include "hhpso/controller.hpp"
 #include "hhpso/flight_report.hpp"
+#include "hhpso/polynomial_trajectory.hpp"
 #include "hhpso/rotor_mixer.hpp"
 #include "hhpso/scenario.hpp"
 #include "hhpso/se3_controller.hpp"
@@ -72,6 +73,10 @@ class Simulator {
   /// Fly a trajectory (in the vehicle's metres, as Trajectory makes it) from its start, at
   /// rest with the rotors at hover speed, for its duration plus settle_time.
   FlightReport fly(const Trajectory& trajectory, const StepHook& hook = {});
+  /// Fly Crazyflie polynomials (what `hhpso export --format crazyflie` writes, in the
+  /// vehicle's metres) the same way: from their start at rest, for their duration plus
+  /// settle_time, holding their end after it.
+  FlightReport fly(const PolynomialTrajectory& polynomials, const StepHook& hook = {});
   /// Fly any reference from `start` for `duration` seconds; `goal` for the final distance.
   FlightReport fly(const Reference& reference, double duration, const Vector3& start, double start_yaw,
                    const Vector3& goal, const StepHook& hook = {});
