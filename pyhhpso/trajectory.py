@@ -86,6 +86,19 @@ def make_trajectory(plan: PlanLike, vehicle: VehicleLike = "generic",
                       total_acceleration_cap=bool(total_acceleration_cap))
 
 
+def path_speed_at_start(velocity, control_points) -> float:
+    """The part of ``velocity`` along the start of the path of ``control_points`` (the
+    B-spline's tangent there: its first control segment), >= 0: the ``initial_speed`` a leg
+    flown on from a moving vehicle starts with (0 when the vehicle moves away from the path's
+    direction, or the path has no direction there)."""
+    control = np.asarray(control_points, dtype=np.float64)
+    tangent = control[1] - control[0]
+    length = float(np.linalg.norm(tangent))
+    if length == 0:
+        return 0.0
+    return max(0.0, float(np.asarray(velocity, dtype=np.float64) @ tangent) / length)
+
+
 def speed_and_accelerations(samples: dict) -> dict:
     """Speed |v|, tangential acceleration a·v/|v| and normal acceleration |a − a_t v/|v||
     of trajectory samples (at rest along the nearest moving sample's direction; C++
@@ -95,4 +108,4 @@ def speed_and_accelerations(samples: dict) -> dict:
 
 
 __all__ = ["PROFILES", "VEHICLES_DIR", "Trajectory", "VehicleProfile", "control_points_of", "load_vehicle",
-           "make_trajectory", "read_plan", "speed_and_accelerations"]
+           "make_trajectory", "path_speed_at_start", "read_plan", "speed_and_accelerations"]

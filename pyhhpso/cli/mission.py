@@ -14,7 +14,8 @@ from .flight import check_flight_options, echo_report, flight_options, options_n
 
 #: The option of each argument of fly_mission its messages name.
 _MISSION_OPTION_OF = {"capture_radius": "--capture-radius", "loops": "--loops",
-                      "turn_margin": "--turn-margin-deg", "seed": "--seed"}
+                      "turn_margin": "--turn-margin-deg", "seed": "--seed",
+                      "latency": "--latency"}
 
 
 @click.command("mission")
@@ -37,6 +38,11 @@ _MISSION_OPTION_OF = {"capture_radius": "--capture-radius", "loops": "--loops",
               help="Plan each leg without the previous plan's last points in front of it.")
 @click.option("--from-rest", "from_rest", is_flag=True,
               help="Time each leg from rest instead of the vehicle's speed.")
+@click.option("--latency", "latency", default="0", show_default=True, metavar="S|measured",
+              help="Seconds the vehicle flies on along the current leg while the next one is "
+                   "planned (planned from where it will be then); 'measured': the planning "
+                   "time measured on this machine (the mission then depends on it); 0: the "
+                   "clock stands still while a leg is planned.")
 @click.option("--algorithm", type=click.Choice(list(pyhhpso.ALGORITHMS)), default="hhpso",
               show_default=True)
 @click.option("--seed", type=int, default=0, show_default=True, metavar="N",
@@ -45,7 +51,7 @@ _MISSION_OPTION_OF = {"capture_radius": "--capture-radius", "loops": "--loops",
               help="Planning budget per leg (wall-clock ms) instead of the iteration count.")
 @flight_options
 def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_radius: float,
-            turn_margin_deg: float, no_lead_in: bool, from_rest: bool, algorithm: str,
+            turn_margin_deg: float, no_lead_in: bool, from_rest: bool, latency: str, algorithm: str,
             seed: int, time_budget_ms: float | None, wind: tuple | None, step: float,
             output: str | None, plot: str | None, view: str | None, as_json: bool) -> int:
     """Fly start -> A -> B -> ... (--loops times) on the simulated quadrotor with
@@ -53,7 +59,8 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
     within the capture radius of the checkpoint it flies to, a new leg is planned from its
     position to the next checkpoint, with the last three points of the previous plan in
     front so that the turning angle sees the heading it arrives with, and timed from its
-    current speed, so it flies on without hovering. Reports each leg (planning time,
+    current speed, so it flies on without hovering; with --latency it flies on along the
+    current leg while the next one is planned. Reports each leg (planning time,
     success, the turn where it joins the flight, tracking, capture) and the mission
     (checkpoints visited in order, total time, crashes). Exit status 1 when a checkpoint
     was missed or a leg did not complete (crashed, entered a zone, left the map, diverged).
@@ -62,6 +69,7 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
     Examples:
       hhpso mission --scenario 1 --checkpoints "30,70,10;75,85,10;85,30,10;45,20,10" --plot mission.png
       hhpso mission --scenario 1 --checkpoints "30,70,10;75,85,10;85,30,10" --loops 2 --vehicle crazyflie --json
+      hhpso mission --scenario 1 --checkpoints "30,70,10;75,85,10;85,30,10" --latency 0.3
     """
     from pyhhpso.flight import mission
 
@@ -72,9 +80,10 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
     if not as_json:
         def progress(leg: dict) -> None:
             turn = leg["junction_turn_deg"]
+            flown_on = "" if leg["latency_s"] is None else f" while flying on {leg['latency_s']:.2f} s"
             click.echo(
                 f"leg {leg['leg']} {leg['from']} -> {leg['to']}: planned in "
-                f"{leg['planning_ms']:.1f} ms, "
+                f"{leg['planning_ms']:.1f} ms{flown_on}, "
                 f"{'strict success' if leg['plan_strict_success'] else 'success' if leg['plan_success'] else 'FAILED'}"
                 f"{'' if turn is None else f', turn at the junction {turn:.1f} deg'}, "
                 f"start speed {leg['initial_speed_m_s']:.2f} m/s; flew {leg['flight_time_s']:.2f} s, "
@@ -90,7 +99,8 @@ def command(scenario: str, checkpoints: str, loops: int, vehicle: str, capture_r
                                 capture_radius=capture_radius,
                                 turn_margin=math.radians(turn_margin_deg),
                                 lead_in_points=0 if no_lead_in else mission.LEAD_IN_POINTS,
-                                moving_start=not from_rest, seed=seed, wind=wind, step=step,
+                                moving_start=not from_rest, latency=latency, seed=seed,
+                                wind=wind, step=step,
                                 algorithm=algorithm, time_budget_ms=time_budget_ms,
                                 progress=progress)
     report = dict(m.report)

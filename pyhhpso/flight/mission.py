@@ -13,8 +13,15 @@ hovering. Two things make the new leg continue the flight:
   along the new path (``make_trajectory(..., initial_speed=...)``, clamped to what the
   vehicle's limits allow there), not at rest.
 
-The simulated time stands still while a leg is planned (the planning time is measured and
-reported, in wall-clock milliseconds, beside the flight).
+How the mission feels the planning time (``latency``): by default (0) the simulated time
+stands still while a leg is planned (the planning time is measured and reported, in
+wall-clock milliseconds, beside the flight). With a latency of L seconds the vehicle keeps
+flying the current trajectory while the next leg is planned: the leg is planned at the
+capture from where the vehicle will be L seconds on (its position plus the move of the
+current reference over L), the vehicle flies on for L, and the new leg starts from the
+state it reached (timed from its speed along the new path). ``latency="measured"`` flies
+for the planning time actually measured (predicting with the previous leg's), which makes
+the mission depend on the machine; a given L keeps it a function of the seed alone.
 
 >>> from pyhhpso import mission
 >>> m = mission.fly_mission("scenario1", "30,70,10; 75,85,10", vehicle="generic")
@@ -36,7 +43,7 @@ from .. import _core
 from ..io.files import PathLike, parse_number, write_text_atomic
 from ..planner import plan
 from ..scenarios import ScenarioLike, load_scenario
-from ..trajectory import VehicleLike, load_vehicle, make_trajectory
+from ..trajectory import VehicleLike, load_vehicle, make_trajectory, path_speed_at_start
 from .sim import HAVE_SIM
 from .sim import nfz_margin as vehicle_nfz_margin
 
@@ -53,6 +60,23 @@ DEFAULT_TURN_MARGIN = math.radians(25.0)
 CAPTURE_RATE_HZ = 100.0
 #: Longest mission: checkpoints × loops.
 MAX_LEGS = 1000
+#: ``latency=`` for the planning time measured on this machine.
+MEASURED = "measured"
+
+
+def check_latency(latency) -> float | str:
+    """``latency``: seconds >= 0 (a float) or ``"measured"``; ValueError naming it otherwise."""
+    if latency == MEASURED:
+        return MEASURED
+    if isinstance(latency, str):
+        try:
+            latency = parse_number(latency)
+        except ValueError:
+            raise ValueError(f"latency must be seconds >= 0 or 'measured', got {latency!r}") from None
+    if isinstance(latency, bool) or not isinstance(latency, (int, float)) or \
+            not (math.isfinite(latency) and latency >= 0):
+        raise ValueError(f"latency must be seconds >= 0 (finite) or 'measured', got {latency!r}")
+    return float(latency)
 
 
 def checkpoint_label(index: int) -> str:
@@ -198,6 +222,7 @@ class Leg:
     lead_in: np.ndarray         #: the previous plan's points in front of this one
     result: _core.Result        #: the plan
     planning_ms: float          #: wall-clock planning time
+    latency_s: float | None     #: flown on the previous leg while this one was planned (None: none)
     trajectory: _core.Trajectory
     report: dict                #: the flight report of the leg (pyhhpso.flight.sim)
     history: dict               #: the leg's states, t from the mission's start
@@ -223,6 +248,7 @@ class Leg:
             "start": [float(v) for v in self.start],
             "goal": [float(v) for v in self.goal],
             "planning_ms": self.planning_ms,
+            "latency_s": self.latency_s,
             "plan_success": bool(self.result.success),
             "plan_strict_success": bool(self.result.strict_success),
             "fitness": float(self.result.fitness),
@@ -266,7 +292,7 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
                 vehicle: VehicleLike = "generic", capture_radius: float = DEFAULT_CAPTURE_RADIUS,
                 seed: int = 0, nfz_margin: float | None = None,
                 turn_margin: float = DEFAULT_TURN_MARGIN, lead_in_points: int = LEAD_IN_POINTS,
-                moving_start: bool = True,
+                moving_start: bool = True, latency: float | str = 0.0,
                 wind=None, step: float = 0.001, history_rate: float = 100.0,
                 settle_time: float = 1.0, progress=None, **plan_options: Any) -> Mission:
     """Fly start -> checkpoints (``loops`` times) on the simulated quadrotor, replanning at
@@ -280,8 +306,9 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
     θ_max). ``lead_in_points`` (0..LIMITS["max_lead_in"], default 3) previous waypoints go in
     front of each new plan; 0 plans every leg without a lead-in. ``moving_start=False`` times
     every leg from rest (the vehicle still flies on: the controller takes the velocity
-    error). The flight stops on a crash or a divergence. ``progress(leg_summary)`` (optional)
-    is called after each leg.
+    error). ``latency`` (seconds >= 0, or "measured"; module docstring): how long the vehicle
+    flies on while the next leg is planned; 0 stops the clock. The flight stops on a crash
+    or a divergence. ``progress(leg_summary)`` (optional) is called after each leg.
 
     The report: ``visited_in_order`` (every checkpoint captured in order and the mission
     completed), ``checkpoints_visited`` of ``legs_planned``, ``outcome`` (the first leg's
@@ -289,8 +316,8 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
     ``plans_successful`` and ``plans_strictly_successful``, the RMS and maximum tracking error
     over the whole flight (vehicle metres), ``zone_intrusions``, ``min_clearance_scenario_m``,
     ``final_distance_m`` (to the last checkpoint at the end, vehicle metres) and ``legs``, one
-    summary per leg (planning time, success, the turn at the junction, initial speed,
-    capture, tracking).
+    summary per leg (planning time, the latency flown while it was planned, success, the
+    turn at the junction, initial speed, capture, tracking).
     """
     if not HAVE_SIM:
         raise ValueError("pyhhpso was built without the simulator (hhpso::sim needs ODE)")
@@ -323,6 +350,7 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
                          f"{world.limits.theta_max:.6g}) radians, got {turn_margin!r}")
     if not isinstance(moving_start, bool):
         raise ValueError(f"moving_start must be True or False, got {moving_start!r}")
+    latency = check_latency(latency)
 
     scale = profile.scale
     sim = _core.Simulator(world, profile, scale, step=step, history_rate=history_rate,
@@ -331,30 +359,52 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
     labels = ["start"] + [checkpoint_label(k) for k in targets]
     position = np.asarray(world.start, dtype=np.float64)
     velocity = np.zeros(3)
-    previous: np.ndarray | None = None
     legs: list[Leg] = []
     mission_time = 0.0
+
+    def plan_to(i: int, start: np.ndarray, previous: np.ndarray | None):
+        """Leg i planned from ``start`` (scenario m) after the plan whose waypoints are
+        ``previous``: (start, lead-in, result, margin, ms)."""
+        leg_world = world.copy()
+        leg_world.start = start
+        leg_world.goal = points[targets[i]]
+        lead = (lead_in_from(previous, start, lead_in_points)
+                if previous is not None and lead_in_points > 0 else np.zeros((0, 3)))
+        return (start.copy(), lead, *_plan_leg(leg_world, lead, seed + i, margin, turn_margin,
+                                               plan_options))
+
+    planned = plan_to(0, position, None)  # on the ground: no latency
+    flown_latency: float | None = None
     for i, target in enumerate(targets):
         goal = points[target]
         final = i == len(targets) - 1
-        leg_world = world.copy()
-        leg_world.start = position
-        leg_world.goal = goal
-        lead = (lead_in_from(previous, position, lead_in_points)
-                if previous is not None and lead_in_points > 0 else np.zeros((0, 3)))
-        result, used_margin, planning_ms = _plan_leg(leg_world, lead, seed + i, margin,
-                                                     turn_margin, plan_options)
-        control = np.asarray(result.control_points)
-        tangent = control[1] - control[0]
-        speed = float(velocity @ tangent / np.linalg.norm(tangent)) if np.any(tangent) else 0.0
-        trajectory = make_trajectory(result, profile,
-                                     initial_speed=max(0.0, speed) if moving_start else 0.0)
+        start, lead, result, used_margin, planning_ms = planned
+        speed = path_speed_at_start(velocity, result.control_points) if moving_start else 0.0
+        trajectory = make_trajectory(result, profile, initial_speed=speed)
         closest = [math.inf]
+        # The replanning: at the capture (t_c), plan the next leg from where the vehicle will
+        # be after the latency, and fly on until t_c + latency.
+        replanning = {"captured_at": None, "until": None, "next": None}
+        estimate = planning_ms / 1e3  # "measured": predict with the last planning time
 
-        def capture(t, state, goal=goal, final=final, closest=closest):
-            d = float(np.linalg.norm(np.asarray(state["position"]) / scale - goal))
-            closest[0] = min(closest[0], d)
-            return (not final) and d <= capture_radius
+        def capture(t, state, goal=goal, final=final, closest=closest, i=i, result=result,
+                    trajectory=trajectory, replanning=replanning, estimate=estimate):
+            here = np.asarray(state["position"]) / scale
+            closest[0] = min(closest[0], float(np.linalg.norm(here - goal)))
+            if replanning["until"] is not None:
+                return t >= replanning["until"] - 1e-9
+            if final or closest[0] > capture_radius:
+                return False
+            if latency == 0:
+                return True  # the clock stands still: plan after the stop, from here
+            ahead = estimate if latency == MEASURED else latency
+            reference = trajectory.sample([t, t + ahead])["position"] / scale
+            replanning["next"] = plan_to(i + 1, here + reference[1] - reference[0],
+                                         np.asarray(result.waypoints))
+            replanning["captured_at"] = t
+            replanning["until"] = t + (replanning["next"][4] / 1e3 if latency == MEASURED
+                                       else latency)
+            return t >= replanning["until"] - 1e-9
 
         fly = sim.fly if i == 0 else sim.fly_on
         flown = fly(trajectory, capture, CAPTURE_RATE_HZ)
@@ -364,21 +414,26 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
         end = np.asarray(sim.state()["position"]) / scale
         closest[0] = min(closest[0], float(np.linalg.norm(end - goal)))
         captured = closest[0] <= capture_radius
-        leg = Leg(i, target, position.copy(), goal.copy(), lead, result, planning_ms,
+        leg = Leg(i, target, start, goal.copy(), lead, result, planning_ms, flown_latency,
                   trajectory, report, history, captured, closest[0], used_margin)
         legs.append(leg)
         if progress is not None:
             progress(leg.summary(labels))
         mission_time += report["flight_time_s"]
-        if report["outcome"] != "completed":
+        if report["outcome"] != "completed" or final:
             break
         state = sim.state()
         position = np.asarray(state["position"], dtype=np.float64) / scale
         velocity = np.asarray(state["velocity"], dtype=np.float64)
-        previous = np.asarray(result.waypoints)
+        if replanning["next"] is not None:  # planned in flight; flown on until the flight ended
+            planned = replanning["next"]
+            flown_latency = report["flight_time_s"] - replanning["captured_at"]
+        else:
+            planned = plan_to(i + 1, position, np.asarray(result.waypoints))
+            flown_latency = None if latency == 0 else 0.0
     mission = Mission(_mission_report(legs, targets, labels, world, profile, capture_radius,
                                       loops, points, seed, turn_margin, lead_in_points,
-                                      moving_start), legs, _joined_history(legs),
+                                      moving_start, latency), legs, _joined_history(legs),
                       world, points, profile, float(capture_radius), labels)
     return mission
 
@@ -415,7 +470,7 @@ def _joined_history(legs: list[Leg]) -> dict:
 
 
 def _mission_report(legs, targets, labels, world, profile, capture_radius, loops, points,
-                    seed, turn_margin, lead_in_points, moving_start) -> dict:
+                    seed, turn_margin, lead_in_points, moving_start, latency) -> dict:
     steps = np.array([leg.report["steps"] for leg in legs], dtype=np.float64)
     rms = np.array([leg.report["rms_tracking_error_m"] for leg in legs])
     outcome = next((leg.report["outcome"] for leg in legs
@@ -439,6 +494,7 @@ def _mission_report(legs, targets, labels, world, profile, capture_radius, loops
         "turn_margin_deg": math.degrees(turn_margin),
         "lead_in_points": lead_in_points,
         "moving_start": moving_start,
+        "latency_s": latency,
         "outcome": outcome,
         "visited_in_order": visited == len(targets) and outcome == "completed",
         "checkpoints_visited": visited,
@@ -524,7 +580,7 @@ def save_mission_plot(mission: Mission, out: PathLike, *, outputs=None, **kwargs
     save_figure(plot_mission(mission, **kwargs), out, outputs=outputs)
 
 
-__all__ = ["CAPTURE_RATE_HZ", "DEFAULT_CAPTURE_RADIUS", "DEFAULT_TURN_MARGIN", "LEAD_IN_POINTS", "Leg", "Mission",
-           "check_checkpoints", "checkpoint_label", "fly_mission", "junction_turn",
+__all__ = ["CAPTURE_RATE_HZ", "DEFAULT_CAPTURE_RADIUS", "DEFAULT_TURN_MARGIN", "LEAD_IN_POINTS", "Leg",
+           "MEASURED", "Mission", "check_checkpoints", "check_latency", "checkpoint_label", "fly_mission", "junction_turn",
            "lead_in_from", "parse_checkpoints", "plot_mission", "save_mission_plot",
            "write_mission_csv"]

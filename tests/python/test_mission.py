@@ -136,6 +136,54 @@ def test_cli_bad_checkpoints_exit_2(checkpoints, fragments):
     assert_one_line_error(r, *fragments)
 
 
+@needs_sim
+def test_a_mission_with_latency_flies_on_while_planning_and_reaches_every_checkpoint():
+    latency = 0.4
+    m = mission.fly_mission("1", CHECKPOINTS, vehicle="generic", seed=0, latency=latency)
+    r = m.report
+    assert r["visited_in_order"] and r["outcome"] == "completed" and r["crashes"] == 0
+    assert r["checkpoints_visited"] == r["legs_planned"] == 3 and r["latency_s"] == latency
+    assert r["zone_intrusions"] == 0
+    still = mission.fly_mission("1", CHECKPOINTS, vehicle="generic", seed=0)
+    scale = m.vehicle.scale
+    assert m.legs[0].latency_s is None and m.legs[0].summary(m.labels)["latency_s"] is None
+    points = mission.parse_checkpoints(CHECKPOINTS)
+    for k, leg in enumerate(m.legs[1:], start=1):
+        previous = m.legs[k - 1]
+        # The previous leg flew on for the latency after its capture (to the callback's
+        # 10 ms), then stopped: its flight is that much longer than without latency.
+        assert leg.latency_s == pytest.approx(latency, abs=1.5 / mission.CAPTURE_RATE_HZ)
+        captured_at = previous.report["flight_time_s"] - leg.latency_s
+        h = previous.history
+        at = np.argmin(np.abs(h["t"] - h["t"][0] - captured_at))
+        assert np.linalg.norm(h["position"][at] / scale - points[k - 1]) <= 3.0 + 0.2
+        # Planned from where the vehicle would be, and it was there when the leg began.
+        np.testing.assert_allclose(leg.start, leg.history["position"][0] / scale, atol=0.5)
+        assert np.linalg.norm(leg.start - still.legs[k].start) > 0.5  # not the capture point
+        assert leg.summary(m.labels)["initial_speed_m_s"] > 1.0  # flies on, from its speed
+    assert r["total_flight_time_s"] > still.report["total_flight_time_s"] - 1.0
+    # Reproducible: with a given latency the mission depends on the seed alone.
+    again = mission.fly_mission("1", CHECKPOINTS, vehicle="generic", seed=0, latency=latency)
+    np.testing.assert_array_equal(again.history["position"], m.history["position"])
+
+
+@needs_sim
+def test_a_measured_latency_is_the_planning_time():
+    m = mission.fly_mission("1", "30,70,10; 75,85,10", vehicle="generic", seed=0,
+                            latency="measured")
+    assert m.report["visited_in_order"] and m.report["latency_s"] == "measured"
+    leg = m.legs[1]
+    assert leg.latency_s == pytest.approx(leg.planning_ms / 1e3,
+                                          abs=1.5 / mission.CAPTURE_RATE_HZ)
+
+
+@pytest.mark.parametrize("latency", ["-0.1", "nan", "soon", "inf"])
+def test_cli_bad_latency_exit_2(latency):
+    r = run("mission", "--scenario", "1", "--checkpoints", "40,60,10;70,40,10",
+            "--latency", latency)
+    assert_one_line_error(r, "--latency", "latency must be seconds >= 0")
+
+
 @pytest.mark.parametrize("args, fragment", [
     (("--capture-radius", "0"), "--capture-radius"),
     (("--loops", "0"), "--loops"),
