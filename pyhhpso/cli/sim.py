@@ -57,6 +57,9 @@ def _describe(event: dict) -> str:
               metavar="NAME", help="LCM channel of the published state (lcmt_vehicle_state).")
 @click.option("--state-rate", "state_rate", type=float, default=50.0, show_default=True,
               metavar="HZ", help="States published per second of simulated time.")
+@click.option("--heartbeat-rate", "heartbeat_rate", type=float, default=1.0, show_default=True,
+              metavar="HZ", help="Idle states (lcmt_vehicle_state.idle) published per second "
+                                 "of wall time between flights: the vehicle is there, at rest.")
 @click.option("--realtime", is_flag=True,
               help="Fly at the wall clock's pace (else as fast as the simulation runs).")
 @click.option("--seed", type=int, default=0, show_default=True, metavar="N",
@@ -64,11 +67,12 @@ def _describe(event: dict) -> str:
 @click.option("--json", "as_json", is_flag=True,
               help="Print one JSON object a line per trajectory instead of text.")
 def serve(lcm_url: str, scenario: str | None, vehicle: str, channel: str, state_channel: str,
-          state_rate: float, realtime: bool, step: float, wind: tuple | None, seed: int,
-          as_json: bool) -> int:
+          state_rate: float, heartbeat_rate: float, realtime: bool, step: float,
+          wind: tuple | None, seed: int, as_json: bool) -> int:
     """Run a simulated quadrotor that flies every trajectory published on the LCM (by
     `hhpso plan --lcm-url URL`), timed for --vehicle, and publishes its state while it
-    flies, until SIGINT or SIGTERM (exit 130 / 143).
+    flies (between flights a heartbeat, an idle state, at --heartbeat-rate), until SIGINT
+    or SIGTERM (exit 130 / 143).
 
     The first trajectory is flown from its start; each later one from where the vehicle
     is, after a connecting leg to its start (straight when clear, else planned). A
@@ -88,11 +92,12 @@ def serve(lcm_url: str, scenario: str | None, vehicle: str, channel: str, state_
 
     try:
         # SimServer checks its options (the core the flight's): named here as the options.
-        with options_named({"state_rate": "--state-rate", "step": "--step", "wind": "--wind"}):
+        with options_named({"state_rate": "--state-rate", "heartbeat_rate": "--heartbeat-rate",
+                            "step": "--step", "wind": "--wind"}):
             server = SimServer(lcm_url, scenario, vehicle, channel=channel,
                                state_channel=state_channel, state_rate=state_rate,
                                realtime=realtime, step=step, wind=wind, seed=seed,
-                               on_event=on_event)
+                               heartbeat_rate=heartbeat_rate, on_event=on_event)
     except ValueError as exc:
         if "LCM URL" in str(exc):
             raise click.BadParameter(str(exc), param_hint="--lcm-url") from None

@@ -65,9 +65,10 @@ def open_lcm(url: str):
 
 
 def state_message(state: dict, *, t: float, utime: int, sequence: int, vehicle: str,
-                  scale: float, trajectory: int = 0, connecting: bool = False):
+                  scale: float, trajectory: int = 0, connecting: bool = False,
+                  idle: bool = False):
     """An ``lcmt_vehicle_state`` from a simulator state dict (position, velocity,
-    quaternion, body_rates, motor_speeds)."""
+    quaternion, body_rates, motor_speeds); ``idle`` for a heartbeat between flights."""
     from ..lcmtypes import lcmt_vehicle_state
 
     m = lcmt_vehicle_state()
@@ -78,7 +79,14 @@ def state_message(state: dict, *, t: float, utime: int, sequence: int, vehicle: 
     m.quaternion = [float(v) for v in state["quaternion"]]
     m.body_rates = [float(v) for v in state["body_rates"]]
     m.motor_speeds = [float(v) for v in state["motor_speeds"]]
+    m.idle = bool(idle)
     return m
+
+
+#: The state a heartbeat carries before any flight: nowhere, at rest.
+NO_STATE = {"position": (0.0, 0.0, 0.0), "velocity": (0.0, 0.0, 0.0),
+            "quaternion": (1.0, 0.0, 0.0, 0.0), "body_rates": (0.0, 0.0, 0.0),
+            "motor_speeds": (0.0, 0.0, 0.0, 0.0)}
 
 
 class StatePublisher:
@@ -90,6 +98,9 @@ class StatePublisher:
     time after it; :meth:`callback` gives the ``callback(t, state)`` of
     ``Simulator.fly``/``fly_on``. With ``realtime`` the callback waits until the wall clock
     has caught up with the simulated time, so the flight unfolds at its own pace.
+    :meth:`heartbeat` publishes an idle state between flights, stamped with the wall time
+    spent idle since the last leg on top of the clock (which the next leg then starts from),
+    so that utime keeps rising.
     """
 
     def __init__(self, lcm_or_url, vehicle: str, scale: float,
@@ -104,17 +115,38 @@ class StatePublisher:
         self._start_utime = int(time.time() * 1e6)
         self._start_wall = time.monotonic()
         self._flown = 0.0  # simulated seconds flown before the current leg
+        self._idle_since = time.monotonic()  # wall time the last leg ended (or the start)
+        self._idle_stamped = 0.0  # idle seconds the last heartbeat was stamped with
 
     def begin_leg(self, trajectory: int, connecting: bool = False) -> None:
         """The next states belong to this trajectory (and leg). In real time, the clock
         first catches up with the wall clock (time spent idle between flights)."""
         self.trajectory, self.connecting = int(trajectory), bool(connecting)
+        self._flown += self._idle_stamped  # after the heartbeats published meanwhile
+        self._idle_stamped = 0.0
         if self.realtime:
             self._flown = max(self._flown, time.monotonic() - self._start_wall)
 
     def end_leg(self, flown_s: float) -> None:
         """The leg just flown lasted ``flown_s`` simulated seconds."""
         self._flown += max(0.0, float(flown_s))
+        self._idle_since = time.monotonic()
+
+    def heartbeat(self, state: dict | None, trajectory: int) -> None:
+        """Publish ``state`` (where the last flight left the vehicle; None before any:
+        :data:`NO_STATE`) as idle, ``t`` the seconds idle since the last leg ended, for
+        ``trajectory`` (the last one flown, -1 before the first)."""
+        idle = time.monotonic() - self._idle_since
+        self._idle_stamped = max(self._idle_stamped, idle)
+        clock = self._flown + self._idle_stamped
+        if self.realtime:
+            clock = max(clock, time.monotonic() - self._start_wall)
+        m = state_message(NO_STATE if state is None else state, t=idle,
+                          utime=self._start_utime + round(clock * 1e6), sequence=self.sequence,
+                          vehicle=self.vehicle, scale=self.scale, trajectory=trajectory,
+                          idle=True)
+        self.lc.publish(self.channel, m.encode())
+        self.sequence += 1
 
     def clock(self, t: float = 0.0) -> float:
         """Simulated seconds since the publisher started, at leg time ``t``."""
@@ -167,5 +199,5 @@ def read_state_log(path, channel: str = DEFAULT_STATE_CHANNEL) -> tuple[list, li
     return states, stamps
 
 
-__all__ = ["DEFAULT_STATE_CHANNEL", "DEFAULT_STATE_RATE_HZ", "StatePublisher", "check_rate",
+__all__ = ["DEFAULT_STATE_CHANNEL", "DEFAULT_STATE_RATE_HZ", "NO_STATE", "StatePublisher", "check_rate",
            "open_lcm", "read_state_log", "state_message"]

@@ -16,6 +16,10 @@ limits. The ``BASE_SUMMARY`` sent just before it names the scenario and the plan
 * A trajectory arriving during a flight replaces the current one: the flight stops at the
   next state callback and the new trajectory is flown on from there.
 * After a crash or a divergence the next trajectory starts afresh from its own start.
+* Between flights (and before the first) the server publishes a heartbeat on the state
+  channel at ``heartbeat_rate`` Hz of wall time: the state the last flight left, flagged
+  ``idle`` (``lcmt_vehicle_state.idle``), so a listener knows the vehicle is there and at
+  rest; before the first flight it carries trajectory -1 and a zero state.
 * Whatever arrives on the wire, the server serves on: a message that does not decode, a
   trajectory with an inconsistent or non-finite field, one for another scenario, or one
   that starts off the map, under the terrain or in a zone is skipped with a one-line reason
@@ -29,6 +33,7 @@ the final distance and the plan's summary.
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable
 
 import numpy as np
@@ -36,7 +41,7 @@ import numpy as np
 from .. import _core
 from ..io.lcm import DEFAULT_CHANNEL, channels
 from ..scenarios import load_scenario
-from ..trajectory import VehicleLike, load_vehicle, make_trajectory
+from ..trajectory import VehicleLike, load_vehicle, make_trajectory, path_speed_at_start
 from .lcm_state import DEFAULT_STATE_CHANNEL, DEFAULT_STATE_RATE_HZ, StatePublisher, check_rate, open_lcm
 
 #: Closer than this to a trajectory's start (scenario metres), no connecting leg is flown.
@@ -45,6 +50,8 @@ START_TOLERANCE = 0.5
 DEGREE = 3
 #: Spacing of the points at which a straight connecting leg is checked against the zones.
 ZONE_CHECK_SPACING = 0.1
+#: Heartbeats a second between flights (wall time).
+DEFAULT_HEARTBEAT_RATE_HZ = 1.0
 
 
 def trajectory_from_bspline(message, vehicle: VehicleLike = "generic",
@@ -101,15 +108,19 @@ def straight_leg_is_clear(world: _core.Scenario, a, b) -> bool:
 
 
 def connecting_leg(world: _core.Scenario, a, b, vehicle: VehicleLike, scale: float,
-                   seed: int = 0) -> tuple[_core.Trajectory, str]:
+                   seed: int = 0, velocity=None) -> tuple[_core.Trajectory, str]:
     """A trajectory from a to b (scenario metres) for the vehicle and its kind: "straight"
-    when the segment is clear, else "planned" (HHPSO from a to b with ``seed``).
+    when the segment is clear, else "planned" (HHPSO from a to b with ``seed``). Timed from
+    the vehicle's ``velocity`` (vehicle m/s; None: at rest): its part along the leg's start
+    (:func:`pyhhpso.trajectory.path_speed_at_start`), so a vehicle in flight flies on.
     ValueError when no clear leg is found."""
     from ..planner import plan
 
     profile = load_vehicle(vehicle)
     if straight_leg_is_clear(world, a, b):
-        return _core.Trajectory(np.linspace(a, b, 4), profile, scale), "straight"
+        control = np.linspace(a, b, 4)
+        speed = 0.0 if velocity is None else path_speed_at_start(velocity, control)
+        return _core.Trajectory(control, profile, scale, initial_speed=speed), "straight"
     leg_world = world.copy()
     leg_world.start, leg_world.goal = np.asarray(a, float), np.asarray(b, float)
     result = plan(leg_world, seed=seed)
@@ -117,7 +128,8 @@ def connecting_leg(world: _core.Scenario, a, b, vehicle: VehicleLike, scale: flo
         raise ValueError(f"no clear connecting leg from {np.round(a, 2).tolist()} to "
                          f"{np.round(b, 2).tolist()} (the straight line is blocked and the "
                          "planned one does not succeed)")
-    return make_trajectory(result, profile, scale), "planned"
+    speed = 0.0 if velocity is None else path_speed_at_start(velocity, result.control_points)
+    return make_trajectory(result, profile, scale, initial_speed=speed), "planned"
 
 
 class SimServer:
@@ -126,16 +138,19 @@ class SimServer:
     ``lcm_or_url`` is an LCM URL or an ``lcm.LCM`` (a ``memq://`` one shared with the
     publisher in the same process). ``scenario`` defaults to the one the first plan's
     summary names. Run :meth:`serve` (in any thread); :meth:`stop` ends it from another.
+    ``heartbeat_rate`` (Hz, > 0): idle states published between flights.
     """
 
     def __init__(self, lcm_or_url, scenario=None, vehicle: VehicleLike = "generic", *,
                  channel: str = DEFAULT_CHANNEL, state_channel: str = DEFAULT_STATE_CHANNEL,
                  state_rate: float = DEFAULT_STATE_RATE_HZ, realtime: bool = False,
                  step: float = 0.001, wind=None, seed: int = 0,
+                 heartbeat_rate: float = DEFAULT_HEARTBEAT_RATE_HZ,
                  on_event: Callable[[dict], None] | None = None) -> None:
         if not isinstance(channel, str) or not channel:
             raise ValueError(f"trajectory channel must be a non-empty name, got {channel!r}")
         self.state_rate = check_rate(state_rate, "state_rate")
+        self.heartbeat_rate = check_rate(heartbeat_rate, "heartbeat_rate")
         if getattr(_core, "HAVE_SIM", False):  # the core's check, before anything is opened
             _core.check_sim_options(step=step, wind=wind)
         self.profile = load_vehicle(vehicle)
@@ -154,6 +169,8 @@ class SimServer:
         self._summary = None        # the last summary received
         self._count = 0             # trajectories received
         self._failures = 0          # LCM waits failed in a row
+        self._last_flown = -1       # the number of the last trajectory flown
+        self._next_heartbeat = time.monotonic()  # due at once: the server is there
         self._stop = threading.Event()
         self.lc.subscribe(self.channels["bspline"], self._on_bspline)
         self.lc.subscribe(self.channels["summary"], self._on_summary)
@@ -203,11 +220,24 @@ class SimServer:
                     sum("trajectory" in e for e in self.events) >= max_trajectories:
                 break
             if self._pending is None:
-                self._wait(poll_ms)
+                self._idle(poll_ms)
                 continue
             job, self._pending = self._pending, None
             self._emit(self._fly(*job))
         return self.events
+
+    def _idle(self, poll_ms: int) -> None:
+        """Between flights: a heartbeat when one is due, then wait for what arrives until
+        the next one (at most poll_ms)."""
+        now = time.monotonic()
+        if now >= self._next_heartbeat:
+            state = self.simulator.state() if self.simulator is not None else None
+            self.publisher.heartbeat(state, self._last_flown)
+            period = 1.0 / self.heartbeat_rate
+            # On the beat's grid; a beat missed (a long handler) is not made up.
+            self._next_heartbeat = max(self._next_heartbeat + period, now)
+        wait_ms = (self._next_heartbeat - time.monotonic()) * 1e3
+        self._wait(max(0, min(poll_ms, int(wait_ms) + 1)))
 
     def _wait(self, poll_ms: int) -> None:
         """Handle what arrives within poll_ms. A signal interrupts the wait with an OSError
@@ -262,6 +292,8 @@ class SimServer:
         self.publisher.begin_leg(number, connecting)
         flown = fly(trajectory, self._callback, self.state_rate)
         self.publisher.end_leg(flown.flight_time)
+        self._last_flown = number
+        self._next_heartbeat = time.monotonic()  # idle from now: one at once
         if flown.outcome != _core.Outcome.Completed:
             self._placed = False
         return flown.to_dict()
@@ -285,12 +317,13 @@ class SimServer:
         except ValueError as exc:
             return dict(event, outcome="skipped", reason=str(exc))
         if self._placed:
-            here = np.asarray(sim.state()["position"]) / scale
+            state = sim.state()
+            here = np.asarray(state["position"]) / scale
             start = np.asarray(trajectory.control_points[0]) / scale
             if np.linalg.norm(here - start) > START_TOLERANCE:
-                try:
+                try:  # from the vehicle's speed: a replaced flight flies on into the leg
                     leg, kind = connecting_leg(world, here, start, self.profile, scale,
-                                               self.seed)
+                                               self.seed, velocity=state["velocity"])
                 except ValueError as exc:
                     return dict(event, outcome="skipped", reason=str(exc))
                 try:
@@ -298,6 +331,7 @@ class SimServer:
                 except ValueError as exc:
                     return dict(event, outcome="skipped", reason=str(exc))
                 event["connecting"] = {"kind": kind, "duration_s": leg.duration,
+                                       "initial_speed_m_s": leg.initial_speed,
                                        "flight_time_s": r["flight_time_s"],
                                        "max_tracking_error_m": r["max_tracking_error_m"]}
                 if r["outcome"] != "completed" or r.get("stopped"):
@@ -341,5 +375,5 @@ def _decode(message_type, data: bytes):
         return None, f"undecodable {message_type.__name__}: {type(exc).__name__}: {exc}"
 
 
-__all__ = ["START_TOLERANCE", "SimServer", "bspline_message", "connecting_leg",
+__all__ = ["DEFAULT_HEARTBEAT_RATE_HZ", "START_TOLERANCE", "SimServer", "bspline_message", "connecting_leg",
            "straight_leg_is_clear", "trajectory_from_bspline"]

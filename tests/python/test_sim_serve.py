@@ -76,6 +76,20 @@ def test_connecting_legs_go_around_what_blocks_the_straight_line():
     up = start + [0.0, 0.0, 5.0]
     leg, kind = connecting_leg(world, start, up, "generic", 1.0)
     assert kind == "straight" and leg.length == pytest.approx(5.0)
+    assert leg.initial_speed == 0.0  # from rest when no velocity is given
+
+
+def test_connecting_legs_start_from_the_vehicles_speed_along_them():
+    world = pyhhpso.load_scenario("scenario4")
+    start = np.asarray(world.start)
+    up = start + [0.0, 0.0, 5.0]
+    climbing, _ = connecting_leg(world, start, up, "generic", 1.0, velocity=(0.3, 0.0, 1.2))
+    assert climbing.initial_speed == pytest.approx(1.2)  # the part along the leg
+    assert climbing.sample([0.0])["velocity"][0] == pytest.approx([0.0, 0.0, 1.2])
+    from_rest, _ = connecting_leg(world, start, up, "generic", 1.0)
+    assert climbing.duration < from_rest.duration
+    sinking, _ = connecting_leg(world, start, up, "generic", 1.0, velocity=(0.0, 0.0, -1.0))
+    assert sinking.initial_speed == 0.0  # moving away: from rest along it
 
 
 def test_serve_in_one_process_over_memq():
@@ -110,10 +124,13 @@ def test_serve_in_one_process_over_memq():
     assert b["connecting"]["kind"] in ("straight", "planned")
     assert b["max_tracking_error_m"] < 1.0
     assert b["duration_s"] == replaced[0].duration
-    # The states: numbered without a gap, utime rising, the legs in order, and no jump in
-    # position where a flight hands over to the next (fly_on flies on from the state).
+    # The states, heartbeats among them: numbered without a gap, utime rising; in flight
+    # the legs in order, and no jump in position where a flight hands over to the next
+    # (fly_on flies on from the state).
     assert [m.sequence for m in states] == list(range(len(states)))
     assert np.all(np.diff([m.utime for m in states]) > 0)
+    assert states[0].idle and states[0].trajectory == -1  # the server was there first
+    states = [m for m in states if not m.idle]
     legs = [(m.trajectory, m.connecting) for m in states]
     assert legs == sorted(legs, key=lambda leg: (leg[0], not leg[1]))
     assert {(0, False), (1, True), (1, False)} == set(legs)
@@ -121,6 +138,57 @@ def test_serve_in_one_process_over_memq():
     assert np.linalg.norm(np.diff(p, axis=0), axis=1).max() < 2 * 5.0 / 20.0
     np.testing.assert_allclose(p[-1], second.waypoints[-1], atol=0.5)
     assert states[-1].sequence + 1 == b["states_published"]
+
+
+def test_serve_publishes_a_heartbeat_between_flights():
+    """Before the first flight and after one, the state channel carries idle states at the
+    heartbeat rate: the vehicle where the flight left it, at rest, utime rising."""
+    lc = lcm.LCM("memq://")
+    events, states = [], []
+    server = SimServer(lc, None, "generic", state_rate=20.0, heartbeat_rate=20.0,
+                       on_event=events.append)
+    lc.subscribe("HHPSO_STATE", lambda channel, data: states.append(
+        (time.monotonic(), lcmt_vehicle_state.decode(data))))
+    thread = threading.Thread(target=server.serve, daemon=True)
+    thread.start()
+
+    def beats_after(since: float, count: int, timeout: float = 60.0) -> list:
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and thread.is_alive():
+            beats = [m for at, m in list(states) if m.idle and at >= since]
+            if len(beats) >= count:
+                return beats
+            time.sleep(0.02)
+        raise AssertionError(f"fewer than {count} heartbeats")
+
+    start = time.monotonic()
+    before = beats_after(start, 5)
+    assert all(m.trajectory == -1 and not m.connecting for m in before)
+    assert all(list(m.position) == [0.0, 0.0, 0.0] and list(m.quaternion) == [1.0, 0.0, 0.0, 0.0]
+               for m in before)
+    plan = pyhhpso.plan("scenario1", seed=0)
+    sent = _publish_plan(lc, plan, 1)
+    end = time.monotonic() + 120
+    while not events and time.monotonic() < end and thread.is_alive():
+        time.sleep(0.02)
+    after_flight = time.monotonic()
+    after = beats_after(after_flight, 6)
+    server.stop()
+    thread.join(10)
+    assert not thread.is_alive()
+    assert events[0]["outcome"] == "completed"
+    # After the flight: trajectory 0, at rest where it ended (the end of the trajectory).
+    end_state = np.array(after[-1].position)
+    np.testing.assert_allclose(end_state, sent.sample([sent.duration])["position"][0], atol=0.1)
+    assert all(m.trajectory == 0 for m in after)
+    assert max(np.linalg.norm(m.velocity) for m in after) < 0.05
+    assert np.all(np.diff([m.t for m in after]) > 0)  # idle seconds
+    # One clock for all: flight states and heartbeats rise together.
+    everything = [m for _, m in states]
+    assert [m.sequence for m in everything] == list(range(len(everything)))
+    assert np.all(np.diff([m.utime for m in everything]) > 0)
+    flying = [m for m in everything if not m.idle]
+    assert flying and everything.index(flying[0]) > 0 and everything[-1].idle
 
 
 def test_serve_skips_a_plan_for_another_scenario():
@@ -145,7 +213,11 @@ def test_two_processes_over_udp_multicast(tmp_path):
         import json, sys, time, lcm
         from pyhhpso.lcmtypes import lcmt_vehicle_state
         lc, seen = lcm.LCM("{url}"), []
-        lc.subscribe("HHPSO_STATE", lambda ch, d: seen.append(lcmt_vehicle_state.decode(d).t))
+        def on_state(ch, d):  # the flight states, not the heartbeats before it
+            m = lcmt_vehicle_state.decode(d)
+            if not m.idle:
+                seen.append(m.t)
+        lc.subscribe("HHPSO_STATE", on_state)
         open("{ready}", "w").close()
         end = time.time() + 60
         while len(seen) < 20 and time.time() < end:
