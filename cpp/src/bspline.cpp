@@ -161,8 +161,10 @@ void BSpline::derivatives(const double* control, double u, int order, double* ou
   const int m = control_points() - 1;
   u = std::clamp(u, 0.0, 1.0);
   // Knot span: knots[span] <= u < knots[span + 1], the last non-empty span for u = 1.
-  int span = p;
-  while (span < m && u >= knots_[span + 1]) ++span;
+  // (binary search: the reference the simulator samples every step evaluates the spline a
+  // few dozen times a step; the first knot above u among knots[p + 1 .. m], or span m).
+  const double* const knots = knots_.data();
+  const int span = static_cast<int>(std::upper_bound(knots + p + 1, knots + m + 1, u) - knots) - 1;
   // The basis functions and their derivatives on that span (The NURBS Book, algorithm A2.3).
   double ndu[p + 1][p + 1], left[p + 1], right[p + 1];
   ndu[0][0] = 1.0;

@@ -24,13 +24,14 @@ constexpr double kGaussW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888
 constexpr double kVerticalFraction = 1e-6;
 
 struct Derivs {
-  Vector3 r1, r2, r3;
+  Vector3 r0, r1, r2, r3;
 };
 
 Derivs derivs(const BSpline& spline, const Points& control, double u, int order) {
   double out[12] = {};
   spline.derivatives(control.data(), u, order, out);
   Derivs d;
+  d.r0 = Vector3(out[0], out[1], out[2]);
   d.r1 = Vector3(out[3], out[4], out[5]);
   d.r2 = Vector3(out[6], out[7], out[8]);
   d.r3 = order >= 3 ? Vector3(out[9], out[10], out[11]) : Vector3::Zero();
@@ -88,6 +89,7 @@ Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehic
   const int n = grid_intervals;
   const double du = 1.0 / n;
   params_.resize(n + 1);
+  node_rate_.resize(n + 1);
   arc_.resize(n + 1);
   speed_sq_.resize(n + 1);
   times_.resize(n + 1);
@@ -118,6 +120,7 @@ Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehic
     params_[k] = u;
     const Derivs d = derivs(spline_, control_, u, 1);
     const double g = d.r1.norm();
+    node_rate_[k] = g;
     if (!(g > 1e-9 * std::max(size, 1e-300)))
       throw InvalidInput("control_points: the curve stops at parameter u = " + num(u) +
                          " (repeated control points?); it cannot be flown along its direction");
@@ -233,15 +236,23 @@ Trajectory::Local Trajectory::locate(double t) const {
 }
 
 double Trajectory::parameter_at_arc(int k, double s) const {
-  // u from s: Newton on s(u) = target inside the interval, started from linear interpolation.
-  const double ds = arc_[k + 1] - arc_[k];
-  const double u0 = params_[k], u1 = params_[k + 1];
-  double u = u0 + (u1 - u0) * (s - arc_[k]) / ds;
+  // u from s: Newton on s(u) = target inside the interval, started from the root of s(u)
+  // with |r'(u)| linear between the nodes (s − s_k = g_k δ + (g_{k+1} − g_k) δ² / 2h, a
+  // start within ~1e-8 of the root). Newton converges quadratically (the next error is
+  // about |g'/2g| ≈ 10 times the square of the step), so after a step below 1e-10 the
+  // remaining error is below the rounding of u: the loop stops there instead of taking a
+  // last step that changes nothing (the simulator samples the reference every step, and
+  // each iteration costs six spline evaluations).
+  const double u0 = params_[k], u1 = params_[k + 1], h = u1 - u0;
+  const double x = std::max(0.0, s - arc_[k]);
+  const double g0 = node_rate_[k], c = (node_rate_[k + 1] - g0) / (2.0 * h);
+  const double root = std::sqrt(std::max(0.0, g0 * g0 + 4.0 * c * x));
+  double u = std::clamp(u0 + 2.0 * x / (g0 + root), u0, u1);
   for (int iter = 0; iter < 6; ++iter) {
     const double f = arc_[k] + arc_length(k, u) - s;
     const double g = derivs(spline_, control_, u, 1).r1.norm();
     const double next = std::clamp(u - f / g, u0, u1);
-    const bool done = std::abs(next - u) < 1e-15;
+    const bool done = std::abs(next - u) < 1e-10;
     u = next;
     if (done) break;
   }
@@ -265,9 +276,7 @@ TrajectorySample Trajectory::sample(double t) const {
                         : (-g2 * u1 * u1 * u1 - 3.0 * g1 * u1 * u2) / g;
   TrajectorySample out;
   out.t = std::clamp(t, 0.0, duration());
-  double p[3];
-  spline_.derivatives(control_.data(), l.u, 0, p);
-  out.position = Vector3(p[0], p[1], p[2]);
+  out.position = d.r0;  // the same sum as an order-0 evaluation, to the bit
   out.velocity = d.r1 * u1;
   out.acceleration = d.r2 * u1 * u1 + d.r1 * u2;
   out.jerk = d.r3 * u1 * u1 * u1 + 3.0 * d.r2 * u1 * u2 + d.r1 * u3;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "hhpso/bspline.hpp"
 #include "hhpso/error.hpp"
 
 namespace hhpso {
@@ -77,11 +78,25 @@ PathDeviation path_deviation(const Points& points, const Points& path) {
 }
 
 PathDeviation path_deviation(const FlightHistory& history, const Trajectory& planned) {
-  // The planned path every 5 ms of its own clock (at least 2000 intervals): chords whose
-  // sagitta is far below any tracking error.
-  const auto intervals = static_cast<Eigen::Index>(std::max(2000.0, std::ceil(planned.duration() / 0.005)));
-  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(intervals + 1, 0.0, planned.duration());
-  return path_deviation(history.position, planned.sample(t).position);
+  // The planned path (whatever its clock) through the spline itself at its timing grid's
+  // parameters, each interval split in kSplit: chords of a fraction of a centimetre whose
+  // sagitta is far below any tracking error, at one spline evaluation a point (sampling
+  // the trajectory in time would invert its arc length at each).
+  constexpr int kSplit = 3;
+  const Eigen::VectorXd& u = planned.node_parameters();
+  const Points& control = planned.control_points();
+  const BSpline spline(static_cast<int>(control.rows()), 2);
+  const Eigen::Index intervals = u.size() - 1;
+  Points path(kSplit * intervals + 1, 3);
+  double p[3];
+  for (Eigen::Index k = 0; k < intervals; ++k)
+    for (int j = 0; j < kSplit; ++j) {
+      spline.derivatives(control.data(), u[k] + (u[k + 1] - u[k]) * j / kSplit, 0, p);
+      path.row(kSplit * k + j) << p[0], p[1], p[2];
+    }
+  spline.derivatives(control.data(), u[intervals], 0, p);
+  path.row(kSplit * intervals) << p[0], p[1], p[2];
+  return path_deviation(history.position, path);
 }
 
 }  // namespace hhpso

@@ -140,6 +140,7 @@ class Trajectory {
   Points control_;
   BSpline spline_;
   Eigen::VectorXd params_, arc_, speed_sq_, times_, node_yaw_;
+  Eigen::VectorXd node_rate_;  // |dr/du| at the nodes: where parameter_at_arc starts Newton
   Eigen::VectorXd integral_, integral2_;  // smooth: ∫ s*(t) dt and ∫∫ s*(t) dt² at the node times
   double window_ = 0.0, duration_ = 0.0;
 };

@@ -9,8 +9,8 @@
 namespace hhpso {
 
 /// How far a flown path strayed from the planned one, whatever the clock: per flown
-/// position its distance to the planned path (the polyline through the planned trajectory
-/// every 5 ms of its clock), the largest and the RMS over the history. Vehicle metres. Beside the
+/// position its distance to the planned path (the polyline through the planned path at
+/// three points per interval of its timing grid), the largest and the RMS over the history. Vehicle metres. Beside the
 /// tracking error (against the reference at the same time), it measures a flight of a
 /// reference other than the plan's trajectory (its Crazyflie polynomials) against the plan.
 struct PathDeviation {
