@@ -10,6 +10,12 @@ time of this process, one core, 1 ms step).
     .venv/bin/python benchmarks/fly_plans.py                 # seeds 0-99
     .venv/bin/python benchmarks/fly_plans.py --seeds 10 --json
     .venv/bin/python benchmarks/fly_plans.py --zone-margin 0 --controller se3
+    .venv/bin/python benchmarks/fly_plans.py --seeds 10 --poly   # and the exported CSVs
+
+With --poly each plan is also exported as `hhpso export --format crazyflie` would (the
+smooth profile fitted within the vehicle's limits) and the polynomials are flown beside the
+trajectory: crashes, intrusions, tracking error, the deviation from the planned path and the
+peak speed / acceleration / jerk of the file against the limits.
 
 Targets (issue 8): no crash, no intrusion; generic RMS <= 0.3 m and max <= 1 m; crazyflie
 (1:10) RMS <= 3 cm and max <= 10 cm; at least 100x faster than real time.
@@ -25,8 +31,28 @@ import numpy as np
 
 import pyhhpso
 from pyhhpso.flight import sim
+from pyhhpso.io import crazyflie
 
 TARGETS = {"generic": (0.3, 1.0), "crazyflie": (0.03, 0.1)}
+
+
+def fly_exported(result, scenario, vehicle: str, args) -> dict:
+    """The plan exported as the Crazyflie file `hhpso export` writes (smooth, within the
+    limits) and flown: what the flight of the file gives, prefixed poly_."""
+    profile = pyhhpso.load_vehicle(vehicle)
+    limited = crazyflie.fit_within_limits(pyhhpso.make_trajectory(result, profile,
+                                                                  profile="smooth"))
+    flight = sim.simulate(result, scenario, profile, step=args.step, history_rate=100.0,
+                          controller=args.controller, polynomials=limited.polynomials)
+    r, peaks = flight.report, limited.peaks
+    return {"poly_pieces": limited.polynomials.pieces, "poly_outcome": r["outcome"],
+            "poly_intrusions": r["zone_intrusions"], "poly_rms": r["rms_tracking_error_m"],
+            "poly_max": r["max_tracking_error_m"], "poly_deviation": r["plan_deviation_max_m"],
+            "poly_duration": limited.polynomials.duration,
+            "poly_speed_ratio": peaks.speed / profile.v_max,
+            "poly_accel_ratio": max(peaks.tangential_acceleration,
+                                    peaks.normal_acceleration) / profile.a_max,
+            "poly_jerk_ratio": peaks.jerk / profile.j_max if profile.j_max else None}
 
 
 def main() -> None:
@@ -40,6 +66,8 @@ def main() -> None:
                          "scale) or scenario metres [vehicle]")
     ap.add_argument("--controller", default=None, choices=sim.CONTROLLERS,
                     help="controller [the profile's]")
+    ap.add_argument("--poly", action="store_true",
+                    help="also fly each plan's exported Crazyflie polynomials")
     ap.add_argument("--json", action="store_true", help="print one JSON document")
     args = ap.parse_args()
     if args.seeds < 1:
@@ -74,6 +102,8 @@ def main() -> None:
                              "controller": r["controller"], "zone_margin": margins[vehicle],
                              "plan_f3": r["plan_f3_radar"], "plan_f4": r["plan_f4_missile"],
                              "flown_f3": r["flown_f3_radar"], "flown_f4": r["flown_f4_missile"]})
+                if args.poly:
+                    rows[-1].update(fly_exported(result, scenario, vehicle, args))
     summary = []
     for scenario_name in sorted({r["scenario"] for r in rows}):
         for vehicle in vehicles:
@@ -101,6 +131,7 @@ def main() -> None:
                 "over_rms_target": int((rms > rms_t).sum()),
                 "over_max_target": int((worst > max_t).sum()),
                 "min_clearance": float(min(r["min_clearance"] for r in sel)),
+                **(poly_summary(sel) if args.poly else {}),
                 "speedup": float(sum(r["flight_time"] for r in sel) / sum(r["wall"] for r in sel)),
                 # CPU time: the speed on one free core, whatever else the machine runs.
                 "speedup_cpu": float(sum(r["flight_time"] for r in sel)
@@ -125,11 +156,34 @@ def main() -> None:
               f"{s['min_clearance']:6.2f} {fmt(s['plan_f3_mean'])} {fmt(s['flown_f3_mean'])} "
               f"{fmt(s['plan_f4_mean'])} {fmt(s['flown_f4_mean'])} "
               f"{s['speedup']:6.0f}x {s['speedup_cpu']:6.0f}x")
+    if args.poly:
+        print("exported Crazyflie files flown (peaks: the file's over the vehicle's limit)")
+        print(f"{'scenario':10} {'vehicle':10} {'crash':>5} {'intr':>5} {'RMS mean':>9} "
+              f"{'max max':>9} {'dev max':>9} {'v peak':>7} {'a peak':>7} {'j peak':>7}")
+        for s in summary:
+            print(f"{s['scenario']:10} {s['vehicle']:10} {s['poly_crashes']:5d} "
+                  f"{s['poly_flights_with_intrusions']:5d} {s['poly_rms_mean']:9.4f} "
+                  f"{s['poly_max_max']:9.4f} {s['poly_deviation_max']:9.4f} "
+                  f"{s['poly_speed_ratio_max']:7.4f} {s['poly_accel_ratio_max']:7.4f} "
+                  f"{fmt(s['poly_jerk_ratio_max'])}")
     for r in rows:
         if r["outcome"] != "completed" or r["intrusions"]:
             print(f"  {r['scenario']} seed {r['seed']} {r['vehicle']}: {r['outcome']} "
                   f"{r['event'] or ''} intrusions {r['intrusions']} (plan strict success "
                   f"{r['plan_strict_success']})")
+
+
+def poly_summary(sel: list) -> dict:
+    """The exported files' flights of a scenario and vehicle."""
+    jerk = [r["poly_jerk_ratio"] for r in sel if r["poly_jerk_ratio"] is not None]
+    return {"poly_crashes": sum(r["poly_outcome"] == "crashed" for r in sel),
+            "poly_flights_with_intrusions": sum(r["poly_intrusions"] > 0 for r in sel),
+            "poly_rms_mean": float(np.mean([r["poly_rms"] for r in sel])),
+            "poly_max_max": float(max(r["poly_max"] for r in sel)),
+            "poly_deviation_max": float(max(r["poly_deviation"] for r in sel)),
+            "poly_speed_ratio_max": float(max(r["poly_speed_ratio"] for r in sel)),
+            "poly_accel_ratio_max": float(max(r["poly_accel_ratio"] for r in sel)),
+            "poly_jerk_ratio_max": float(max(jerk)) if jerk else None}
 
 
 if __name__ == "__main__":
