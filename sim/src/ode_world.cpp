@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
 
 #include <Eigen/Core>
 #include <ode/threading_impl.h>
@@ -44,12 +47,39 @@ struct Mesh {
     indices.insert(indices.end(), {static_cast<dTriIndex>(a), static_cast<dTriIndex>(b), static_cast<dTriIndex>(c)});
   }
   dGeomID geom(dSpaceID space) {
-    data = dGeomTriMeshDataCreate();
-    dGeomTriMeshDataBuildDouble(data, vertices.data(), 3 * sizeof(double), static_cast<int>(vertices.size() / 3),
-                                indices.data(), static_cast<int>(indices.size()), 3 * sizeof(dTriIndex));
+    if (!data) {
+      data = dGeomTriMeshDataCreate();
+      dGeomTriMeshDataBuildDouble(data, vertices.data(), 3 * sizeof(double), static_cast<int>(vertices.size() / 3),
+                                  indices.data(), static_cast<int>(indices.size()), 3 * sizeof(dTriIndex));
+    }
     return dCreateTriMesh(space, data, nullptr, nullptr, nullptr);
   }
 };
+
+// The terrain mesh of these vertices and triangles, built once for the last few terrains
+// flown: building a grid's collision tree (OPCODE) takes about 20 ms for 100 x 100
+// heights, a quarter of a 30 s flight's CPU time, and every flight makes its Simulator.
+// ODE lets geoms share a trimesh's data (read-only once built). The most recent
+// kKeptTerrains stay built between Simulators (deliberately never freed at exit, when ODE
+// may be gone); an older one is freed by the last World using it. Called with the
+// collision lock held (building and freeing trimeshes take it).
+std::shared_ptr<Mesh> shared_terrain(std::unique_ptr<Mesh> mesh) {
+  constexpr std::size_t kKeptTerrains = 4;
+  static std::mutex mutex;
+  static auto* const kept = new std::vector<std::shared_ptr<Mesh>>();  // most recent last
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (auto it = kept->begin(); it != kept->end(); ++it)
+    if ((*it)->vertices == mesh->vertices && (*it)->indices == mesh->indices) {
+      std::shared_ptr<Mesh> same = *it;
+      kept->erase(it);
+      kept->push_back(same);
+      return same;
+    }
+  std::shared_ptr<Mesh> out(std::move(mesh));
+  kept->push_back(out);
+  if (kept->size() > kKeptTerrains) kept->erase(kept->begin());
+  return out;
+}
 
 }  // namespace sim_detail
 
@@ -84,8 +114,9 @@ Simulator::World::World(const Scenario& scenario, const VehicleBody& body_params
         mesh->triangle(a, b, c);
         mesh->triangle(a, c, d);
       }
-    w.name(mesh->geom(w.space), "terrain");
-    w.meshes.push_back(std::move(mesh));
+    std::shared_ptr<Mesh> shared = shared_terrain(std::move(mesh));
+    w.name(shared->geom(w.space), "terrain");
+    w.meshes.push_back(std::move(shared));
   }
 
   // The zones, their (often "unbounded") height range cut to just around the world.
