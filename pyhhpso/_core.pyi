@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CONTROLLERS', 'CancelToken', 'Cancelled', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'ConstraintTerms', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'FlightExposure', 'FlightHistory', 'FlightReport', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MotionPeaks', 'MwpsOptions', 'NoFlyZone', 'OPTION_FIELDS', 'OptionField', 'Outcome', 'PerlinLayer', 'PlannerOptions', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'ResolutionOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'Violation', 'ViolationKind', 'active_isa', 'algorithm_names', 'best_isa', 'check_sim_options', 'constraint_terms', 'flight_exposure', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'motion_components', 'motion_peaks', 'paper_scenario_options', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'tightened_scenario', 'violations', 'waypoint_times', 'world_violations', 'worst_violation', 'write_file_atomically']
+__all__: list[str] = ['AutoSize', 'AutoSizeScale', 'BSpline', 'CERTIFICATION_TOLERANCE', 'CONTROLLERS', 'CancelToken', 'Cancelled', 'Certification', 'Certifier', 'CipdeOptions', 'CipsoOptions', 'CollisionWorld', 'ConstraintMargins', 'ConstraintTerms', 'CostModel', 'Evaluation', 'FINAL_PENALTY', 'FlightExposure', 'FlightHistory', 'FlightReport', 'GaOptions', 'GeneratorOptions', 'HAVE_LCM', 'HAVE_SIM', 'InvalidInput', 'JadeOptions', 'LIMITS', 'MapBounds', 'Missile', 'MotionPeaks', 'MwpsOptions', 'NoFlyZone', 'OPTION_FIELDS', 'OptionField', 'Outcome', 'PathDeviation', 'PerlinLayer', 'PlannerOptions', 'PolynomialTrajectory', 'Problem', 'ProblemOptions', 'PsoOptions', 'Radar', 'RadarModel', 'RefineOptions', 'ResolutionOptions', 'Result', 'RouteSeed', 'SUCCESS_MAX_CONSTRAINT_VALUE', 'SUCCESS_MIN_CONDITIONS', 'Scenario', 'Simulator', 'Terrain', 'Trajectory', 'VehicleLimits', 'VehicleProfile', 'Violation', 'ViolationKind', 'active_isa', 'algorithm_names', 'best_isa', 'certify', 'check_sim_options', 'constraint_terms', 'flight_exposure', 'generate_scenario', 'lcm_publish_plan', 'lcm_utime_now', 'lcm_write_log', 'missile_probability', 'motion_components', 'motion_peaks', 'paper_scenario_options', 'path_deviation', 'penalty_factor', 'plan', 'radar_probability', 'restart_seed', 'set_active_isa', 'simulate_flight', 'simulate_polynomials', 'tightened_scenario', 'violations', 'waypoint_times', 'world_violations', 'worst_violation', 'write_file_atomically', 'zone_distance']
 class InvalidInput(ValueError):
     pass
 class PerlinLayer:
@@ -478,6 +478,14 @@ class VehicleLimits:
     def climb(self, arg0: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"]) -> None:
         ...
     @property
+    def collision_radius(self) -> float:
+        """
+        the vehicle's collision radius (m): the plan keeps it from every zone and h_safe plus it from the terrain
+        """
+    @collision_radius.setter
+    def collision_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def glide(self) -> typing.Annotated[list[float], "FixedSize(3)"]:
         """
         beta(z) = c0 z^2 + c1 z + c2 (eq. 16)
@@ -493,6 +501,11 @@ class VehicleLimits:
     @h_safe.setter
     def h_safe(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def terrain_clearance(self) -> float:
+        """
+        h_safe + collision_radius: what every flown point keeps above the terrain
+        """
     @property
     def theta_max(self) -> float:
         """
@@ -717,6 +730,53 @@ class CollisionWorld:
     @property
     def size(self) -> int:
         ...
+class Certification:
+    """
+    FCL's check of a flown polyline (docs/model.md, "Certification"): certified when every
+    segment, as a capsule of the vehicle's collision radius, is clear of every zone and of the
+    terrain's triangle mesh; the smallest Euclidean distances to a zone (inf without zones;
+    nearest_zone its index in the scenario file) and to the terrain's surface.
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def certified(self) -> bool:
+        ...
+    @property
+    def nearest_zone(self) -> int:
+        ...
+    @property
+    def terrain_clearance(self) -> float:
+        ...
+    @property
+    def zone_clearance(self) -> float:
+        ...
+class Certifier:
+    """
+    FCL certification of plans on one scenario: its zones as FCL prisms and its terrain as a
+    triangle mesh (built once per terrain, shared by the scenario's copies).
+    """
+    def __init__(self, scenario: Scenario) -> None:
+        ...
+    def certify(self, polyline: typing.Any) -> Certification:
+        """
+        Certify the flown polyline (n, 3).
+        """
+    def terrain_distance(self, a: typing.Any, b: typing.Any) -> float:
+        """
+        FCL's distance from segment a -> b to the terrain's surface.
+        """
+    def zone_distance(self, a: typing.Any, b: typing.Any) -> tuple[float, int]:
+        """
+        FCL's distance from segment a -> b to the nearest zone, and that zone's index (inf, -1 without zones).
+        """
+    @property
+    def terrain_triangles(self) -> int:
+        """
+        triangles in the terrain's mesh (grid and skirts)
+        """
 class Evaluation:
     """
     The full breakdown of one path: objectives f1..f5 (eq. 8-12), constraints g1..g4 (each
@@ -1065,6 +1125,11 @@ class ConstraintTerms:
     @property
     def zone_segments(self) -> list[list[int]]:
         ...
+    @property
+    def zone_source(self) -> list[int]:
+        """
+        per zone k, its index in the scenario file (violations name zones by it)
+        """
     @property
     def zone_waypoints(self) -> list[list[int]]:
         ...
@@ -1503,6 +1568,8 @@ class RefineOptions:
       altitude_margin: the refinement's margins.altitude (it checks strictness itself) (>= 0)
       budget_step: the first step under a budget (in (0, 1])
       budget_population: candidates a generation under a budget (in [1, 10000])
+      swarm_runs: swarm runs without a budget, the best of them refined (in [1, 100000])
+      strict_swarm_runs: without a budget: more swarm runs while none is strict, up to this many (in [1, 100000])
     """
     fields: typing.ClassVar[list]
     def __init__(self, **kwargs) -> None:
@@ -1568,6 +1635,22 @@ class RefineOptions:
     def population(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def strict_swarm_runs(self) -> int:
+        """
+        without a budget: more swarm runs while none is strict, up to this many
+        """
+    @strict_swarm_runs.setter
+    def strict_swarm_runs(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def swarm_runs(self) -> int:
+        """
+        swarm runs without a budget, the best of them refined
+        """
+    @swarm_runs.setter
+    def swarm_runs(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def tolerance(self) -> float:
         """
         stop when the step is below this fraction of the ranges
@@ -1585,6 +1668,7 @@ class ResolutionOptions:
       doublings: finer resolutions after the first (0 = off) (in [0, 4])
       unbudgeted_doublings: the finer resolutions gone to without a budget (in [0, 4])
       evaluations: each finer resolution's evaluations without a budget (>= 0)
+      max_control_points: no finer resolution with more decision control points than this (in [1, 100])
     """
     fields: typing.ClassVar[list]
     def __init__(self, **kwargs) -> None:
@@ -1608,6 +1692,14 @@ class ResolutionOptions:
         """
     @evaluations.setter
     def evaluations(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_control_points(self) -> int:
+        """
+        no finer resolution with more decision control points than this
+        """
+    @max_control_points.setter
+    def max_control_points(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def unbudgeted_doublings(self) -> int:
@@ -2172,8 +2264,9 @@ class Result:
     """
     A plan: the algorithm and seed, the control polygon [S, xi, T] and the sampled waypoints
     ((m + 1, 3) and (n, 3) read-only numpy arrays), the full Evaluation on the scenario as
-    given (fitness at r = 10, success, strict_success), the per-iteration history of the
-    global best's fitness and constraint value, the fitness evaluations and the wall time.
+    given (fitness at r = 10, success, strict_success), FCL's certification of the waypoints'
+    polyline (certified, certification), the per-iteration history of the global best's fitness
+    and constraint value, the fitness evaluations and the wall time.
     """
     @staticmethod
     def from_json(text: str) -> Result:
@@ -2188,11 +2281,19 @@ class Result:
         """
     def to_json(self, indent: typing.SupportsInt | typing.SupportsIndex = 2) -> str:
         """
-        JSON with the keys algorithm seed scenario success strict_success fitness constraint_value objectives constraints waypoints control_points evaluations time_s history; indent < 0 for one line.
+        JSON with the keys algorithm seed scenario success strict_success certified fitness constraint_value objectives constraints certification waypoints control_points evaluations time_s history; indent < 0 for one line.
         """
     @property
     def algorithm(self) -> str:
         ...
+    @property
+    def certification(self) -> Certification:
+        ...
+    @property
+    def certified(self) -> bool:
+        """
+        FCL finds the flown polyline clear of the zones and the terrain
+        """
     @property
     def constraint_value(self) -> float:
         ...
@@ -2438,6 +2539,54 @@ class MotionPeaks:
     @property
     def yaw_rate(self) -> float:
         ...
+class PolynomialTrajectory:
+    """
+    Piecewise 7th-degree polynomials in x, y, z and yaw, each piece with its duration (s): the
+    Crazyflie firmware's poly4d, what `hhpso export --format crazyflie` writes. durations (k,),
+    coefficients (k, 32): per piece x^0..x^7, y^0..y^7, z^0..z^7, yaw^0..yaw^7, ascending powers
+    of the time since the piece began (the CSV's columns). ValueError naming the piece, the
+    column and the value for a duration <= 0 or a non-finite number. The simulator flies it
+    (Simulator.fly, simulate_polynomials); evaluate() and sample() are its one evaluation.
+    """
+    COLUMNS: typing.ClassVar[list] = ['x^0', 'x^1', 'x^2', 'x^3', 'x^4', 'x^5', 'x^6', 'x^7', 'y^0', 'y^1', 'y^2', 'y^3', 'y^4', 'y^5', 'y^6', 'y^7', 'z^0', 'z^1', 'z^2', 'z^3', 'z^4', 'z^5', 'z^6', 'z^7', 'yaw^0', 'yaw^1', 'yaw^2', 'yaw^3', 'yaw^4', 'yaw^5', 'yaw^6', 'yaw^7']
+    @staticmethod
+    def piece_problem(duration: typing.SupportsFloat | typing.SupportsIndex, coefficients: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[1, n]"]) -> str:
+        """
+        What is wrong with one piece (its duration and 32 coefficients), named by the CSV's column, or '' when nothing is: the one check of a piece.
+        """
+    def __init__(self, durations: typing.Any, coefficients: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def evaluate(self, times: typing.Any, order: typing.SupportsInt | typing.SupportsIndex = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]:
+        """
+        The order-th time derivative of x, y, z, yaw at each time (clamped to [0, duration]; a joint belongs to the piece it starts): an (n, 4) array.
+        """
+    def evaluate_in_pieces(self, pieces: typing.Annotated[numpy.typing.ArrayLike, numpy.int32, "[m, 1]"], tau: typing.Any, order: typing.SupportsInt | typing.SupportsIndex = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]:
+        """
+        The same at times tau within the given pieces (clamped to [0, duration_i]): a piece up to its own end.
+        """
+    def sample(self, times: typing.Any) -> dict:
+        """
+        The reference at each time, as Trajectory.sample gives it: t, position, velocity, acceleration, jerk (n, 3), yaw (wrapped to [-pi, pi]), yaw_rate (n,).
+        """
+    @property
+    def coefficients(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def duration(self) -> float:
+        """
+        s
+        """
+    @property
+    def durations(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def pieces(self) -> int:
+        ...
+    @property
+    def starts(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
 class Outcome:
     """
     How a flight ended: Completed (flown to the end), Crashed (the body touched the terrain or
@@ -2655,6 +2804,22 @@ class FlightExposure:
     @property
     def plan_f4_missile(self) -> float:
         ...
+class PathDeviation:
+    """
+    How far a flown path strayed from the planned one, whatever the clock (vehicle metres): max
+    and rms over the history of each flown position's distance to the planned path.
+    to_dict(): the JSON form (plan_deviation_max_m, plan_deviation_rms_m).
+    """
+    def to_dict(self) -> dict:
+        """
+        The fields as a dict.
+        """
+    @property
+    def max(self) -> float:
+        ...
+    @property
+    def rms(self) -> float:
+        ...
 class Simulator:
     """
     A quadrotor in an ODE world over the scenario scaled by `scale` (the trajectory's metres),
@@ -2678,9 +2843,15 @@ class Simulator:
         """
         ValueError saying why a flight may not start at `position` (vehicle metres): off the map, under the terrain, in a zone; what fly() and fly_on() check before any step.
         """
+    @typing.overload
     def fly(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> FlightReport:
         """
         Fly the trajectory from its start, at rest. Returns a FlightReport.
+        """
+    @typing.overload
+    def fly(self, polynomials: PolynomialTrajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> FlightReport:
+        """
+        Fly Crazyflie polynomials (vehicle metres) from their start, at rest, holding their end after it. Returns a FlightReport.
         """
     def fly_on(self, trajectory: Trajectory, callback: typing.Any = None, callback_rate: typing.SupportsFloat | typing.SupportsIndex = 50.0) -> FlightReport:
         """
@@ -2713,6 +2884,10 @@ def best_isa() -> str:
     """
     The widest instruction set of the batch kernels this CPU supports: 'avx2' or 'baseline'.
     """
+def certify(scenario: Scenario, polyline: typing.Any) -> Certification:
+    """
+    FCL's certification of a flown polyline on the scenario.
+    """
 def check_sim_options(step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.Any = 0, controller: str = '') -> None:
     """
     ValueError naming the first bad option of a flight (SimOptions::validate, the one place they are checked), before anything is flown; the arguments of simulate_flight.
@@ -2721,9 +2896,15 @@ def constraint_terms(model: CostModel, waypoints: typing.Any, lead_in: typing.An
     """
     The ConstraintTerms of an (n, 3) waypoint array flown after lead_in ((k, 3) or None).
     """
+@typing.overload
 def flight_exposure(model: CostModel, trajectory: Trajectory, history: FlightHistory, plan_waypoints: typing.Any = None) -> FlightExposure:
     """
     The FlightExposure of a flight (its trajectory and history) under the model of its scenario; plan_waypoints (n, 3) or None for a plan given by its control points (35 waypoints of the planned trajectory).
+    """
+@typing.overload
+def flight_exposure(model: CostModel, planned: Trajectory, flown: PolynomialTrajectory, history: FlightHistory, plan_waypoints: typing.Any = None) -> FlightExposure:
+    """
+    The FlightExposure of a flight of the polynomials `flown` fitted to the `planned` trajectory: the flown path taken where the polynomials pass the plan's waypoints (at the planned trajectory's fraction of the arc length).
     """
 def generate_scenario(options: GeneratorOptions) -> Scenario:
     """
@@ -2754,6 +2935,10 @@ def motion_peaks(velocity: typing.Any, acceleration: typing.Any, jerk: typing.An
 def paper_scenario_options(k: typing.SupportsInt | typing.SupportsIndex) -> GeneratorOptions:
     """
     Generator options of the paper's scenario k (1..4), from fixed seeds.
+    """
+def path_deviation(history: FlightHistory, planned: Trajectory) -> PathDeviation:
+    """
+    The PathDeviation of a flight's history from the planned trajectory's path.
     """
 def penalty_factor(alpha: typing.SupportsFloat | typing.SupportsIndex, i_max: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
@@ -2788,6 +2973,10 @@ def simulate_flight(scenario: Scenario, trajectory: Trajectory, step: typing.Sup
     "se3", "mellinger" or "" for the profile's. cancel: a CancelToken whose cancel() (from
     another thread) ends the flight within a step with Cancelled.
     """
+def simulate_polynomials(scenario: Scenario, polynomials: PolynomialTrajectory, vehicle: VehicleProfile, scale: typing.SupportsFloat | typing.SupportsIndex, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, history_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, wind: typing.Any = None, settle_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.0, gust_time_constant: typing.SupportsFloat | typing.SupportsIndex = 2.0, gust_seed: typing.Any = 0, controller: str = '', cancel: CancelToken = None) -> FlightReport:
+    """
+    simulate_flight for Crazyflie polynomials (a PolynomialTrajectory in the vehicle's metres) flown by `vehicle` over the scenario scaled by `scale`: the same simulator, controller and checks. Returns a FlightReport.
+    """
 def tightened_scenario(scenario: Scenario, margins: ConstraintMargins) -> Scenario:
     """
     The scenario with its constraints tightened by the margins.
@@ -2812,6 +3001,11 @@ def write_file_atomically(path: str, text: str) -> None:
     """
     Write text to path whole or not at all (temporary file + rename).
     """
+def zone_distance(zone: NoFlyZone, a: typing.Any, b: typing.Any) -> float:
+    """
+    The exact Euclidean distance from segment a -> b to the zone's prism (the strict check's, hhpso/zone_clearance.hpp).
+    """
+CERTIFICATION_TOLERANCE: float = 1e-05
 CONTROLLERS: tuple = ('se3', 'mellinger')
 FINAL_PENALTY: float = 10.0
 HAVE_LCM: bool = True

@@ -210,7 +210,7 @@ Result single_run(const PlanProblems& plan, const PlannerOptions& options,
       if (j >= options.refine.swarm_runs && r.strict_success()) break;
       if (options.cancelled()) throw Cancelled();
       const std::unique_ptr<Optimizer> other =
-          make_optimizer(problems.search(), options, plan.route_seeds());
+          make_optimizer(problems.search(), options, options.context(plan.route_seeds()));
       Result o = search.run(*other, swarm_run_seed(seed, j), Clock::now(), deadline);
       const long both = r.evaluations + o.evaluations;
       if (better_result(o, r)) r = std::move(o);
