@@ -114,24 +114,8 @@ TrajectorySample PolynomialTrajectory::sample(double t) const {
 
 TrajectorySamples PolynomialTrajectory::sample(const Eigen::VectorXd& times) const {
   const Eigen::Index n = times.size();
-  TrajectorySamples out;
-  out.t.resize(n);
-  out.position.resize(n, 3);
-  out.velocity.resize(n, 3);
-  out.acceleration.resize(n, 3);
-  out.jerk.resize(n, 3);
-  out.yaw.resize(n);
-  out.yaw_rate.resize(n);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const TrajectorySample s = sample(times[k]);
-    out.t[k] = s.t;
-    out.position.row(k) = s.position.transpose();
-    out.velocity.row(k) = s.velocity.transpose();
-    out.acceleration.row(k) = s.acceleration.transpose();
-    out.jerk.row(k) = s.jerk.transpose();
-    out.yaw[k] = s.yaw;
-    out.yaw_rate[k] = s.yaw_rate;
-  }
+  TrajectorySamples out(n);
+  for (Eigen::Index k = 0; k < n; ++k) out.set(k, sample(times[k]));
   return out;
 }
 

@@ -296,26 +296,25 @@ TrajectorySample Trajectory::sample(double t) const {
 
 TrajectorySamples Trajectory::sample(const Eigen::VectorXd& times) const {
   const Eigen::Index n = times.size();
-  TrajectorySamples out;
-  out.t.resize(n);
-  out.position.resize(n, 3);
-  out.velocity.resize(n, 3);
-  out.acceleration.resize(n, 3);
-  out.jerk.resize(n, 3);
-  out.yaw.resize(n);
-  out.yaw_rate.resize(n);
+  TrajectorySamples out(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!std::isfinite(times[i])) throw InvalidInput("times[" + std::to_string(i) + "] must be finite");
-    const TrajectorySample s = sample(times[i]);
-    out.t[i] = s.t;
-    out.position.row(i) = s.position.transpose();
-    out.velocity.row(i) = s.velocity.transpose();
-    out.acceleration.row(i) = s.acceleration.transpose();
-    out.jerk.row(i) = s.jerk.transpose();
-    out.yaw[i] = s.yaw;
-    out.yaw_rate[i] = s.yaw_rate;
+    out.set(i, sample(times[i]));
   }
   return out;
+}
+
+TrajectorySamples::TrajectorySamples(Eigen::Index n)
+    : t(n), position(n, 3), velocity(n, 3), acceleration(n, 3), jerk(n, 3), yaw(n), yaw_rate(n) {}
+
+void TrajectorySamples::set(Eigen::Index k, const TrajectorySample& s) {
+  t[k] = s.t;
+  position.row(k) = s.position.transpose();
+  velocity.row(k) = s.velocity.transpose();
+  acceleration.row(k) = s.acceleration.transpose();
+  jerk.row(k) = s.jerk.transpose();
+  yaw[k] = s.yaw;
+  yaw_rate[k] = s.yaw_rate;
 }
 
 TrajectorySamples Trajectory::sample_at_rate(double rate_hz) const {

@@ -27,6 +27,10 @@ struct TrajectorySamples {
   Eigen::VectorXd t;
   Points position, velocity, acceleration, jerk;
   Eigen::VectorXd yaw, yaw_rate;
+
+  TrajectorySamples() = default;
+  explicit TrajectorySamples(Eigen::Index n);  ///< n rows of each series, to be set()
+  void set(Eigen::Index k, const TrajectorySample& s);  ///< row k from one sample
 };
 
 /// How a path is timed (docs/trajectories-lcm-and-the-crazyflie.md, "Timing profiles").
