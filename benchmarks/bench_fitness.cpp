@@ -272,13 +272,14 @@ int main(int argc, char** argv) {
 
     const int waypoints = problem.spline().waypoints();
     if (o.json) {
-      std::printf("{\"benchmark\": \"fitness\", \"scenario\": \"%s\", \"radars\": %zu, \"missiles\": %zu, "
-                  "\"no_fly_zones\": %zu, \"waypoints\": %d, \"decision_points\": %d, \"distribution\": \"%s\", "
-                  "\"samples\": %d, \"passes\": %d, \"repeats\": %d, \"threads\": 1, "
-                  "\"evals_per_second\": {\"median\": %.0f, \"min\": %.0f, \"max\": %.0f}",
-                  scenario.name.c_str(), scenario.radars.size(), scenario.missiles.size(),
-                  scenario.no_fly_zones.size(), waypoints, problem.decision_points(), o.distribution.c_str(),
-                  o.samples, o.passes, o.repeats, fitness.median, fitness.min, fitness.max);
+      std::printf(
+          "{\"benchmark\": \"fitness\", \"scenario\": \"%s\", \"radars\": %zu, \"missiles\": %zu, "
+          "\"no_fly_zones\": %zu, \"waypoints\": %d, \"decision_points\": %d, \"distribution\": \"%s\", "
+          "\"samples\": %d, \"passes\": %d, \"repeats\": %d, \"threads\": 1, "
+          "\"evals_per_second\": {\"median\": %.0f, \"min\": %.0f, \"max\": %.0f}",
+          scenario.name.c_str(), scenario.radars.size(), scenario.missiles.size(), scenario.no_fly_zones.size(),
+          waypoints, problem.decision_points(), o.distribution.c_str(), o.samples, o.passes, o.repeats, fitness.median,
+          fitness.min, fitness.max);
       if (o.batch > 0)
         std::printf(", \"batch\": %d, \"batch_evals_per_second\": {\"median\": %.0f}", o.batch, batch.median);
       if (o.strict) std::printf(", \"strict_evals_per_second\": {\"median\": %.0f}", strict.median);
@@ -288,8 +289,8 @@ int main(int argc, char** argv) {
       std::printf(", \"feasible_fraction\": %.4f, \"checksum\": %.17g}\n", double(feasible) / o.samples, checksum);
     } else {
       std::printf("scenario %s: %zu radars, %zu missiles, %zu no-fly zones; %d waypoints, %d decision points\n",
-                  scenario.name.c_str(), scenario.radars.size(), scenario.missiles.size(),
-                  scenario.no_fly_zones.size(), waypoints, problem.decision_points());
+                  scenario.name.c_str(), scenario.radars.size(), scenario.missiles.size(), scenario.no_fly_zones.size(),
+                  waypoints, problem.decision_points());
       std::printf("%d %s samples x %d passes, %d repeats, 1 thread (%.1f %% of samples feasible)\n", o.samples,
                   o.distribution.c_str(), o.passes, o.repeats, 100.0 * feasible / o.samples);
       std::printf("Problem::fitness: %.0f evals/s median (min %.0f, max %.0f), %.2f us/eval\n", fitness.median,
@@ -297,8 +298,7 @@ int main(int argc, char** argv) {
       if (o.batch > 0 && batch.median > 0)
         std::printf("Problem::fitness_batch (populations of %d): %.0f evals/s median, %.2f us/eval\n", o.batch,
                     batch.median, 1e6 / batch.median);
-      else if (o.batch > 0)
-        std::printf("Problem::fitness_batch: not in this version\n");
+      else if (o.batch > 0) std::printf("Problem::fitness_batch: not in this version\n");
       if (o.strict)
         std::printf("full strict evaluation (Problem::evaluate): %.0f evals/s median, %.2f us/eval\n", strict.median,
                     1e6 / strict.median);

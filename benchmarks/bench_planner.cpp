@@ -88,8 +88,7 @@ void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   else if (key == "mission_margin") o.pso.mission_margin = d;
   else if (key == "init_clearance_floor") o.pso.init_clearance_floor = as_bool(v);
   else if (apply_route_seed(o.pso, key, v)) {
-  }
-  else if (key == "init_lateral_band")
+  } else if (key == "init_lateral_band")
     o.pso.init_lateral_band = v == "truncate" ? LateralBand::Truncate : LateralBand::Clamp;
   else if (key == "heuristic_init") o.pso.heuristic_init = as_bool(v);
   else if (key == "penalty_schedule") o.pso.penalty_schedule = as_bool(v);
@@ -183,8 +182,8 @@ int main(int argc, char** argv) {
     std::printf("config: %s", paper ? "paper-exact" : "defaults");
     for (auto& [k, v] : sets) std::printf(" %s=%s", k.c_str(), v.c_str());
     std::printf(", seeds %d..%d\n", first_seed, first_seed + seeds - 1);
-    std::printf("%-4s %-14s %6s %7s %16s %16s %9s %9s %7s\n", "scn", "algorithm", "SR%", "strict%",
-                "fitness", "CV", "med ms", "p90 ms", "evals");
+    std::printf("%-4s %-14s %6s %7s %16s %16s %9s %9s %7s\n", "scn", "algorithm", "SR%", "strict%", "fitness", "CV",
+                "med ms", "p90 ms", "evals");
   }
   auto run = [&](int sc, const std::string& alg, double budget) {
     const Scenario scenario = generate_scenario(paper_scenario_options(sc));
@@ -207,8 +206,8 @@ int main(int argc, char** argv) {
         ok += r.success();
         strict += r.strict_success();
         if (plans)
-          std::printf("plan %d %s seed %d: F %.17g CV %.17g evaluations %ld strict %d waypoints %.17g\n",
-                      sc, alg.c_str(), s, r.fitness(), r.evaluation.constraint_value, r.evaluations,
+          std::printf("plan %d %s seed %d: F %.17g CV %.17g evaluations %ld strict %d waypoints %.17g\n", sc,
+                      alg.c_str(), s, r.fitness(), r.evaluation.constraint_value, r.evaluations,
                       static_cast<int>(r.strict_success()), r.waypoints.sum());
         if (!r.strict_success()) {
           why_cv += r.evaluation.constraint_value > 0;
@@ -223,13 +222,14 @@ int main(int argc, char** argv) {
         evals += r.evaluations;
       }
       const Stats f = stats(fit), c = stats(cv);
-      std::printf("%-4d %-14s %6.1f %7.1f %7.3f ± %-6.3f %7.3f ± %-6.3f %9.2f %9.2f %7ld", sc,
-                  alg.c_str(), 100.0 * ok / seeds, 100.0 * strict / seeds, f.mean, f.sd, c.mean,
-                  c.sd, quantile(ms, 0.5), quantile(ms, 0.9), evals / seeds);
+      std::printf("%-4d %-14s %6.1f %7.1f %7.3f ± %-6.3f %7.3f ± %-6.3f %9.2f %9.2f %7ld", sc, alg.c_str(),
+                  100.0 * ok / seeds, 100.0 * strict / seeds, f.mean, f.sd, c.mean, c.sd, quantile(ms, 0.5),
+                  quantile(ms, 0.9), evals / seeds);
       if (why)
-        std::printf("   not strict: cv>0 %d (g1 %d g2 %d g3 %d g4 %d h1 %d), segment in nfz %d, "
-                    "polyline clearance %d",
-                    why_cv, why_g[0], why_g[1], why_g[2], why_g[3], why_g[4], why_seg, why_clear);
+        std::printf(
+            "   not strict: cv>0 %d (g1 %d g2 %d g3 %d g4 %d h1 %d), segment in nfz %d, "
+            "polyline clearance %d",
+            why_cv, why_g[0], why_g[1], why_g[2], why_g[3], why_g[4], why_seg, why_clear);
       std::printf("\n");
       std::fflush(stdout);
     }

@@ -39,7 +39,8 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 Scenario load(const std::string& name) {
-  if (name.size() == 1 && name[0] >= '1' && name[0] <= '4') return generate_scenario(paper_scenario_options(name[0] - '0'));
+  if (name.size() == 1 && name[0] >= '1' && name[0] <= '4')
+    return generate_scenario(paper_scenario_options(name[0] - '0'));
   return Scenario::load(name);
 }
 
@@ -122,10 +123,11 @@ int main(int argc, char** argv) {
     }
   }
   if (names.empty()) names = {"1", "2", "3", "4"};
-  const std::vector<std::pair<std::string, nlopt::algorithm>> methods = {
-      {"cma-es (hhpso)", nlopt::NUM_ALGORITHMS}, {"nlopt bobyqa", nlopt::LN_BOBYQA},
-      {"nlopt sbplx", nlopt::LN_SBPLX},          {"nlopt neldermead", nlopt::LN_NELDERMEAD},
-      {"nlopt cobyla", nlopt::LN_COBYLA}};
+  const std::vector<std::pair<std::string, nlopt::algorithm>> methods = {{"cma-es (hhpso)", nlopt::NUM_ALGORITHMS},
+                                                                         {"nlopt bobyqa", nlopt::LN_BOBYQA},
+                                                                         {"nlopt sbplx", nlopt::LN_SBPLX},
+                                                                         {"nlopt neldermead", nlopt::LN_NELDERMEAD},
+                                                                         {"nlopt cobyla", nlopt::LN_COBYLA}};
   using Clock = std::chrono::steady_clock;
   for (long budget : budgets) {
     // results[method][start] = F, times[method][start] = ms
@@ -143,7 +145,8 @@ int main(int argc, char** argv) {
         o.problem.waypoints = static_cast<int>(start.waypoints.rows());
         const SearchProblems problems(scenario, o);
         Eigen::VectorXd x0(3 * o.problem.control_points);
-        for (int j = 0; j < o.problem.control_points; ++j) x0.segment<3>(3 * j) = start.control_points.row(j + 1).transpose();
+        for (int j = 0; j < o.problem.control_points; ++j)
+          x0.segment<3>(3 * j) = start.control_points.row(j + 1).transpose();
         for (std::size_t m = 0; m < methods.size(); ++m) {
           Search search(problems.search(), problems.report(), o);
           search.reset(static_cast<std::uint64_t>(seed) + 1);
@@ -161,8 +164,8 @@ int main(int argc, char** argv) {
       }
     }
     const std::size_t starts = results[0].size();
-    std::printf("%ld evaluations, %zu strict starts\n%-18s %10s %8s %8s\n", budget, starts, "method", "gap %",
-                "best %", "ms");
+    std::printf("%ld evaluations, %zu strict starts\n%-18s %10s %8s %8s\n", budget, starts, "method", "gap %", "best %",
+                "ms");
     for (std::size_t m = 0; m < methods.size(); ++m) {
       std::vector<double> gaps;
       int best = 0;

@@ -1,7 +1,7 @@
 // Bindings of hhpso/auto_size.hpp: AutoSize (the world's scale and the sizes it asks for).
 
-#include "common.hpp"
 #include "hhpso/auto_size.hpp"
+#include "common.hpp"
 
 namespace hhpso_py {
 
@@ -31,12 +31,10 @@ feature size (at most MAX_WAYPOINTS). The paper's scenarios get the paper's 35.
       .def_readonly_static("ZONE_FRACTION", &AutoSize::kZoneFraction)
       .def_readonly_static("TERRAIN_FRACTION", &AutoSize::kTerrainFraction)
       .def_readonly_static("MAX_WAYPOINTS", &AutoSize::kMaxWaypoints)
-      .def_static("scale", &AutoSize::scale, py::arg("scenario"),
-                  "The world's scale as the sizing reads it.")
+      .def_static("scale", &AutoSize::scale, py::arg("scenario"), "The world's scale as the sizing reads it.")
       .def_static("waypoints", &AutoSize::waypoints, py::arg("scale"), py::arg("floor") = 35,
                   "Waypoints for scale, never fewer than floor.")
-      .def_static("sized", &AutoSize::sized, py::arg("scenario"),
-                  py::arg("base") = ProblemOptions{},
+      .def_static("sized", &AutoSize::sized, py::arg("scenario"), py::arg("base") = ProblemOptions{},
                   "base with its waypoints raised to what scenario needs.");
 }
 

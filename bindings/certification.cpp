@@ -1,8 +1,8 @@
 // Bindings of hhpso/certification.hpp (Certification, Certifier, certify: FCL's check of a
 // plan) and of hhpso/zone_clearance.hpp (zone_distance, what it is checked against).
 
-#include "common.hpp"
 #include "hhpso/certification.hpp"
+#include "common.hpp"
 #include "hhpso/scenario.hpp"
 #include "hhpso/zone_clearance.hpp"
 

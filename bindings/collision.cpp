@@ -1,7 +1,7 @@
 // Bindings of hhpso/collision.hpp: CollisionWorld (FCL).
 
-#include "common.hpp"
 #include "hhpso/collision.hpp"
+#include "common.hpp"
 
 namespace hhpso_py {
 
@@ -17,9 +17,7 @@ and polyline queries. Indices refer to the zone list it was built from; -1 means
       .def_property_readonly("size", &CollisionWorld::size)
       .def(
           "zone_containing",
-          [](const CollisionWorld& w, const py::handle& p) {
-            return w.zone_containing(to_point(p, "p"));
-          },
+          [](const CollisionWorld& w, const py::handle& p) { return w.zone_containing(to_point(p, "p")); },
           py::arg("p"), "Index of a zone holding point p, or -1.")
       .def(
           "zone_hit_by_segment",

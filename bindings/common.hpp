@@ -94,8 +94,11 @@ inline Array as_array(const py::handle& obj, const char* name) {
         throw py::value_error(std::string(name) + " holds integers beyond +-2**53, which have no exact float value");
     }
   } else if (kind != 'f') {
-    const char* what = kind == 'b' ? "bool" : kind == 'c' ? "complex" : (kind == 'U' || kind == 'S') ? "string"
-                       : kind == 'O' ? "object" : "non-numeric";
+    const char* what = kind == 'b'                    ? "bool"
+                       : kind == 'c'                  ? "complex"
+                       : (kind == 'U' || kind == 'S') ? "string"
+                       : kind == 'O'                  ? "object"
+                                                      : "non-numeric";
     throw py::value_error(std::string(name) + " must be an array of real numbers, got a " + what + " array (dtype " +
                           std::string(py::str(raw.dtype())) + ")");
   }
@@ -127,8 +130,7 @@ inline double to_real(const py::handle& obj, const char* name, double lo, double
   }
   if (!std::isfinite(v) || v < lo || v > hi) {
     std::ostringstream s;
-    s << name << " must be finite and in [" << number_str(lo) << ", " << number_str(hi) << "], got "
-      << number_str(v);
+    s << name << " must be finite and in [" << number_str(lo) << ", " << number_str(hi) << "], got " << number_str(v);
     throw py::value_error(s.str());
   }
   return v;
@@ -159,7 +161,8 @@ inline bool to_flag(const py::handle& obj, const char* name) {
 /// A Python str as UTF-8, or ValueError naming `name` (None, bytes, lone surrogates).
 inline std::string to_text(const py::handle& obj, const char* name) {
   if (!PyUnicode_Check(obj.ptr()))
-    throw py::value_error(std::string(name) + " must be a str, got " + std::string(py::str(obj.get_type().attr("__name__"))));
+    throw py::value_error(std::string(name) + " must be a str, got " +
+                          std::string(py::str(obj.get_type().attr("__name__"))));
   Py_ssize_t size = 0;
   const char* data = PyUnicode_AsUTF8AndSize(obj.ptr(), &size);
   if (!data) {
@@ -174,8 +177,8 @@ inline double to_penalty(const py::handle& obj) { return to_real(obj, "r", 0.0, 
 
 /// Throws ValueError naming the first non-finite entry of a (rows × cols) block.
 /// A 1-D array passes rows = 1 and `matrix` = false (the message then says name[j]).
-inline void require_finite(const double* data, py::ssize_t rows, py::ssize_t cols,
-                           const char* name, bool matrix = true) {
+inline void require_finite(const double* data, py::ssize_t rows, py::ssize_t cols, const char* name,
+                           bool matrix = true) {
   for (py::ssize_t i = 0; i < rows; ++i)
     for (py::ssize_t j = 0; j < cols; ++j) {
       const double v = data[i * cols + j];
@@ -191,8 +194,7 @@ inline void require_finite(const double* data, py::ssize_t rows, py::ssize_t col
 }
 
 /// An (n, cols) array with n >= min_rows, all finite.
-inline Array as_matrix(const py::handle& obj, const char* name, py::ssize_t cols,
-                       py::ssize_t min_rows) {
+inline Array as_matrix(const py::handle& obj, const char* name, py::ssize_t cols, py::ssize_t min_rows) {
   Array a = as_array(obj, name);
   if (a.ndim() != 2 || a.shape(1) != cols || a.shape(0) < min_rows) {
     std::ostringstream s;
@@ -246,8 +248,7 @@ inline void require_in_world(const double* data, py::ssize_t rows, py::ssize_t c
       const double v = data[i * cols + j];
       if (!(v >= lo[j % 3] && v <= hi[j % 3])) {
         std::ostringstream s;
-        s << name << "[" << i << "][" << j << "] = " << number_str(v) << " is outside the world box "
-          << w.describe();
+        s << name << "[" << i << "][" << j << "] = " << number_str(v) << " is outside the world box " << w.describe();
         throw py::value_error(s.str());
       }
     }

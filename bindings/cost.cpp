@@ -1,7 +1,7 @@
 // Bindings of hhpso/evaluation.hpp and hhpso/cost.hpp: Evaluation, CostModel.
 
-#include "common.hpp"
 #include "hhpso/cost.hpp"
+#include "common.hpp"
 #include "hhpso/evaluation.hpp"
 
 namespace hhpso_py {
@@ -54,8 +54,7 @@ static Evaluation evaluation_from_dict(const py::dict& d) {
   if (d.contains("h1_nfz")) e.h1_nfz = d["h1_nfz"].cast<int>();
   if (d.contains("success")) e.success = d["success"].cast<bool>();
   if (d.contains("strict_success")) e.strict_success = d["strict_success"].cast<bool>();
-  if (d.contains("first_segment_in_nfz"))
-    e.first_segment_in_nfz = d["first_segment_in_nfz"].cast<int>();
+  if (d.contains("first_segment_in_nfz")) e.first_segment_in_nfz = d["first_segment_in_nfz"].cast<int>();
   return e;
 }
 
@@ -82,27 +81,26 @@ weighted objective F, the paper's success and hhpso's strict success.
       .def_readwrite("g3_turn", &Evaluation::g3_turn, "max(theta - theta_max) (rad)")
       .def_readwrite("g4_altitude", &Evaluation::g4_altitude, "H_safe - min clearance (m)")
       .def_readwrite("h1_nfz", &Evaluation::h1_nfz, "interior waypoints inside a no-fly zone")
-      .def_readwrite("constraint_value", &Evaluation::constraint_value,
-                     "CV = sum max(0, g)^2 + h1")
+      .def_readwrite("constraint_value", &Evaluation::constraint_value, "CV = sum max(0, g)^2 + h1")
       .def_readwrite("objective", &Evaluation::objective, "F = sum w_k f_k")
-      .def_readwrite("success", &Evaluation::success,
-                     "paper: CV <= 0.1 and at least 3 of the 5 conditions")
+      .def_readwrite("success", &Evaluation::success, "paper: CV <= 0.1 and at least 3 of the 5 conditions")
       .def_readwrite("strict_success", &Evaluation::strict_success,
                      "all 5 conditions and the whole polyline clear (FCL) and above H_safe")
       .def_readwrite("first_segment_in_nfz", &Evaluation::first_segment_in_nfz,
                      "first polyline segment touching a zone, -1 if none")
       .def_readwrite("min_polyline_clearance", &Evaluation::min_polyline_clearance,
                      "lowest clearance above terrain along the whole polyline (m)")
-      .def("fitness", [](const Evaluation& e, const py::handle& r) {
-             const double f = e.fitness(to_penalty(r));
-             if (!std::isfinite(f))
-               throw py::value_error("fitness is not finite: the evaluation holds objective " +
-                                     number_str(e.objective) + ", constraint_value " + number_str(e.constraint_value));
-             return f;
-           }, py::arg("r") = hhpso::kFinalPenalty,
-           "Penalized fitness F + r * CV (eq. 28-29); r defaults to the final 10.")
-      .def("conditions_met", &Evaluation::conditions_met,
-           "How many of g1..g4 <= 0 and h1 == 0 hold (0..5).")
+      .def(
+          "fitness",
+          [](const Evaluation& e, const py::handle& r) {
+            const double f = e.fitness(to_penalty(r));
+            if (!std::isfinite(f))
+              throw py::value_error("fitness is not finite: the evaluation holds objective " + number_str(e.objective) +
+                                    ", constraint_value " + number_str(e.constraint_value));
+            return f;
+          },
+          py::arg("r") = hhpso::kFinalPenalty, "Penalized fitness F + r * CV (eq. 28-29); r defaults to the final 10.")
+      .def("conditions_met", &Evaluation::conditions_met, "How many of g1..g4 <= 0 and h1 == 0 hold (0..5).")
       .def("to_dict", &evaluation_dict, "The breakdown as a dict (JSON-ready).")
       .def("as_dict", &evaluation_dict, "Alias of to_dict().")
       .def(py::pickle([](const Evaluation& e) { return evaluation_dict(e); },
@@ -125,8 +123,8 @@ per scenario (broad phase, FCL world). Thread-safe; evaluation releases the GIL.
            }),
            py::arg("scenario"), py::call_guard<py::gil_scoped_release>(),
            "Validates the scenario (ValueError naming the bad field), then builds the model.")
-      .def_property_readonly("scenario", [](const CostModel& c) { return c.scenario(); },
-                             "a copy of the scenario")
+      .def_property_readonly(
+          "scenario", [](const CostModel& c) { return c.scenario(); }, "a copy of the scenario")
       .def_property_readonly("collision_world", &CostModel::collision_world,
                              py::return_value_policy::reference_internal)
       .def(

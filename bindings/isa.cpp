@@ -1,7 +1,7 @@
 // Bindings of hhpso/isa.hpp: which vector instruction set the batch kernels use.
 
-#include "common.hpp"
 #include "hhpso/isa.hpp"
+#include "common.hpp"
 
 namespace hhpso_py {
 
@@ -15,8 +15,7 @@ void bind_isa(py::module_& m) {
       "set_active_isa or the HHPSO_ISA environment variable). Every level gives the same "
       "numbers to the last bit; only the speed differs.");
   m.def(
-      "set_active_isa", [](const std::string& name) { hhpso::set_active_isa(hhpso::parse_isa(name)); },
-      py::arg("name"),
+      "set_active_isa", [](const std::string& name) { hhpso::set_active_isa(hhpso::parse_isa(name)); }, py::arg("name"),
       "Choose the batch kernels' instruction set, 'baseline' or 'avx2' (process-wide). "
       "Raises ValueError for an unknown name or one this CPU lacks.");
 }

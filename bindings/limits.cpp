@@ -1,8 +1,8 @@
 // Bindings of hhpso/limits.hpp: the documented limits as the dict pyhhpso._core.LIMITS, so
 // that the Python side checks against the same numbers as the C++ core.
 
-#include "common.hpp"
 #include "hhpso/limits.hpp"
+#include "common.hpp"
 
 namespace hhpso_py {
 

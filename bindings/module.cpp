@@ -8,8 +8,9 @@
 namespace py = pybind11;
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "hhpso C++ core: scenarios, terrain, threats, no-fly zones, B-splines, the cost "
-            "model and the optimization problem of the HHPSO paper.";
+  m.doc() =
+      "hhpso C++ core: scenarios, terrain, threats, no-fly zones, B-splines, the cost "
+      "model and the optimization problem of the HHPSO paper.";
 
   // hhpso::InvalidInput -> pyhhpso.InvalidInput, a ValueError subclass.
   py::register_exception<hhpso::InvalidInput>(m, "InvalidInput", PyExc_ValueError);

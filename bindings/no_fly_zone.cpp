@@ -1,7 +1,7 @@
 // Bindings of hhpso/no_fly_zone.hpp: NoFlyZone.
 
-#include "common.hpp"
 #include "hhpso/no_fly_zone.hpp"
+#include "common.hpp"
 
 namespace hhpso_py {
 
@@ -42,30 +42,26 @@ polygon is several zones, its convex pieces (polygon_pieces).
   zone.attr("DEFAULT_Z_MIN") = NoFlyZone::kDefaultZMin;
   zone.attr("DEFAULT_Z_MAX") = NoFlyZone::kDefaultZMax;
 
-  zone.def_static("box", &NoFlyZone::box, py::arg("cx"), py::arg("cy"), py::arg("length"),
-                  py::arg("width"), py::arg("yaw") = 0.0,
-                  py::arg("z_min") = NoFlyZone::kDefaultZMin,
+  zone.def_static("box", &NoFlyZone::box, py::arg("cx"), py::arg("cy"), py::arg("length"), py::arg("width"),
+                  py::arg("yaw") = 0.0, py::arg("z_min") = NoFlyZone::kDefaultZMin,
                   py::arg("z_max") = NoFlyZone::kDefaultZMax,
                   "Box footprint centred at (cx, cy), `length` along the yaw direction "
                   "(radians), `width` across it.")
-      .def_static("cylinder", &NoFlyZone::cylinder, py::arg("cx"), py::arg("cy"),
-                  py::arg("radius"), py::arg("z_min") = NoFlyZone::kDefaultZMin,
-                  py::arg("z_max") = NoFlyZone::kDefaultZMax)
+      .def_static("cylinder", &NoFlyZone::cylinder, py::arg("cx"), py::arg("cy"), py::arg("radius"),
+                  py::arg("z_min") = NoFlyZone::kDefaultZMin, py::arg("z_max") = NoFlyZone::kDefaultZMax)
       .def_static(
           "polygon",
           [](const py::handle& vertices, double z_min, double z_max) {
             return NoFlyZone::polygon(footprint(vertices), z_min, z_max);
           },
-          py::arg("vertices"), py::arg("z_min") = NoFlyZone::kDefaultZMin,
-          py::arg("z_max") = NoFlyZone::kDefaultZMax,
+          py::arg("vertices"), py::arg("z_min") = NoFlyZone::kDefaultZMin, py::arg("z_max") = NoFlyZone::kDefaultZMax,
           "Convex polygon footprint, vertices (k, 2) in either winding.")
       .def_static(
           "polygon_pieces",
           [](const py::handle& vertices, double z_min, double z_max) {
             return NoFlyZone::polygon_pieces(footprint(vertices), z_min, z_max);
           },
-          py::arg("vertices"), py::arg("z_min") = NoFlyZone::kDefaultZMin,
-          py::arg("z_max") = NoFlyZone::kDefaultZMax,
+          py::arg("vertices"), py::arg("z_min") = NoFlyZone::kDefaultZMin, py::arg("z_max") = NoFlyZone::kDefaultZMax,
           "Any simple polygon footprint, vertices (k, 2) in either winding: [one zone] if convex, else "
           "its convex pieces, whose union is exactly the polygon (ValueError if self-intersecting).")
       .def(
@@ -79,13 +75,12 @@ polygon is several zones, its convex pieces (polygon_pieces).
             for (Eigen::Index i = 0; i < pts.rows(); ++i) o(i) = z.contains(pts.row(i).transpose());
             return py::object(out);
           },
-          py::arg("p"),
-          "Whether a point [x, y, z] is inside (boundary counts); (k, 3) gives a bool array.")
+          py::arg("p"), "Whether a point [x, y, z] is inside (boundary counts); (k, 3) gives a bool array.")
       .def("contains_xy", &NoFlyZone::contains_xy, py::arg("x"), py::arg("y"))
       .def_property_readonly("shape", &NoFlyZone::shape)
-      .def_property_readonly("shape_name",
-                             [](const NoFlyZone& z) { return std::string(shape_name(z.shape())); },
-                             "'box', 'cylinder' or 'polygon'")
+      .def_property_readonly(
+          "shape_name", [](const NoFlyZone& z) { return std::string(shape_name(z.shape())); },
+          "'box', 'cylinder' or 'polygon'")
       .def_property_readonly("center", &NoFlyZone::center)
       .def_property_readonly("length", &NoFlyZone::length)
       .def_property_readonly("width", &NoFlyZone::width)
@@ -108,14 +103,11 @@ polygon is several zones, its convex pieces (polygon_pieces).
       .def_property_readonly("upper", &NoFlyZone::upper, "footprint bounding box, upper corner")
       .def("__repr__", [](const NoFlyZone& z) {
         std::ostringstream s;
-        s << "NoFlyZone(" << shape_name(z.shape()) << ", center=[" << z.center().x() << ", "
-          << z.center().y() << "]";
+        s << "NoFlyZone(" << shape_name(z.shape()) << ", center=[" << z.center().x() << ", " << z.center().y() << "]";
         if (z.shape() == NoFlyZone::Shape::Box)
           s << ", size=[" << z.length() << ", " << z.width() << "], yaw=" << z.yaw();
-        else if (z.shape() == NoFlyZone::Shape::Cylinder)
-          s << ", radius=" << z.radius();
-        else
-          s << ", " << z.vertices().rows() << " vertices";
+        else if (z.shape() == NoFlyZone::Shape::Cylinder) s << ", radius=" << z.radius();
+        else s << ", " << z.vertices().rows() << " vertices";
         s << ")";
         return s.str();
       });

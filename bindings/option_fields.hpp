@@ -33,8 +33,7 @@ struct FieldDescription {
 inline std::string range_text(const hhpso::FieldRange& r) {
   using hhpso::detail::num;
   const bool lo = std::isfinite(r.min), hi = std::isfinite(r.max);
-  if (lo && hi)
-    return std::string("in ") + (r.min_open ? "(" : "[") + num(r.min, 17) + ", " + num(r.max, 17) + "]";
+  if (lo && hi) return std::string("in ") + (r.min_open ? "(" : "[") + num(r.min, 17) + ", " + num(r.max, 17) + "]";
   if (lo) return (r.min_open ? "> " : ">= ") + num(r.min, 17);
   if (hi) return "<= " + num(r.max, 17);
   return "";
@@ -90,8 +89,7 @@ void bind_fields(py::class_<S>& cls, const std::string& prefix) {
           if constexpr (std::is_same_v<M, typename hhpso::OptionField<S>::Choice>) {
             cls.def_property(
                 f.name.c_str(), [member](const S& s) { return member.get(s); },
-                [member, field](S& s, const std::string& name) { member.set(s, name, field); },
-                doc.c_str());
+                [member, field](S& s, const std::string& name) { member.set(s, name, field); }, doc.c_str());
           } else {
             using V = std::remove_reference_t<decltype(std::declval<S&>().*member)>;
             cls.def_property(
@@ -116,17 +114,14 @@ void bind_keyword_init_and_repr(py::class_<S>& cls, const std::string& class_nam
               if (std::find(names.begin(), names.end(), key) == names.end()) {
                 std::string list;
                 for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-                throw hhpso::InvalidInput(class_name + ": unknown field '" +
-                                          hhpso::detail::printable(key) + "'" +
-                                          hhpso::detail::did_you_mean(key, names) +
-                                          "; valid fields: " + list);
+                throw hhpso::InvalidInput(class_name + ": unknown field '" + hhpso::detail::printable(key) + "'" +
+                                          hhpso::detail::did_you_mean(key, names) + "; valid fields: " + list);
               }
               self.attr(item.first) = item.second;
             }
             return self.cast<S>();
           }),
-          ("The defaults, with the fields given as keywords set (" + class_name + ".fields lists them).")
-              .c_str());
+          ("The defaults, with the fields given as keywords set (" + class_name + ".fields lists them).").c_str());
   cls.def("__repr__", [class_name](const py::object& self) {
     std::string text = class_name + "(";
     bool first = true;

@@ -4,9 +4,9 @@
 // plan().
 
 #include "common.hpp"
-#include "option_fields.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/hhpso.hpp"
+#include "option_fields.hpp"
 
 namespace hhpso_py {
 
@@ -54,13 +54,14 @@ up to doublings times (under a budget each runs until it converges).
 )doc");
 
   // One options class per line of HHPSO_OPTIMIZERS (hhpso/optimizers/algorithms.hpp).
-#define HHPSO_BIND_OPTIONS(Class, name, description)                                        \
-  bind_options<hhpso::Class::Options>(m, #Class "Options", #name,                          \
+#define HHPSO_BIND_OPTIONS(Class, name, description)              \
+  bind_options<hhpso::Class::Options>(m, #Class "Options", #name, \
                                       std::string("Settings of '" #name "' (") + description + ").");
   HHPSO_OPTIMIZERS(HHPSO_BIND_OPTIONS)
 #undef HHPSO_BIND_OPTIONS
 
-  py::class_<PlannerOptions> planner(m, "PlannerOptions", fields_doc<PlannerOptions>(R"doc(
+  py::class_<PlannerOptions> planner(m, "PlannerOptions",
+                                     fields_doc<PlannerOptions>(R"doc(
 Options of plan(): the settings every algorithm shares (particles = population size,
 iterations, problem sizes, seed, time budget, restarts, threads, bounds handling and the
 search layer's strict machinery), and one nested options object per options family
@@ -68,17 +69,19 @@ search layer's strict machinery), and one nested options object per options fami
 particles, 25 iterations, 35 waypoints) plus the measured choices the paper leaves open and
 hhpso's strict-success improvements; PlannerOptions.paper() turns the improvements off.
 `algorithm` is one of algorithm_names(); `bounds` is "clamp", "reflect" or "random".
-)doc").c_str());
+)doc")
+                                         .c_str());
   planner.def(py::init<>())
-      .def_static("paper",
-                  [](const std::string& algorithm) {
-                    hhpso::find_optimizer(algorithm);
-                    return PlannerOptions::paper(algorithm);
-                  },
-                  py::arg("algorithm") = "hhpso",
-                  "The paper-exact configuration: no margins, pure penalty comparisons, no "
-                  "segment checks, no archives, no repair, no refinement, no clearance floor, "
-                  "no velocity clamp.")
+      .def_static(
+          "paper",
+          [](const std::string& algorithm) {
+            hhpso::find_optimizer(algorithm);
+            return PlannerOptions::paper(algorithm);
+          },
+          py::arg("algorithm") = "hhpso",
+          "The paper-exact configuration: no margins, pure penalty comparisons, no "
+          "segment checks, no archives, no repair, no refinement, no clearance floor, "
+          "no velocity clamp.")
       .def_property(
           "algorithm", [](const PlannerOptions& o) { return o.algorithm; },
           [](PlannerOptions& o, const std::string& name) {
@@ -94,15 +97,12 @@ hhpso's strict-success improvements; PlannerOptions.paper() turns the improvemen
       .def("sized_problem", &PlannerOptions::sized_problem, py::arg("scenario"),
            "problem with its waypoints fitted to scenario when auto_size is on")
       .def_property(
-          "cancel",
-          [](const PlannerOptions& o) { return std::const_pointer_cast<hhpso::CancelToken>(o.cancel); },
+          "cancel", [](const PlannerOptions& o) { return std::const_pointer_cast<hhpso::CancelToken>(o.cancel); },
           [](PlannerOptions& o, std::shared_ptr<hhpso::CancelToken> token) { o.cancel = std::move(token); },
           "a CancelToken that stops the plan when raised, or None")
       .def_property(
           "bounds", [](const PlannerOptions& o) { return hhpso::to_string(o.bounds); },
-          [](PlannerOptions& o, const std::string& name) {
-            o.bounds = hhpso::bounds_handling_from_string(name);
-          })
+          [](PlannerOptions& o, const std::string& name) { o.bounds = hhpso::bounds_handling_from_string(name); })
       .def_readwrite("margins", &PlannerOptions::margins)
       .def_readwrite("refine", &PlannerOptions::refine)
       .def_readwrite("resolution", &PlannerOptions::resolution)
@@ -115,24 +115,24 @@ hhpso's strict-success improvements; PlannerOptions.paper() turns the improvemen
   planner
       .def("matched_evaluations", &PlannerOptions::matched_evaluations,
            "HHPSO's fitness evaluations at these sizes (the budget of mWPS).")
-      .def("pieces",
-           [](const PlannerOptions& o) {
-             const auto p = o.pieces();
-             py::dict d;
-             d["heuristic_init"] = p.heuristic_init;
-             d["penalty_schedule"] = p.penalty_schedule;
-             d["mutation"] = p.mutation;
-             d["injection"] = p.injection;
-             return d;
-           },
-           "The PSO pieces after applying the algorithm's defaults, as a dict of bools.")
-      .def("validate", &PlannerOptions::validate,
-           "Raise ValueError naming the first bad option and its value.")
+      .def(
+          "pieces",
+          [](const PlannerOptions& o) {
+            const auto p = o.pieces();
+            py::dict d;
+            d["heuristic_init"] = p.heuristic_init;
+            d["penalty_schedule"] = p.penalty_schedule;
+            d["mutation"] = p.mutation;
+            d["injection"] = p.injection;
+            return d;
+          },
+          "The PSO pieces after applying the algorithm's defaults, as a dict of bools.")
+      .def("validate", &PlannerOptions::validate, "Raise ValueError naming the first bad option and its value.")
       .def("__repr__", [](const PlannerOptions& o) {
-        return "PlannerOptions(algorithm='" + o.algorithm + "', particles=" +
-               std::to_string(o.particles) + ", iterations=" + std::to_string(o.iterations) +
-               ", waypoints=" + std::to_string(o.problem.waypoints) + ", control_points=" +
-               std::to_string(o.problem.control_points) + ", seed=" + std::to_string(o.seed) + ")";
+        return "PlannerOptions(algorithm='" + o.algorithm + "', particles=" + std::to_string(o.particles) +
+               ", iterations=" + std::to_string(o.iterations) + ", waypoints=" + std::to_string(o.problem.waypoints) +
+               ", control_points=" + std::to_string(o.problem.control_points) + ", seed=" + std::to_string(o.seed) +
+               ")";
       });
 
   py::class_<FieldDescription>(m, "OptionField", R"doc(
@@ -148,9 +148,7 @@ excluded when minimum_open).
       .def_readonly("minimum", &FieldDescription::minimum)
       .def_readonly("maximum", &FieldDescription::maximum)
       .def_readonly("minimum_open", &FieldDescription::minimum_open)
-      .def("__repr__", [](const FieldDescription& d) {
-        return "<OptionField " + d.name + ": " + d.kind + ">";
-      });
+      .def("__repr__", [](const FieldDescription& d) { return "<OptionField " + d.name + ": " + d.kind + ">"; });
 
   // Every options family's fields, keyed as the PlannerOptions member (and pyhhpso.plan's
   // keyword) that holds them; "planner" is the shared settings of PlannerOptions itself.
@@ -160,8 +158,7 @@ excluded when minimum_open).
   families["refine"] = describe_fields<RefineOptions>();
   families["resolution"] = describe_fields<ResolutionOptions>();
   families["pso"] = describe_fields<PsoOptions>();
-#define HHPSO_DESCRIBE(Class, name, description) \
-  families[#name] = describe_fields<hhpso::Class::Options>();
+#define HHPSO_DESCRIBE(Class, name, description) families[#name] = describe_fields<hhpso::Class::Options>();
   HHPSO_OPTIMIZERS(HHPSO_DESCRIBE)
 #undef HHPSO_DESCRIBE
   m.attr("OPTION_FIELDS") = families;
@@ -180,17 +177,18 @@ and constraint value, the fitness evaluations and the wall time.
       .def_readonly("control_points", &Result::control_points)
       .def_readonly("waypoints", &Result::waypoints)
       .def_readonly("evaluation", &Result::evaluation)
-      .def_property_readonly("history_fitness",
-                             [](const Result& r) { return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
-                                                       r.history_fitness.data(),
-                                                       static_cast<Eigen::Index>(r.history_fitness.size()))); },
-                             "global best fitness at r = 10 after each iteration")
+      .def_property_readonly(
+          "history_fitness",
+          [](const Result& r) {
+            return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
+                r.history_fitness.data(), static_cast<Eigen::Index>(r.history_fitness.size())));
+          },
+          "global best fitness at r = 10 after each iteration")
       .def_property_readonly(
           "history_constraint_value",
           [](const Result& r) {
             return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
-                r.history_constraint_value.data(),
-                static_cast<Eigen::Index>(r.history_constraint_value.size())));
+                r.history_constraint_value.data(), static_cast<Eigen::Index>(r.history_constraint_value.size())));
           },
           "global best constraint value after each iteration")
       .def_readonly("evaluations", &Result::evaluations)
@@ -203,30 +201,28 @@ and constraint value, the fitness evaluations and the wall time.
       .def_property_readonly("certified", &Result::certified,
                              "FCL finds the flown polyline clear of the zones and the terrain")
       .def_readonly("certification", &Result::certification)
-      .def_property_readonly("constraint_value",
-                             [](const Result& r) { return r.evaluation.constraint_value; })
+      .def_property_readonly("constraint_value", [](const Result& r) { return r.evaluation.constraint_value; })
       .def_property_readonly("objective", [](const Result& r) { return r.evaluation.objective; })
       .def("to_json", &Result::to_json, py::arg("indent") = 2,
            "JSON with the keys algorithm seed scenario success strict_success certified fitness "
            "constraint_value objectives constraints certification waypoints control_points "
            "evaluations time_s history; indent < 0 for one line.")
       .def_static("from_json", &Result::from_json, py::arg("text"))
-      .def("to_dict",
-           [](const Result& r) { return py::module_::import("json").attr("loads")(r.to_json(-1)); },
-           "The JSON document as Python objects.")
+      .def(
+          "to_dict", [](const Result& r) { return py::module_::import("json").attr("loads")(r.to_json(-1)); },
+          "The JSON document as Python objects.")
       .def("__repr__", [](const Result& r) {
-        return "<Result " + r.algorithm + " seed=" + std::to_string(r.seed) + " on '" +
-               r.scenario + "': fitness " + number_str(r.fitness()) +
-               (r.evaluation.strict_success ? ", strict success"
-                                            : (r.evaluation.success ? ", success" : ", failed")) +
+        return "<Result " + r.algorithm + " seed=" + std::to_string(r.seed) + " on '" + r.scenario + "': fitness " +
+               number_str(r.fitness()) +
+               (r.evaluation.strict_success ? ", strict success" : (r.evaluation.success ? ", success" : ", failed")) +
                ">";
       });
 
   m.def("algorithm_names", &hhpso::algorithm_names, "The algorithms plan() knows.");
   m.def("restart_seed", &hhpso::restart_seed, py::arg("seed"), py::arg("restart"),
         "Seed of restart k of a plan seeded `seed`.");
-  m.def("tightened_scenario", &hhpso::tightened_scenario, py::arg("scenario"),
-        py::arg("margins"), "The scenario with its constraints tightened by the margins.");
+  m.def("tightened_scenario", &hhpso::tightened_scenario, py::arg("scenario"), py::arg("margins"),
+        "The scenario with its constraints tightened by the margins.");
   m.def("plan", &hhpso::plan, py::arg("scenario"), py::arg("options") = PlannerOptions{},
         py::call_guard<py::gil_scoped_release>(),
         "Plan a path on `scenario` with `options` (PlannerOptions); releases the GIL.");

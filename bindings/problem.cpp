@@ -1,7 +1,7 @@
 // Bindings of hhpso/problem.hpp: ProblemOptions, Problem (with the batched fitness).
 
-#include "common.hpp"
 #include "hhpso/problem.hpp"
+#include "common.hpp"
 
 namespace hhpso_py {
 
@@ -64,21 +64,19 @@ bounds and the cost model.
              scenario.validate();  // attributes may have been changed from Python
              return std::make_unique<Problem>(scenario, options);
            }),
-           py::arg("scenario"), py::arg("options") = ProblemOptions{},
-           py::call_guard<py::gil_scoped_release>(),
+           py::arg("scenario"), py::arg("options") = ProblemOptions{}, py::call_guard<py::gil_scoped_release>(),
            "Validates the scenario and the options (ValueError naming the bad field).")
-      .def_property_readonly("scenario", [](const Problem& p) { return p.scenario(); },
-                             "a copy of the scenario")
+      .def_property_readonly(
+          "scenario", [](const Problem& p) { return p.scenario(); }, "a copy of the scenario")
       .def_property_readonly("cost", &Problem::cost, py::return_value_policy::reference_internal)
-      .def_property_readonly("spline", &Problem::spline,
-                             py::return_value_policy::reference_internal)
+      .def_property_readonly("spline", &Problem::spline, py::return_value_policy::reference_internal)
       .def_property_readonly("options", &Problem::options)
       .def_property_readonly("decision_points", &Problem::decision_points)
       .def_property_readonly("dimension", &Problem::dimension, "3 * decision_points")
-      .def_property_readonly("lower", [](const Problem& p) { return Eigen::VectorXd(p.lower()); },
-                             "lower box bound of xi")
-      .def_property_readonly("upper", [](const Problem& p) { return Eigen::VectorXd(p.upper()); },
-                             "upper box bound of xi")
+      .def_property_readonly(
+          "lower", [](const Problem& p) { return Eigen::VectorXd(p.lower()); }, "lower box bound of xi")
+      .def_property_readonly(
+          "upper", [](const Problem& p) { return Eigen::VectorXd(p.upper()); }, "upper box bound of xi")
       .def(
           "fitness",
           [](const Problem& p, const py::handle& xi, const py::handle& r_obj) {
@@ -89,8 +87,7 @@ bounds and the cost model.
             Problem::Workspace ws(p);
             return p.fitness(x.data(), r, ws);
           },
-          py::arg("xi"), py::arg("r") = hhpso::kFinalPenalty,
-          "Penalized fitness F + r * CV of one decision vector.")
+          py::arg("xi"), py::arg("r") = hhpso::kFinalPenalty, "Penalized fitness F + r * CV of one decision vector.")
       .def(
           "fitness_batch",
           [](const Problem& p, const py::handle& X, const py::handle& r_obj) {
@@ -98,8 +95,7 @@ bounds and the cost model.
             const py::ssize_t dim = p.dimension();
             Array a = as_array(X, "X");
             if (a.ndim() != 2 || a.shape(1) != dim)
-              throw py::value_error("X must be a (k, " + std::to_string(dim) +
-                                    ") array, got shape " + shape_str(a));
+              throw py::value_error("X must be a (k, " + std::to_string(dim) + ") array, got shape " + shape_str(a));
             const py::ssize_t k = a.shape(0);
             require_finite(a.data(), k, dim, "X");
             require_in_world(a.data(), k, dim, p.cost().world_box(), "X");
@@ -133,15 +129,11 @@ bounds and the cost model.
           "Breakdown of one decision vector; strict=False skips the segment-level checks.")
       .def(
           "control_polygon",
-          [](const Problem& p, const py::handle& xi) {
-            return p.control_polygon(to_vector(xi, "xi", p.dimension()));
-          },
+          [](const Problem& p, const py::handle& xi) { return p.control_polygon(to_vector(xi, "xi", p.dimension())); },
           py::arg("xi"), "[S, xi, T] as an (m + 1, 3) array.")
       .def(
           "waypoints",
-          [](const Problem& p, const py::handle& xi) {
-            return p.waypoints(to_vector(xi, "xi", p.dimension()));
-          },
+          [](const Problem& p, const py::handle& xi) { return p.waypoints(to_vector(xi, "xi", p.dimension())); },
           py::arg("xi"), "The (n, 3) waypoints of one decision vector.")
       .def("__repr__", [](const Problem& p) {
         return "Problem('" + p.scenario().name + "', dimension=" + std::to_string(p.dimension()) +

@@ -23,8 +23,7 @@ flying the lowest profile at PROFILE_USES of the limits). Climbs are left to the
 routes are the polylines (k x 3, start to goal); fit(problem) gives their decision control
 points (one row each), which the PSO puts in part of its initial swarm (pso.route_share).
 )doc")
-      .def(py::init<const Scenario&>(), py::arg("scenario"),
-           py::call_guard<py::gil_scoped_release>())
+      .def(py::init<const Scenario&>(), py::arg("scenario"), py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("need",
                              [](const RouteSeed& r) {
                                switch (r.need()) {
@@ -43,16 +42,19 @@ points (one row each), which the PSO puts in part of its initial swarm (pso.rout
            "decision control points the route's bends call for (never fewer than given)")
       .def("waypoints", &RouteSeed::waypoints, py::arg("given") = 35,
            "waypoints the blocked route calls for (one every ROUTE_SPACING m, never fewer than given)")
-      .def("fit", &RouteSeed::fit, py::arg("problem"),
-           "the routes as decision vectors of problem, one row each")
+      .def("fit", &RouteSeed::fit, py::arg("problem"), "the routes as decision vectors of problem, one row each")
       .def_static("resample", &RouteSeed::resample, py::arg("route"), py::arg("n"))
       .def_readonly_static("DETOUR_TRIGGER", &RouteSeed::kDetourTrigger)
-      .def_property_readonly_static("SLOPE_USES", [](py::object) {
-        return std::vector<double>(std::begin(RouteSeed::kSlopeUses), std::end(RouteSeed::kSlopeUses));
-      })
-      .def_property_readonly_static("PROFILE_USES", [](py::object) {
-        return std::vector<double>(std::begin(RouteSeed::kProfileUses), std::end(RouteSeed::kProfileUses));
-      })
+      .def_property_readonly_static("SLOPE_USES",
+                                    [](py::object) {
+                                      return std::vector<double>(std::begin(RouteSeed::kSlopeUses),
+                                                                 std::end(RouteSeed::kSlopeUses));
+                                    })
+      .def_property_readonly_static("PROFILE_USES",
+                                    [](py::object) {
+                                      return std::vector<double>(std::begin(RouteSeed::kProfileUses),
+                                                                 std::end(RouteSeed::kProfileUses));
+                                    })
       .def_readonly_static("CONTROL_PER_BEND", &RouteSeed::kControlPerBend)
       .def_readonly_static("ROUTE_SPACING", &RouteSeed::kRouteSpacing)
       .def_readonly_static("MAX_ROUTE_WAYPOINTS", &RouteSeed::kMaxRouteWaypoints);

@@ -20,17 +20,16 @@ void bind_scenario(py::module_& m) {
       .def(py::init([](double x_min, double x_max, double y_min, double y_max, double z_max) {
              return MapBounds{x_min, x_max, y_min, y_max, z_max};
            }),
-           py::arg("x_min") = 0.0, py::arg("x_max") = 100.0, py::arg("y_min") = 0.0,
-           py::arg("y_max") = 100.0, py::arg("z_max") = 100.0)
+           py::arg("x_min") = 0.0, py::arg("x_max") = 100.0, py::arg("y_min") = 0.0, py::arg("y_max") = 100.0,
+           py::arg("z_max") = 100.0)
       .def_readwrite("x_min", &MapBounds::x_min)
       .def_readwrite("x_max", &MapBounds::x_max)
       .def_readwrite("y_min", &MapBounds::y_min)
       .def_readwrite("y_max", &MapBounds::y_max)
       .def_readwrite("z_max", &MapBounds::z_max)
       .def("__repr__", [](const MapBounds& b) {
-        return "MapBounds(x=[" + number_str(b.x_min) + ", " + number_str(b.x_max) + "], y=[" +
-               number_str(b.y_min) + ", " + number_str(b.y_max) +
-               "], z_max=" + number_str(b.z_max) + ")";
+        return "MapBounds(x=[" + number_str(b.x_min) + ", " + number_str(b.x_max) + "], y=[" + number_str(b.y_min) +
+               ", " + number_str(b.y_max) + "], z_max=" + number_str(b.z_max) + ")";
       });
 
   py::class_<VehicleLimits>(m, "VehicleLimits", "The vehicle limits of eq. 13-19.")
@@ -63,12 +62,10 @@ to change them, e.g. ``s.radars = s.radars + [Radar([50, 50, 0], 10)]``.
       .def_readwrite("bounds", &Scenario::bounds)
       .def_property(
           "start", [](const Scenario& s) { return hhpso::Vector3(s.start); },
-          [](Scenario& s, const py::handle& p) { s.start = to_point(p, "start"); },
-          "start [x, y, z] (absolute, m)")
+          [](Scenario& s, const py::handle& p) { s.start = to_point(p, "start"); }, "start [x, y, z] (absolute, m)")
       .def_property(
           "goal", [](const Scenario& s) { return hhpso::Vector3(s.goal); },
-          [](Scenario& s, const py::handle& p) { s.goal = to_point(p, "goal"); },
-          "goal [x, y, z] (absolute, m)")
+          [](Scenario& s, const py::handle& p) { s.goal = to_point(p, "goal"); }, "goal [x, y, z] (absolute, m)")
       .def_readwrite("terrain", &Scenario::terrain)
       .def_readwrite("radars", &Scenario::radars)
       .def_readwrite("missiles", &Scenario::missiles)
@@ -90,8 +87,7 @@ to change them, e.g. ``s.radars = s.radars + [Radar([50, 50, 0], 10)]``.
             for (int i = 0; i < 5; ++i) s.weights[static_cast<std::size_t>(i)] = a.at(i);
           },
           "objective weights w1..w5 (eq. 7)")
-      .def("validate", &Scenario::validate,
-           "Raise ValueError (InvalidInput) naming the first bad field.")
+      .def("validate", &Scenario::validate, "Raise ValueError (InvalidInput) naming the first bad field.")
       .def_static(
           "from_json",
           [](const py::handle& text) {
@@ -101,7 +97,8 @@ to change them, e.g. ``s.radars = s.radars + [Radar([50, 50, 0], 10)]``.
           },
           py::arg("text"), "Parse and validate a scenario document (format: docs/scenario-format.md).")
       .def_static(
-          "load", [](const py::object& path) {
+          "load",
+          [](const py::object& path) {
             const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
             py::gil_scoped_release release;
             return Scenario::load(p);
@@ -117,35 +114,32 @@ to change them, e.g. ``s.radars = s.radars + [Radar([50, 50, 0], 10)]``.
             py::gil_scoped_release release;
             s.save(p, frozen);
           },
-          py::arg("path"), py::arg("frozen") = false,
-          "Write atomically (temporary file, then rename).")
+          py::arg("path"), py::arg("frozen") = false, "Write atomically (temporary file, then rename).")
       .def("copy", [](const Scenario& s) { return Scenario(s); })
       .def("__copy__", [](const Scenario& s) { return Scenario(s); })
-      .def("__deepcopy__", [](const Scenario& s, py::dict) { return Scenario(s); },
-           py::arg("memo"))
+      .def(
+          "__deepcopy__", [](const Scenario& s, py::dict) { return Scenario(s); }, py::arg("memo"))
       .def(py::pickle([](const Scenario& s) { return s.to_json(false, -1); },
                       [](const std::string& text) { return Scenario::from_json(text); }))
       .def("__repr__", [](const Scenario& s) {
         std::ostringstream o;
-        o << "Scenario('" << s.name << "', " << s.radars.size() << " radars, "
-          << s.missiles.size() << " missiles, " << s.no_fly_zones.size() << " no-fly zones, "
-          << (s.terrain.is_flat() ? "flat" : "rugged") << " terrain)";
+        o << "Scenario('" << s.name << "', " << s.radars.size() << " radars, " << s.missiles.size() << " missiles, "
+          << s.no_fly_zones.size() << " no-fly zones, " << (s.terrain.is_flat() ? "flat" : "rugged") << " terrain)";
         return o.str();
       });
 
-  m.def("write_file_atomically", &hhpso::write_file_atomically, py::arg("path"),
-        py::arg("text"), py::call_guard<py::gil_scoped_release>(),
-        "Write text to path whole or not at all (temporary file + rename).");
+  m.def("write_file_atomically", &hhpso::write_file_atomically, py::arg("path"), py::arg("text"),
+        py::call_guard<py::gil_scoped_release>(), "Write text to path whole or not at all (temporary file + rename).");
 
-  py::class_<GeneratorOptions>(m, "GeneratorOptions",
-                               "How to draw a random scenario of the paper's kind.")
+  py::class_<GeneratorOptions>(m, "GeneratorOptions", "How to draw a random scenario of the paper's kind.")
       .def(py::init([](const py::handle& radars, const py::handle& missiles, const py::handle& no_fly_zones,
                        bool rugged, const py::handle& seed, double threat_range, double start_goal_clearance,
                        const std::string& name) {
              GeneratorOptions o;
              o.radars = static_cast<int>(to_integer(radars, "radars", 0, hhpso::Limits::kMaxRadars));
              o.missiles = static_cast<int>(to_integer(missiles, "missiles", 0, hhpso::Limits::kMaxMissiles));
-             o.no_fly_zones = static_cast<int>(to_integer(no_fly_zones, "no_fly_zones", 0, hhpso::Limits::kMaxNoFlyZones));
+             o.no_fly_zones =
+                 static_cast<int>(to_integer(no_fly_zones, "no_fly_zones", 0, hhpso::Limits::kMaxNoFlyZones));
              o.rugged = rugged;
              if (PyBool_Check(seed.ptr()) || !py::isinstance<py::int_>(seed) || seed < py::int_(0) ||
                  seed > py::int_(std::numeric_limits<std::uint64_t>::max()))
@@ -157,10 +151,8 @@ to change them, e.g. ``s.radars = s.radars + [Radar([50, 50, 0], 10)]``.
              return o;
            }),
            py::kw_only(), py::arg("radars") = GeneratorOptions{}.radars,
-           py::arg("missiles") = GeneratorOptions{}.missiles,
-           py::arg("no_fly_zones") = GeneratorOptions{}.no_fly_zones,
-           py::arg("rugged") = GeneratorOptions{}.rugged,
-           py::arg("seed") = GeneratorOptions{}.seed,
+           py::arg("missiles") = GeneratorOptions{}.missiles, py::arg("no_fly_zones") = GeneratorOptions{}.no_fly_zones,
+           py::arg("rugged") = GeneratorOptions{}.rugged, py::arg("seed") = GeneratorOptions{}.seed,
            py::arg("threat_range") = GeneratorOptions{}.threat_range,
            py::arg("start_goal_clearance") = GeneratorOptions{}.start_goal_clearance,
            py::arg("name") = GeneratorOptions{}.name)
@@ -175,13 +167,12 @@ to change them, e.g. ``s.radars = s.radars + [Radar([50, 50, 0], 10)]``.
       .def("__repr__", [](const GeneratorOptions& o) {
         std::ostringstream s;
         s << "GeneratorOptions(radars=" << o.radars << ", missiles=" << o.missiles
-          << ", no_fly_zones=" << o.no_fly_zones << ", rugged=" << (o.rugged ? "True" : "False")
-          << ", seed=" << o.seed << ", name='" << o.name << "')";
+          << ", no_fly_zones=" << o.no_fly_zones << ", rugged=" << (o.rugged ? "True" : "False") << ", seed=" << o.seed
+          << ", name='" << o.name << "')";
         return s.str();
       });
 
-  m.def("generate_scenario", &hhpso::generate_scenario, py::arg("options"),
-        py::call_guard<py::gil_scoped_release>(),
+  m.def("generate_scenario", &hhpso::generate_scenario, py::arg("options"), py::call_guard<py::gil_scoped_release>(),
         "Draw a random scenario of the paper's kind; the same options give the same scenario.");
   m.def("paper_scenario_options", &hhpso::paper_scenario_options, py::arg("k"),
         "Generator options of the paper's scenario k (1..4), from fixed seeds.");

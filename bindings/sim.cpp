@@ -112,8 +112,7 @@ hhpso::FlightReport fly_with_callback(hhpso::Simulator& sim, const Timed& trajec
     py::gil_scoped_release release;
     if constexpr (std::is_same_v<Timed, hhpso::Trajectory>)
       r = on ? sim.fly_on(trajectory, hook) : sim.fly(trajectory, hook);
-    else
-      r = sim.fly(trajectory, hook);
+    else r = sim.fly(trajectory, hook);
   }
   if (failure) throw std::move(*failure);
   return r;
@@ -152,11 +151,14 @@ position, velocity (vehicle metres), quaternion (w x y z, body to world), body_r
 motor_speeds (rad/s), reference (the trajectory's position), tracking_error, wind (gusts
 included, m/s). to_dict(): the same as a dict of arrays.)doc");
   FlightHistory::visit_series([&history](const char* name, auto member) { history.def_readonly(name, member); });
-  history.def("to_dict", [](const FlightHistory& h) {
-    py::dict d;
-    FlightHistory::visit_series([&](const char* name, auto member) { d[name] = py::cast(h.*member); });
-    return d;
-  }, "The series as a dict of numpy arrays (copies), in the CSV's order.");
+  history.def(
+      "to_dict",
+      [](const FlightHistory& h) {
+        py::dict d;
+        FlightHistory::visit_series([&](const char* name, auto member) { d[name] = py::cast(h.*member); });
+        return d;
+      },
+      "The series as a dict of numpy arrays (copies), in the CSV's order.");
 
   py::class_<FlightReport>(m, "FlightReport", R"doc(
 How a flight went (lengths in the vehicle's metres unless named _scenario): outcome (an
@@ -193,8 +195,8 @@ form, with units in the keys (flight_time_s, ...), without the history.)doc")
       .def("to_dict", &fields_dict<FlightReport>, "The JSON form as a dict (without the history).")
       .def("to_json", &FlightReport::to_json, py::arg("indent") = 2, "The JSON form (without the history).")
       .def("__repr__", [](const FlightReport& r) {
-        return "FlightReport(" + FlightReport::outcome_name(r.outcome) + ", flight_time=" +
-               std::to_string(r.flight_time) + ")";
+        return "FlightReport(" + FlightReport::outcome_name(r.outcome) +
+               ", flight_time=" + std::to_string(r.flight_time) + ")";
       });
 
   py::class_<FlightExposure>(m, "FlightExposure", R"doc(
@@ -209,8 +211,7 @@ world box), exposure_points (the waypoints reached). to_dict(): the JSON form.)d
       .def_readonly("exposure_points", &FlightExposure::exposure_points)
       .def("to_dict", &fields_dict<FlightExposure>, "The fields as a dict.");
   m.def(
-      "waypoint_times",
-      [](const hhpso::Trajectory& trajectory, int n) { return hhpso::waypoint_times(trajectory, n); },
+      "waypoint_times", [](const hhpso::Trajectory& trajectory, int n) { return hhpso::waypoint_times(trajectory, n); },
       py::arg("trajectory"), py::arg("waypoints"),
       "When the trajectory passes a plan's n waypoints: the times it reaches the B-spline "
       "parameters u_i = i / (n - 1) they are sampled at.");
@@ -277,8 +278,8 @@ raises ValueError before any step.)doc")
                        const std::string& controller, std::shared_ptr<hhpso::CancelToken> cancel) {
              const GustArgs extra{gust_intensity, gust_time_constant, as_seed(gust_seed, "gust_seed"), controller,
                                   std::move(cancel)};
-             return std::make_unique<Simulator>(scenario, vehicle, scale,
-                                                sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra));
+             return std::make_unique<Simulator>(
+                 scenario, vehicle, scale, sim_options(step, history_rate, wind, settle_time, goal_tolerance, extra));
            }),
            py::arg("scenario"), py::arg("vehicle"), py::arg("scale"), py::arg("step") = 0.001,
            py::arg("history_rate") = 100.0, py::arg("wind") = py::none(), py::arg("settle_time") = 1.0,
@@ -306,11 +307,13 @@ raises ValueError before any step.)doc")
           py::arg("trajectory"), py::arg("callback") = py::none(), py::arg("callback_rate") = 50.0,
           "Fly the trajectory on from the current state (no reset). Returns a FlightReport.")
       .def(
-          "check_start", [](const Simulator& sim, const hhpso::Vector3& at) { sim.check_start(at); }, py::arg("position"),
+          "check_start", [](const Simulator& sim, const hhpso::Vector3& at) { sim.check_start(at); },
+          py::arg("position"),
           "ValueError saying why a flight may not start at `position` (vehicle metres): off the map, under the "
           "terrain, in a zone; what fly() and fly_on() check before any step.")
-      .def("state", [](const Simulator& sim) { return state_dict(sim); },
-           "The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.")
+      .def(
+          "state", [](const Simulator& sim) { return state_dict(sim); },
+          "The current state: position, velocity, quaternion (w x y z), body_rates, motor_speeds.")
       .def_property_readonly("scale", &Simulator::scale)
       .def_property_readonly("controller", &Simulator::controller_type, "se3 or mellinger: the controller that flies")
       .def_property_readonly("hover_rotor_speed", &Simulator::hover_rotor_speed);

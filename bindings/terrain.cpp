@@ -1,7 +1,7 @@
 // Bindings of hhpso/terrain.hpp: PerlinLayer, Terrain.
 
-#include "common.hpp"
 #include "hhpso/terrain.hpp"
+#include "common.hpp"
 
 namespace hhpso_py {
 
@@ -10,15 +10,12 @@ using hhpso::Terrain;
 
 void bind_terrain(py::module_& m) {
   py::class_<PerlinLayer>(m, "PerlinLayer", "One octave of Perlin noise.")
-      .def(py::init([](double frequency, double amplitude) {
-             return PerlinLayer{frequency, amplitude};
-           }),
+      .def(py::init([](double frequency, double amplitude) { return PerlinLayer{frequency, amplitude}; }),
            py::arg("frequency"), py::arg("amplitude"))
       .def_readwrite("frequency", &PerlinLayer::frequency, "cycles per metre")
       .def_readwrite("amplitude", &PerlinLayer::amplitude, "metres")
       .def("__repr__", [](const PerlinLayer& l) {
-        return "PerlinLayer(frequency=" + number_str(l.frequency) +
-               ", amplitude=" + number_str(l.amplitude) + ")";
+        return "PerlinLayer(frequency=" + number_str(l.frequency) + ", amplitude=" + number_str(l.amplitude) + ")";
       });
 
   py::class_<Terrain> terrain(m, "Terrain", R"doc(
@@ -34,20 +31,17 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
       .value("Grid", Terrain::Source::Grid);
 
   terrain.def(py::init<>())
-      .def_static("flat", &Terrain::flat, py::arg("x0"), py::arg("y0"), py::arg("width"),
-                  py::arg("depth"), py::arg("spacing") = 1.0,
-                  "Flat ground at z = 0 over [x0, x0 + width] x [y0, y0 + depth].")
-      .def_static("perlin", &Terrain::perlin, py::arg("x0"), py::arg("y0"), py::arg("width"),
-                  py::arg("depth"), py::arg("spacing"), py::arg("layers"), py::arg("seed"),
-                  py::call_guard<py::gil_scoped_release>(),
+      .def_static("flat", &Terrain::flat, py::arg("x0"), py::arg("y0"), py::arg("width"), py::arg("depth"),
+                  py::arg("spacing") = 1.0, "Flat ground at z = 0 over [x0, x0 + width] x [y0, y0 + depth].")
+      .def_static("perlin", &Terrain::perlin, py::arg("x0"), py::arg("y0"), py::arg("width"), py::arg("depth"),
+                  py::arg("spacing"), py::arg("layers"), py::arg("seed"), py::call_guard<py::gil_scoped_release>(),
                   "Sum of Perlin layers from a seed, shifted so the lowest node is at 0.")
       .def_static(
           "from_grid",
           [](double x0, double y0, double spacing, const py::handle& heights) {
             Array a = as_array(heights, "heights");
             if (a.ndim() != 2)
-              throw py::value_error("heights must be a 2-D array (rows along y), got shape " +
-                                    shape_str(a));
+              throw py::value_error("heights must be a 2-D array (rows along y), got shape " + shape_str(a));
             require_finite(a.data(), a.shape(0), a.shape(1), "heights");
             Eigen::MatrixXd h(a.shape(0), a.shape(1));
             for (py::ssize_t k = 0; k < a.shape(0); ++k)
@@ -69,8 +63,7 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
           [](const Terrain& t, const py::handle& points) {
             Array a = as_array(points, "points");
             if (a.ndim() != 2 || (a.shape(1) != 2 && a.shape(1) != 3))
-              throw py::value_error("points must be a (k, 3) or (k, 2) array, got shape " +
-                                    shape_str(a));
+              throw py::value_error("points must be a (k, 3) or (k, 2) array, got shape " + shape_str(a));
             const py::ssize_t k = a.shape(0), c = a.shape(1);
             require_finite(a.data(), k, c, "points");
             hhpso::Points p = hhpso::Points::Zero(k, 3);
@@ -87,12 +80,12 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
             return h;
           },
           py::arg("points"), "Heights under many points ((k, 3) or (k, 2); z is ignored).")
-      .def("min_clearance_along",
-           [](const Terrain& t, const py::handle& a, const py::handle& b) {
-             return t.min_clearance_along(to_point(a, "a"), to_point(b, "b"));
-           },
-           py::arg("a"), py::arg("b"),
-           "Lowest clearance z - height along the straight segment a -> b (exact).")
+      .def(
+          "min_clearance_along",
+          [](const Terrain& t, const py::handle& a, const py::handle& b) {
+            return t.min_clearance_along(to_point(a, "a"), to_point(b, "b"));
+          },
+          py::arg("a"), py::arg("b"), "Lowest clearance z - height along the straight segment a -> b (exact).")
       .def_property_readonly("source", &Terrain::source)
       .def_property_readonly("is_flat", &Terrain::is_flat)
       .def_property_readonly("x0", &Terrain::x0)
@@ -108,8 +101,7 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
       .def_property_readonly(
           "xs",
           [](const Terrain& t) {
-            return Eigen::VectorXd(Eigen::VectorXd::LinSpaced(t.cols(), 0.0,
-                                                              static_cast<double>(t.cols() - 1)) *
+            return Eigen::VectorXd(Eigen::VectorXd::LinSpaced(t.cols(), 0.0, static_cast<double>(t.cols() - 1)) *
                                        t.spacing() +
                                    Eigen::VectorXd::Constant(t.cols(), t.x0()));
           },
@@ -117,8 +109,7 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
       .def_property_readonly(
           "ys",
           [](const Terrain& t) {
-            return Eigen::VectorXd(Eigen::VectorXd::LinSpaced(t.rows(), 0.0,
-                                                              static_cast<double>(t.rows() - 1)) *
+            return Eigen::VectorXd(Eigen::VectorXd::LinSpaced(t.rows(), 0.0, static_cast<double>(t.rows() - 1)) *
                                        t.spacing() +
                                    Eigen::VectorXd::Constant(t.rows(), t.y0()));
           },
@@ -136,8 +127,8 @@ diagonal from (x_l, y_k) to (x_{l+1}, y_{k+1}); points outside are clamped to th
                           : t.source() == Terrain::Source::Perlin ? "perlin"
                                                                   : "grid";
         std::ostringstream s;
-        s << "Terrain(" << src << ", " << t.cols() << "x" << t.rows() << " nodes, spacing "
-          << t.spacing() << ", heights " << t.min_height() << ".." << t.max_height() << ")";
+        s << "Terrain(" << src << ", " << t.cols() << "x" << t.rows() << " nodes, spacing " << t.spacing()
+          << ", heights " << t.min_height() << ".." << t.max_height() << ")";
         return s.str();
       });
 }

@@ -1,8 +1,8 @@
 // Bindings of hhpso/threats.hpp: RadarModel, Radar, Missile and the probabilities of eq. 1-2.
 
+#include "hhpso/threats.hpp"
 #include "common.hpp"
 #include "hhpso/error.hpp"
-#include "hhpso/threats.hpp"
 
 namespace hhpso_py {
 
@@ -36,23 +36,19 @@ static void bind_site(py::module_& m, const char* name, const char* doc) {
            py::arg("position"), py::arg("range") = 10.0)
       .def_property(
           "position", [](const Site& s) { return hhpso::Vector3(s.position); },
-          [](Site& s, const py::handle& p) { s.position = to_point(p, "position"); },
-          "site centre [x, y, z] (m)")
+          [](Site& s, const py::handle& p) { s.position = to_point(p, "position"); }, "site centre [x, y, z] (m)")
       .def_property(
-          "range", [](const Site& s) { return s.range; },
-          [](Site& s, const py::handle& r) { s.range = site_range(r); }, "range R (m)")
+          "range", [](const Site& s) { return s.range; }, [](Site& s, const py::handle& r) { s.range = site_range(r); },
+          "range R (m)")
       .def("__repr__", [name](const Site& s) {
-        return std::string(name) + "(position=[" + number_str(s.position.x()) + ", " +
-               number_str(s.position.y()) + ", " + number_str(s.position.z()) +
-               "], range=" + number_str(s.range) + ")";
+        return std::string(name) + "(position=[" + number_str(s.position.x()) + ", " + number_str(s.position.y()) +
+               ", " + number_str(s.position.z()) + "], range=" + number_str(s.range) + ")";
       });
 }
 
 void bind_threats(py::module_& m) {
   py::class_<RadarModel>(m, "RadarModel", "Radar parameters of eq. 1 (sigma in m^2).")
-      .def(py::init([](double sigma, double zeta1, double zeta2) {
-             return RadarModel{sigma, zeta1, zeta2};
-           }),
+      .def(py::init([](double sigma, double zeta1, double zeta2) { return RadarModel{sigma, zeta1, zeta2}; }),
            py::arg("sigma") = RadarModel{}.sigma, py::arg("zeta1") = RadarModel{}.zeta1,
            py::arg("zeta2") = RadarModel{}.zeta2)
       .def_readwrite("sigma", &RadarModel::sigma, "radar cross-section (m^2)")
@@ -66,8 +62,7 @@ void bind_threats(py::module_& m) {
   bind_site<Radar>(m, "Radar", "A ground radar site (eq. 1).");
   bind_site<Missile>(m, "Missile", "A ground missile site (eq. 2).");
 
-  m.def("radar_probability",
-        py::vectorize([](double d, double range, RadarModel model) {
+  m.def("radar_probability", py::vectorize([](double d, double range, RadarModel model) {
           check_distance(d, range);
           if (!(model.sigma >= hhpso::Limits::kMinSigma && model.sigma <= hhpso::Limits::kMaxSigma) ||
               !(model.zeta1 > 0 && model.zeta1 <= hhpso::Limits::kMaxZeta1) ||
@@ -77,13 +72,11 @@ void bind_threats(py::module_& m) {
         }),
         py::arg("d"), py::arg("range"), py::arg("model") = RadarModel{},
         "Eq. 1: detection probability at 3-D distance d (vectorized over d and range).");
-  m.def("missile_probability",
-        py::vectorize([](double d, double range) {
+  m.def("missile_probability", py::vectorize([](double d, double range) {
           check_distance(d, range);
           return hhpso::missile_probability(std::min(d, 2 * range), range);
         }),
-        py::arg("d"), py::arg("range"),
-        "Eq. 2: kill probability at 3-D distance d (vectorized over d and range).");
+        py::arg("d"), py::arg("range"), "Eq. 2: kill probability at 3-D distance d (vectorized over d and range).");
 }
 
 }  // namespace hhpso_py

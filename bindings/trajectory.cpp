@@ -1,11 +1,11 @@
 // Bindings of hhpso/vehicle_profile.hpp, hhpso/trajectory.hpp, hhpso/polynomial_trajectory.hpp and
 // hhpso/motion_peaks.hpp: VehicleProfile, Trajectory, PolynomialTrajectory, MotionPeaks.
 
+#include "hhpso/trajectory.hpp"
 #include "common.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/motion_peaks.hpp"
 #include "hhpso/polynomial_trajectory.hpp"
-#include "hhpso/trajectory.hpp"
 #include "hhpso/vehicle_profile.hpp"
 
 namespace hhpso_py {
@@ -13,8 +13,8 @@ namespace hhpso_py {
 using hhpso::MotionPeaks;
 using hhpso::PolynomialTrajectory;
 using hhpso::Trajectory;
-using hhpso::TrajectoryTiming;
 using hhpso::TrajectorySamples;
+using hhpso::TrajectoryTiming;
 using hhpso::VehicleProfile;
 
 namespace {
@@ -60,14 +60,15 @@ column and the value for a duration <= 0 or a non-finite number. The simulator f
           py::arg("duration"), py::arg("coefficients"),
           "What is wrong with one piece (its duration and 32 coefficients), named by the CSV's "
           "column, or '' when nothing is: the one check of a piece.")
-      .def_property_readonly_static("COLUMNS",
-                                    [](const py::object&) {
-                                      std::vector<std::string> names;
-                                      for (int j = 0; j < PolynomialTrajectory::kCoefficients; ++j)
-                                        names.push_back(PolynomialTrajectory::column_name(j));
-                                      return names;
-                                    },
-                                    "The coefficient columns, x^0 .. yaw^7.")
+      .def_property_readonly_static(
+          "COLUMNS",
+          [](const py::object&) {
+            std::vector<std::string> names;
+            for (int j = 0; j < PolynomialTrajectory::kCoefficients; ++j)
+              names.push_back(PolynomialTrajectory::column_name(j));
+            return names;
+          },
+          "The coefficient columns, x^0 .. yaw^7.")
       .def_property_readonly("pieces", &PolynomialTrajectory::pieces)
       .def_property_readonly("duration", &PolynomialTrajectory::duration, "s")
       .def_property_readonly("durations", [](const PolynomialTrajectory& p) { return Eigen::VectorXd(p.durations()); })
@@ -109,8 +110,7 @@ column and the value for a duration <= 0 or a non-finite number. The simulator f
           "The reference at each time, as Trajectory.sample gives it: t, position, velocity, "
           "acceleration, jerk (n, 3), yaw (wrapped to [-pi, pi]), yaw_rate (n,).")
       .def("__repr__", [](const PolynomialTrajectory& p) {
-        return "<PolynomialTrajectory: " + std::to_string(p.pieces()) + " pieces, " + number_str(p.duration()) +
-               " s>";
+        return "<PolynomialTrajectory: " + std::to_string(p.pieces()) + " pieces, " + number_str(p.duration()) + " s>";
       });
 }
 
@@ -153,12 +153,15 @@ ones are VehicleProfile.builtin("generic") and VehicleProfile.builtin("crazyflie
           },
           "The jerk limit (m/s^3), or None when the profile gives none.")
       .def_readonly("sources", &VehicleProfile::sources)
-      .def_property_readonly("has_body", [](const VehicleProfile& p) { return p.has_body; },
-                             "Whether it has the body and controller sections a simulation needs.")
-      .def_property_readonly("collision_radius", [](const VehicleProfile& p) { return p.body.collision_radius; },
-                             "The radius of the sphere that collides in the simulator (m; 0 without a body).")
-      .def_property_readonly("controller_type", [](const VehicleProfile& p) { return p.controller.type; },
-                             "The controller the profile flies with: se3 or mellinger.")
+      .def_property_readonly(
+          "has_body", [](const VehicleProfile& p) { return p.has_body; },
+          "Whether it has the body and controller sections a simulation needs.")
+      .def_property_readonly(
+          "collision_radius", [](const VehicleProfile& p) { return p.body.collision_radius; },
+          "The radius of the sphere that collides in the simulator (m; 0 without a body).")
+      .def_property_readonly(
+          "controller_type", [](const VehicleProfile& p) { return p.controller.type; },
+          "The controller the profile flies with: se3 or mellinger.")
       .def_static("from_json", &VehicleProfile::from_json, py::arg("text"))
       .def_static("load", &VehicleProfile::load, py::arg("path"))
       .def_static("builtin", &VehicleProfile::builtin, py::arg("name"))
@@ -167,9 +170,8 @@ ones are VehicleProfile.builtin("generic") and VehicleProfile.builtin("crazyflie
                   "A built-in profile by name, else a profile JSON file.")
       .def("to_json", &VehicleProfile::to_json, py::arg("indent") = 2)
       .def("__repr__", [](const VehicleProfile& p) {
-        return "VehicleProfile('" + p.name + "', v_max=" + number_str(p.v_max) + ", a_max=" +
-               number_str(p.a_max) + ", yaw_rate_max=" + number_str(p.yaw_rate_max) +
-               ", scale=" + number_str(p.scale) + ")";
+        return "VehicleProfile('" + p.name + "', v_max=" + number_str(p.v_max) + ", a_max=" + number_str(p.a_max) +
+               ", yaw_rate_max=" + number_str(p.yaw_rate_max) + ", scale=" + number_str(p.scale) + ")";
       });
 
   py::class_<Trajectory>(m, "Trajectory", R"doc(
@@ -243,16 +245,17 @@ position, velocity, acceleration, jerk (n, 3), yaw, yaw_rate (n,).
           },
           py::arg("rate_hz"), "Samples at t = 0, 1/rate, ... and at the duration.")
       .def("parameter", &Trajectory::parameter, py::arg("t"), "The B-spline parameter reached at time t.")
-      .def_property_readonly("node_times", [](const Trajectory& t) { return Eigen::VectorXd(t.node_times()); },
-                             "times of the timing grid's nodes")
+      .def_property_readonly(
+          "node_times", [](const Trajectory& t) { return Eigen::VectorXd(t.node_times()); },
+          "times of the timing grid's nodes")
       .def_property_readonly("node_parameters",
                              [](const Trajectory& t) { return Eigen::VectorXd(t.node_parameters()); })
       .def_property_readonly("node_arc_lengths",
                              [](const Trajectory& t) { return Eigen::VectorXd(t.node_arc_lengths()); })
       .def_property_readonly("node_speeds", &Trajectory::node_speeds)
       .def("__repr__", [](const Trajectory& t) {
-        return "<Trajectory " + t.vehicle().name + ": " + number_str(t.length()) + " m in " +
-               number_str(t.duration()) + " s>";
+        return "<Trajectory " + t.vehicle().name + ": " + number_str(t.length()) + " m in " + number_str(t.duration()) +
+               " s>";
       });
 
   py::class_<MotionPeaks>(m, "MotionPeaks", R"doc(
@@ -269,26 +272,29 @@ slowing the motion uniformly in time brings them within.
       .def_readonly("yaw_rate", &MotionPeaks::yaw_rate)
       .def("worst_ratio", &MotionPeaks::worst_ratio, py::arg("vehicle"), py::arg("total_acceleration_cap") = false)
       .def("time_stretch", &MotionPeaks::time_stretch, py::arg("vehicle"), py::arg("total_acceleration_cap") = false)
-      .def("to_dict", [](const MotionPeaks& p) {
-        py::dict d;
-        d["speed"] = p.speed;
-        d["tangential_acceleration"] = p.tangential_acceleration;
-        d["normal_acceleration"] = p.normal_acceleration;
-        d["acceleration"] = p.acceleration;
-        d["jerk"] = p.jerk;
-        d["yaw_rate"] = p.yaw_rate;
-        return d;
-      })
+      .def("to_dict",
+           [](const MotionPeaks& p) {
+             py::dict d;
+             d["speed"] = p.speed;
+             d["tangential_acceleration"] = p.tangential_acceleration;
+             d["normal_acceleration"] = p.normal_acceleration;
+             d["acceleration"] = p.acceleration;
+             d["jerk"] = p.jerk;
+             d["yaw_rate"] = p.yaw_rate;
+             return d;
+           })
       .def("__repr__", [](const MotionPeaks& p) {
-        return "MotionPeaks(speed=" + number_str(p.speed) + ", tangential_acceleration=" +
-               number_str(p.tangential_acceleration) + ", normal_acceleration=" + number_str(p.normal_acceleration) +
+        return "MotionPeaks(speed=" + number_str(p.speed) +
+               ", tangential_acceleration=" + number_str(p.tangential_acceleration) +
+               ", normal_acceleration=" + number_str(p.normal_acceleration) +
                ", acceleration=" + number_str(p.acceleration) + ", jerk=" + number_str(p.jerk) +
                ", yaw_rate=" + number_str(p.yaw_rate) + ")";
       });
 
   m.def(
       "motion_peaks",
-      [](const py::handle& velocity, const py::handle& acceleration, const py::handle& jerk, const py::handle& yaw_rate) {
+      [](const py::handle& velocity, const py::handle& acceleration, const py::handle& jerk,
+         const py::handle& yaw_rate) {
         const hhpso::Points v = to_points(velocity, "velocity", 0), a = to_points(acceleration, "acceleration", 0);
         const hhpso::Points j = jerk.is_none() ? hhpso::Points(0, 3) : to_points(jerk, "jerk", 0);
         Eigen::VectorXd w;
@@ -305,8 +311,8 @@ slowing the motion uniformly in time brings them within.
   m.def(
       "motion_components",
       [](const py::handle& velocity, const py::handle& acceleration) {
-        const auto c = hhpso::motion_components(to_points(velocity, "velocity", 0),
-                                                to_points(acceleration, "acceleration", 0));
+        const auto c =
+            hhpso::motion_components(to_points(velocity, "velocity", 0), to_points(acceleration, "acceleration", 0));
         py::dict d;
         d["speed"] = c.speed;
         d["tangential"] = c.tangential;

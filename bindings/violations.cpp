@@ -1,8 +1,8 @@
 // Bindings of hhpso/violations.hpp: ViolationKind, Violation, ConstraintTerms and the
 // functions that list a path's (or a world's) violations.
 
-#include "common.hpp"
 #include "hhpso/violations.hpp"
+#include "common.hpp"
 
 namespace hhpso_py {
 
@@ -48,8 +48,9 @@ GlideDistance (no path can be strictly successful). `key` is its short name.)doc
       .value("GoalClearance", ViolationKind::GoalClearance)
       .value("ClimbDistance", ViolationKind::ClimbDistance)
       .value("GlideDistance", ViolationKind::GlideDistance)
-      .def_property_readonly("key", [](ViolationKind k) { return hhpso::violation_kind_name(k); },
-                             "the short name: climb, glide, turn, altitude, zone_waypoint, ...");
+      .def_property_readonly(
+          "key", [](ViolationKind k) { return hhpso::violation_kind_name(k); },
+          "the short name: climb, glide, turn, altitude, zone_waypoint, ...");
 
   py::class_<Violation>(m, "Violation", R"doc(
 One broken constraint where it breaks: `kind`, `index` (the segment i -> i + 1 or the
@@ -95,8 +96,9 @@ exact segment-zone test). The largest of each is the evaluation's g.)doc")
                     "per zone k, its index in the scenario file (violations name zones by it)")
       .def_readonly("h_safe", &ConstraintTerms::h_safe)
       .def_readonly("theta_max", &ConstraintTerms::theta_max)
-      .def("violations", [](const ConstraintTerms& t) { return hhpso::violations(t); },
-           "The violations these terms hold (as violations() of the path).");
+      .def(
+          "violations", [](const ConstraintTerms& t) { return hhpso::violations(t); },
+          "The violations these terms hold (as violations() of the path).");
 
   m.def(
       "constraint_terms",

@@ -13,12 +13,9 @@ constexpr double kPi = 3.14159265358979323846;
 /// normals, which is exact for a convex polygon).
 double footprint_width(const NoFlyZone& zone) {
   switch (zone.shape()) {
-    case NoFlyZone::Shape::Cylinder:
-      return 2.0 * zone.radius();
-    case NoFlyZone::Shape::Box:
-      return std::min(zone.length(), zone.width());
-    case NoFlyZone::Shape::Polygon:
-      break;
+    case NoFlyZone::Shape::Cylinder: return 2.0 * zone.radius();
+    case NoFlyZone::Shape::Box: return std::min(zone.length(), zone.width());
+    case NoFlyZone::Shape::Polygon: break;
   }
   const Eigen::MatrixX2d& v = zone.vertices();
   const Eigen::Index k = v.rows();
@@ -68,15 +65,13 @@ AutoSize::Scale AutoSize::scale(const Scenario& scenario) {
   if (slope > 0) out.required_horizontal = std::abs(dz) / slope;
   const double horizontal = std::max(out.straight_horizontal, out.required_horizontal);
   out.path_length = std::hypot(horizontal, dz);
-  for (const NoFlyZone& zone : scenario.no_fly_zones)
-    out.zone_width = std::min(out.zone_width, footprint_width(zone));
+  for (const NoFlyZone& zone : scenario.no_fly_zones) out.zone_width = std::min(out.zone_width, footprint_width(zone));
   out.terrain_feature = terrain_feature(scenario.terrain);
   return out;
 }
 
 int AutoSize::waypoints(const Scale& scale, int floor) {
-  const double longest = std::min(kZoneFraction * scale.zone_width,
-                                  kTerrainFraction * scale.terrain_feature);
+  const double longest = std::min(kZoneFraction * scale.zone_width, kTerrainFraction * scale.terrain_feature);
   if (!std::isfinite(longest) || !(longest > 0)) return floor;
   const double needed = std::ceil(scale.path_length / longest) + 1.0;
   const int cap = std::max(floor, kMaxWaypoints);

@@ -23,8 +23,8 @@ BoundsHandling bounds_handling_from_string(const std::string& name) {
   throw InvalidInput("bounds must be one of clamp, reflect, random, got '" + name + "'");
 }
 
-void enforce_bounds(double* x, double* v, const double* lower, const double* upper, int dim,
-                    BoundsHandling handling, std::mt19937_64& rng) {
+void enforce_bounds(double* x, double* v, const double* lower, const double* upper, int dim, BoundsHandling handling,
+                    std::mt19937_64& rng) {
   for (int d = 0; d < dim; ++d) {
     const double lo = lower[d], hi = upper[d];
     double xd = x[d];

@@ -14,8 +14,8 @@ BSpline::BSpline(int control_points, int waypoints) {
   if (control_points < kDegree + 1)
     throw InvalidInput("control_points (including S and T) must be >= 4, got " + std::to_string(control_points));
   if (control_points > Limits::kMaxControlPoints + 2)
-    throw InvalidInput("control_points (including S and T) must be <= " + std::to_string(Limits::kMaxControlPoints + 2) +
-                       ", got " + std::to_string(control_points));
+    throw InvalidInput("control_points (including S and T) must be <= " +
+                       std::to_string(Limits::kMaxControlPoints + 2) + ", got " + std::to_string(control_points));
   if (waypoints < 2) throw InvalidInput("waypoints must be >= 2, got " + std::to_string(waypoints));
   if (waypoints > Limits::kMaxWaypoints)
     throw InvalidInput("waypoints must be <= " + std::to_string(Limits::kMaxWaypoints) + ", got " +
@@ -87,7 +87,7 @@ double BSpline::basis_function(const Eigen::VectorXd& knots, int j, int k, doubl
   double value = 0.0;
   const double d1 = knots[j + k] - knots[j];
   const double d2 = knots[j + k + 1] - knots[j + 1];
-  if (d1 > 0) value += (t - knots[j]) / d1 * basis_function(knots, j, k - 1, t);      // 0/0 = 0
+  if (d1 > 0) value += (t - knots[j]) / d1 * basis_function(knots, j, k - 1, t);  // 0/0 = 0
   if (d2 > 0) value += (knots[j + k + 1] - t) / d2 * basis_function(knots, j + 1, k - 1, t);
   return value;
 }
@@ -127,7 +127,7 @@ struct BSpline::Kernels {
   }
 #if defined(HHPSO_X86_DISPATCH)
   __attribute__((target("avx2"))) static void avx2(const BSpline& s, const double* control, int stride, int count,
-                                                    double* out) {
+                                                   double* out) {
     s.evaluate_lanes<false>(control, stride, count, out);
   }
 #endif
@@ -135,8 +135,8 @@ struct BSpline::Kernels {
 
 void BSpline::evaluate_batch(const double* control, int stride, int count, double* out) const {
   if (count < 0 || stride < count)
-    throw InvalidInput("evaluate_batch needs 0 <= count <= stride, got count " + std::to_string(count) +
-                       ", stride " + std::to_string(stride));
+    throw InvalidInput("evaluate_batch needs 0 <= count <= stride, got count " + std::to_string(count) + ", stride " +
+                       std::to_string(stride));
 #if defined(HHPSO_X86_DISPATCH)
   if (active_isa() == Isa::Avx2) return Kernels::avx2(*this, control, stride, count, out);
 #endif
@@ -148,8 +148,7 @@ Points BSpline::derivatives(const Points& control, double u, int order) const {
     throw InvalidInput("control points must have " + std::to_string(control_points()) + " rows, got " +
                        std::to_string(control.rows()));
   if (order < 0 || order > kDegree)
-    throw InvalidInput("derivative order must be in 0.." + std::to_string(kDegree) + ", got " +
-                       std::to_string(order));
+    throw InvalidInput("derivative order must be in 0.." + std::to_string(kDegree) + ", got " + std::to_string(order));
   if (!std::isfinite(u)) throw InvalidInput("parameter u must be finite");
   Points out(order + 1, 3);
   derivatives(control.data(), u, order, out.data());

@@ -12,8 +12,8 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 
 #include "fcl_distance.hpp"
 #include "hhpso/error.hpp"
@@ -41,10 +41,8 @@ void check_query_point(const Vector3& p, const char* name) {
 std::shared_ptr<fcl::CollisionGeometryd> prism_geometry(const NoFlyZone& zone) {
   const double height = clipped_z_max(zone) - clipped_z_min(zone);
   switch (zone.shape()) {
-    case NoFlyZone::Shape::Box:
-      return std::make_shared<fcl::Boxd>(zone.length(), zone.width(), height);
-    case NoFlyZone::Shape::Cylinder:
-      return std::make_shared<fcl::Cylinderd>(zone.radius(), height);
+    case NoFlyZone::Shape::Box: return std::make_shared<fcl::Boxd>(zone.length(), zone.width(), height);
+    case NoFlyZone::Shape::Cylinder: return std::make_shared<fcl::Cylinderd>(zone.radius(), height);
     case NoFlyZone::Shape::Polygon: {
       // A convex prism about the zone's own frame (centre at the origin): bottom ring,
       // top ring; faces are the two caps and one quad a side.
@@ -161,8 +159,8 @@ void CollisionWorld::Impl::build() {
     // Entirely beyond the clip: no query can reach it.
     if (!(clipped_z_max(zone) > clipped_z_min(zone))) continue;
     fcl::Transform3d pose = fcl::Transform3d::Identity();
-    pose.translation() = fcl::Vector3d(zone.center().x(), zone.center().y(),
-                                       (clipped_z_min(zone) + clipped_z_max(zone)) / 2);
+    pose.translation() =
+        fcl::Vector3d(zone.center().x(), zone.center().y(), (clipped_z_min(zone) + clipped_z_max(zone)) / 2);
     if (zone.shape() == NoFlyZone::Shape::Box)
       pose.linear() = Eigen::AngleAxisd(zone.yaw(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     auto object = std::make_unique<Object>(prism_geometry(zone), pose);

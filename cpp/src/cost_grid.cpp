@@ -70,8 +70,8 @@ Overlap footprint_overlap(const NoFlyZone& zone, double x0, double y0, double x1
 // Zone `index` as the points of the rectangle [x0, x1] × [y0, y1] see it (BroadPhaseGrid::CellZone):
 // an edge whose side is more than the margin positive at every corner passes for every point
 // of the rectangle, however the test rounds (the side is linear, so its least is at a corner).
-BroadPhaseGrid::CellZone BroadPhaseGrid::zone_in_cell(const NoFlyZone& zone, int index, double x0, double y0,
-                                                     double x1, double y1, double margin) {
+BroadPhaseGrid::CellZone BroadPhaseGrid::zone_in_cell(const NoFlyZone& zone, int index, double x0, double y0, double x1,
+                                                      double y1, double margin) {
   CellZone cz;
   cz.zone = index;
   cz.z_min = zone.z_min(), cz.z_max = zone.z_max();
@@ -268,7 +268,7 @@ BroadPhaseGrid::BroadPhaseGrid(const Scenario& scenario) {
     for (int k = zones.start[c]; k < zones.start[c + 1]; ++k) {
       const int z = zones.items[static_cast<std::size_t>(k)];
       zone_items.push_back(zone_in_cell(scenario.no_fly_zones[static_cast<std::size_t>(z)], z, rx0, ry0,
-                                      rx0 + cell_size, ry0 + cell_size, margin));
+                                        rx0 + cell_size, ry0 + cell_size, margin));
     }
     cell.zones_end = static_cast<int>(zone_items.size());
   }

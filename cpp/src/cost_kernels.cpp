@@ -35,14 +35,14 @@ constexpr double kAtanP0 = -8.750608600031904122785e-01, kAtanP1 = -1.6157537187
 constexpr double kAtanQ0 = 2.485846490142306297962e+01, kAtanQ1 = 1.650270098316988542046e+02,
                  kAtanQ2 = 4.328810604912902668951e+02, kAtanQ3 = 4.853903996359136964868e+02,
                  kAtanQ4 = 1.945506571482613964425e+02;
-constexpr double kTan3Pi8 = 2.41421356237309504880;     // tan(3π/8)
+constexpr double kTan3Pi8 = 2.41421356237309504880;        // tan(3π/8)
 constexpr double kMoreBits = 6.123233995736765886130e-17;  // π/2 − double(π/2)
 constexpr double kPi = 3.14159265358979323846, kPi2 = 1.57079632679489661923, kPi4 = 0.78539816339744830962;
 
 inline double turn_angle(double c, double d) {
   const double ad = std::abs(d);
-  const bool small = c <= 0.66 * ad;   // t <= 0.66: atan t
-  const bool big = c > kTan3Pi8 * ad;  // t > tan(3π/8): π/2 + atan(−1/t)
+  const bool small = c <= 0.66 * ad;                  // t <= 0.66: atan t
+  const bool big = c > kTan3Pi8 * ad;                 // t > tan(3π/8): π/2 + atan(−1/t)
   const double num = small ? c : big ? -ad : c - ad;  // else π/4 + atan((t − 1)/(t + 1))
   const double den = small ? ad : big ? c : c + ad;
   // c = d = 0 (only by underflow: both legs have length) gives 0, as atan2(0, 0) does.
@@ -120,7 +120,8 @@ HHPSO_ALWAYS_INLINE inline void add_hazards(const Scenario& scenario, const Broa
     const double dx = x - zc.cx, dy = y - zc.cy;
     bool inside = !(z < zc.z_min) & !(z > zc.z_max) & !(x < zc.x_lo) & !(x > zc.x_hi) & !(y < zc.y_lo) &
                   !(y > zc.y_hi) & (dx * dx + dy * dy <= zc.r2);
-    for (int e = 0; e < BroadPhaseGrid::kCellEdges; ++e) inside &= !(zc.ex[e] * (y - zc.vy[e]) - zc.ey[e] * (x - zc.vx[e]) < 0);
+    for (int e = 0; e < BroadPhaseGrid::kCellEdges; ++e)
+      inside &= !(zc.ex[e] * (y - zc.vy[e]) - zc.ey[e] * (x - zc.vx[e]) < 0);
     inside_any |= inside;
   }
   in_zones += inside_any;
@@ -138,7 +139,9 @@ HHPSO_ALWAYS_INLINE inline void evaluate_lanes(const Scenario& scenario, const B
   // The loops that vectorize run over whole vectors where the layout has the room (`readable`
   // lanes from w): a lane beyond `lanes` is computed and dropped, which is cheaper than the
   // scalar remainder loop the compiler would add (with a branch per turn).
-  const int vlanes = kOnePath ? 1 : std::min(readable_arg, (lanes_arg + CostModel::kBatchBlock - 1) / CostModel::kBatchBlock * CostModel::kBatchBlock);
+  const int vlanes = kOnePath ? 1
+                              : std::min(readable_arg, (lanes_arg + CostModel::kBatchBlock - 1) /
+                                                           CostModel::kBatchBlock * CostModel::kBatchBlock);
   const Terrain& terrain = scenario.terrain;
   const VehicleLimits& limits = scenario.limits;
   const double c0 = limits.climb[0], c1 = limits.climb[1], c2 = limits.climb[2];
@@ -183,7 +186,7 @@ HHPSO_ALWAYS_INLINE inline void evaluate_lanes(const Scenario& scenario, const B
     }
     for (int p = 0; p < kGroup; ++p)
       length[p0 + p] = len[p], g1[p0 + p] = gc[p], g2[p0 + p] = gg[p], turn_sum[p0 + p] = ts[p],
-      turn_max[p0 + p] = tm[p];
+                  turn_max[p0 + p] = tm[p];
   }
 
   // Interior waypoints 1..n-2, a block of them at a time. First across the paths (these loops
@@ -262,10 +265,8 @@ HHPSO_ALWAYS_INLINE inline void evaluate_lanes(const Scenario& scenario, const B
 
 void CostModel::evaluate(const double* w, int n, Evaluation& e) const {
   // One path is a batch of one: with stride 1 the structure of arrays is the n × 3 array.
-  if (scenario_.radar_model.zeta1 == 1.0)
-    evaluate_lanes<true, true>(scenario_, *grid_, w, n, 1, 1, 1, &e);
-  else
-    evaluate_lanes<true, false>(scenario_, *grid_, w, n, 1, 1, 1, &e);
+  if (scenario_.radar_model.zeta1 == 1.0) evaluate_lanes<true, true>(scenario_, *grid_, w, n, 1, 1, 1, &e);
+  else evaluate_lanes<true, false>(scenario_, *grid_, w, n, 1, 1, 1, &e);
 }
 
 // The batch kernel once per instruction set: the same source inlined into functions built for
@@ -282,16 +283,15 @@ struct CostModel::Kernels {
       const int lanes = std::min(kLanes, count - p0);
       if (linear_radar)
         evaluate_lanes<false, true>(m.scenario_, *m.grid_, soa + p0, n, stride, lanes, stride - p0, out + p0);
-      else
-        evaluate_lanes<false, false>(m.scenario_, *m.grid_, soa + p0, n, stride, lanes, stride - p0, out + p0);
+      else evaluate_lanes<false, false>(m.scenario_, *m.grid_, soa + p0, n, stride, lanes, stride - p0, out + p0);
     }
   }
   static void baseline(const CostModel& m, const double* soa, int n, int stride, int count, Evaluation* out) {
     run(m, soa, n, stride, count, out);
   }
 #if defined(HHPSO_X86_DISPATCH)
-  __attribute__((target("avx2"))) static void avx2(const CostModel& m, const double* soa, int n, int stride,
-                                                    int count, Evaluation* out) {
+  __attribute__((target("avx2"))) static void avx2(const CostModel& m, const double* soa, int n, int stride, int count,
+                                                   Evaluation* out) {
     run(m, soa, n, stride, count, out);
   }
 #endif
@@ -299,14 +299,12 @@ struct CostModel::Kernels {
 
 void CostModel::evaluate_batch(const double* soa, int n, int stride, int count, Evaluation* out) const {
   if (count < 0 || stride < count)
-    throw InvalidInput("evaluate_batch needs 0 <= count <= stride, got count " + std::to_string(count) +
-                       ", stride " + std::to_string(stride));
+    throw InvalidInput("evaluate_batch needs 0 <= count <= stride, got count " + std::to_string(count) + ", stride " +
+                       std::to_string(stride));
 #if defined(HHPSO_X86_DISPATCH)
   switch (active_isa()) {
-    case Isa::Avx2:
-      return Kernels::avx2(*this, soa, n, stride, count, out);
-    case Isa::Baseline:
-      break;
+    case Isa::Avx2: return Kernels::avx2(*this, soa, n, stride, count, out);
+    case Isa::Baseline: break;
   }
 #endif
   Kernels::baseline(*this, soa, n, stride, count, out);

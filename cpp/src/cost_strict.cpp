@@ -14,8 +14,8 @@ bool CostModel::polyline_clear(const Points& waypoints, Evaluation& out) const {
 
 bool CostModel::polyline_clear(const double* waypoints, int n, Evaluation& out) const {
   const bool radius = scenario_.limits.collision_radius > 0;
-  out.first_segment_in_nfz = radius ? clearance_test_.first_segment_within(waypoints, n)
-                                    : segment_test_.first_segment_hit(waypoints, n);
+  out.first_segment_in_nfz =
+      radius ? clearance_test_.first_segment_within(waypoints, n) : segment_test_.first_segment_hit(waypoints, n);
   const double lowest = scenario_.terrain.min_clearance_along(waypoints, n);
   out.min_polyline_clearance = lowest;
   return out.first_segment_in_nfz < 0 && lowest >= scenario_.limits.terrain_clearance();

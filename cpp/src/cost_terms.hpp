@@ -4,8 +4,8 @@
 // (cost_kernels.cpp) and by the lead-in's turn (cost.cpp) alike.
 
 #include "hhpso/evaluation.hpp"
-#include "hhpso/scenario.hpp"
 #include "hhpso/isa.hpp"
+#include "hhpso/scenario.hpp"
 
 namespace hhpso::detail {
 
@@ -16,8 +16,8 @@ HHPSO_ALWAYS_INLINE inline void combine_terms(const Scenario& scenario, Evaluati
   const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
   e.constraint_value = sq(e.g1_climb) + sq(e.g2_glide) + sq(e.g3_turn) + sq(e.g4_altitude) + e.h1_nfz;
   const auto& wt = scenario.weights;
-  e.objective = wt[0] * e.f1_length + wt[1] * e.f2_altitude + wt[2] * e.f3_radar + wt[3] * e.f4_missile +
-                wt[4] * e.f5_smoothness;
+  e.objective =
+      wt[0] * e.f1_length + wt[1] * e.f2_altitude + wt[2] * e.f3_radar + wt[3] * e.f4_missile + wt[4] * e.f5_smoothness;
   e.success = e.constraint_value <= kSuccessMaxConstraintValue && e.conditions_met() >= kSuccessMinConditions;
 }
 

@@ -7,8 +7,7 @@
 
 namespace hhpso {
 
-HeuristicInitializer::HeuristicInitializer(const Problem& problem,
-                                           const HeuristicInitOptions& options)
+HeuristicInitializer::HeuristicInitializer(const Problem& problem, const HeuristicInitOptions& options)
     : problem_(&problem), options_(options) {
   const Scenario& s = problem.scenario();
   origin_ = s.start.head<2>();
@@ -89,8 +88,7 @@ void HeuristicInitializer::sample(std::mt19937_64& rng, double* xi) const {
     xi[3 * (i + 1)] = x;
   }
   for (int j = 1; j < k; ++j)  // strictly increasing even after clamping ties
-    if (!(xi[3 * j] > xi[3 * (j - 1)]))
-      xi[3 * j] = std::min(xi[3 * (j - 1)] + 1e-6 * spread, length_);
+    if (!(xi[3 * j] > xi[3 * (j - 1)])) xi[3 * j] = std::min(xi[3 * (j - 1)] + 1e-6 * spread, length_);
 
   const double dD = options_.lateral_spread * spread;
   const double dh = options_.vertical_spread * spread;

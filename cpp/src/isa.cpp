@@ -36,10 +36,8 @@ std::atomic<int>& active() {
 
 const char* isa_name(Isa isa) {
   switch (isa) {
-    case Isa::Avx2:
-      return "avx2";
-    case Isa::Baseline:
-      break;
+    case Isa::Avx2: return "avx2";
+    case Isa::Baseline: break;
   }
   return "baseline";
 }
@@ -59,8 +57,8 @@ Isa active_isa() { return static_cast<Isa>(active().load(std::memory_order_relax
 
 void set_active_isa(Isa isa) {
   if (static_cast<int>(isa) > static_cast<int>(best_isa()))
-    throw InvalidInput(std::string("isa ") + isa_name(isa) + " is not supported here (best: " +
-                       isa_name(best_isa()) + ")");
+    throw InvalidInput(std::string("isa ") + isa_name(isa) + " is not supported here (best: " + isa_name(best_isa()) +
+                       ")");
   active().store(static_cast<int>(isa), std::memory_order_relaxed);
 }
 

@@ -27,8 +27,8 @@ void check_text_encoding(const std::string& text, const std::string& what) {
   auto bad = [&](std::size_t i, const char* problem) {
     char hex[8];
     std::snprintf(hex, sizeof hex, "0x%02X", b[i]);
-    throw InvalidInput(what + " is not UTF-8 JSON text: " + std::string(problem) + " " + hex +
-                       " at byte " + std::to_string(i));
+    throw InvalidInput(what + " is not UTF-8 JSON text: " + std::string(problem) + " " + hex + " at byte " +
+                       std::to_string(i));
   };
   for (std::size_t i = 0; i < n;) {
     const unsigned char c = b[i];
@@ -89,8 +89,14 @@ struct SaxBuilder : nlohmann::detail::json_sax_dom_parser<Json> {
     if (!frames.empty()) frames.back().key = k;
     return Base::key(k);
   }
-  bool end_object() { frames.pop_back(); return Base::end_object(); }
-  bool end_array() { frames.pop_back(); return Base::end_array(); }
+  bool end_object() {
+    frames.pop_back();
+    return Base::end_object();
+  }
+  bool end_array() {
+    frames.pop_back();
+    return Base::end_array();
+  }
 
   /// The field path of the value being read, for the limit errors.
   std::string path() const {
@@ -247,7 +253,8 @@ void JsonNode::expect_object() const {
 
 std::size_t JsonNode::expect_array(std::size_t min_size) const {
   if (!value_.is_array()) fail("must be a list, got " + type_name());
-  if (value_.size() < min_size) fail("must hold at least " + std::to_string(min_size) + " items, got " + std::to_string(value_.size()));
+  if (value_.size() < min_size)
+    fail("must hold at least " + std::to_string(min_size) + " items, got " + std::to_string(value_.size()));
   return value_.size();
 }
 
@@ -274,7 +281,8 @@ std::string JsonNode::text() const {
 }
 
 std::uint64_t JsonNode::unsigned_integer() const {
-  if (!value_.is_number_integer() || (value_.is_number_integer() && !value_.is_number_unsigned() && value_.get<long long>() < 0))
+  if (!value_.is_number_integer() ||
+      (value_.is_number_integer() && !value_.is_number_unsigned() && value_.get<long long>() < 0))
     fail("must be a non-negative integer, got " + value_.dump());
   return value_.get<std::uint64_t>();
 }

@@ -65,16 +65,15 @@ MotionPeaks motion_peaks(const Points& velocity, const Points& acceleration, con
 }
 
 double MotionPeaks::worst_ratio(const VehicleProfile& v, bool total_acceleration_cap) const {
-  double r = std::max({speed / v.v_max, tangential_acceleration / v.a_max, normal_acceleration / v.a_max,
-                       yaw_rate / v.yaw_rate_max});
+  double r = std::max(
+      {speed / v.v_max, tangential_acceleration / v.a_max, normal_acceleration / v.a_max, yaw_rate / v.yaw_rate_max});
   if (total_acceleration_cap) r = std::max(r, acceleration / v.a_max);
   if (v.has_j_max()) r = std::max(r, jerk / v.j_max);
   return r;
 }
 
 double MotionPeaks::time_stretch(const VehicleProfile& v, bool total_acceleration_cap) const {
-  const double a = total_acceleration_cap ? acceleration
-                                          : std::max(tangential_acceleration, normal_acceleration);
+  const double a = total_acceleration_cap ? acceleration : std::max(tangential_acceleration, normal_acceleration);
   double lambda = std::max({1.0, speed / v.v_max, std::sqrt(a / v.a_max), yaw_rate / v.yaw_rate_max});
   if (v.has_j_max()) lambda = std::max(lambda, std::cbrt(jerk / v.j_max));
   return lambda;

@@ -16,8 +16,8 @@ using detail::num;
 
 void check_z(double z_min, double z_max) {
   if (!std::isfinite(z_min) || !std::isfinite(z_max) || !(z_max > z_min))
-    throw InvalidInput("no-fly zone z range must be finite with z_max > z_min, got [" + num(z_min) + ", " +
-                       num(z_max) + "]");
+    throw InvalidInput("no-fly zone z range must be finite with z_max > z_min, got [" + num(z_min) + ", " + num(z_max) +
+                       "]");
 }
 
 /// Footprint coordinates and sizes stay within Limits::kMaxCoordinate, so the collision
@@ -32,8 +32,7 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() 
 
 }  // namespace
 
-NoFlyZone NoFlyZone::box(double cx, double cy, double length, double width, double yaw,
-                         double z_min, double z_max) {
+NoFlyZone NoFlyZone::box(double cx, double cy, double length, double width, double yaw, double z_min, double z_max) {
   check_coordinate(cx, "center[0]");
   check_coordinate(cy, "center[1]");
   if (!(length > 0) || !(length <= Limits::kMaxCoordinate))
@@ -110,8 +109,7 @@ NoFlyZone NoFlyZone::polygon(const Eigen::MatrixX2d& vertices, double z_min, dou
   z.vertices_ = vertices;
   if (area2 < 0) z.vertices_ = vertices.colwise().reverse();
   for (Eigen::Index i = 0; i < k; ++i) {
-    const Eigen::Vector2d a = z.vertices_.row(i), b = z.vertices_.row((i + 1) % k),
-                          c = z.vertices_.row((i + 2) % k);
+    const Eigen::Vector2d a = z.vertices_.row(i), b = z.vertices_.row((i + 1) % k), c = z.vertices_.row((i + 2) % k);
     if (cross(b - a, c - b) < -1e-12)
       throw InvalidInput("no-fly zone polygon must be convex (polygon_pieces splits a non-convex one)");
   }
@@ -119,8 +117,7 @@ NoFlyZone NoFlyZone::polygon(const Eigen::MatrixX2d& vertices, double z_min, dou
   // twice. A simple convex polygon turns by exactly 2π in all.
   double turning = 0;
   for (Eigen::Index i = 0; i < k; ++i) {
-    const Eigen::Vector2d a = z.vertices_.row(i), b = z.vertices_.row((i + 1) % k),
-                          c = z.vertices_.row((i + 2) % k);
+    const Eigen::Vector2d a = z.vertices_.row(i), b = z.vertices_.row((i + 1) % k), c = z.vertices_.row((i + 2) % k);
     const Eigen::Vector2d e1 = b - a, e2 = c - b;
     if (e1.squaredNorm() > 0 && e2.squaredNorm() > 0) turning += std::atan2(cross(e1, e2), e1.dot(e2));
   }

@@ -35,8 +35,7 @@ std::uint64_t restart_seed(std::uint64_t seed, int restart) {
   return splitmix64(seed ^ splitmix64(static_cast<std::uint64_t>(restart) + 1));
 }
 
-Result run_restarts(int restarts, int threads,
-                    const std::function<std::optional<Result>(int)>& run) {
+Result run_restarts(int restarts, int threads, const std::function<std::optional<Result>(int)>& run) {
   if (restarts < 1) throw InvalidInput("restarts must be >= 1, got " + std::to_string(restarts));
   if (threads < 1) throw InvalidInput("threads must be >= 1, got " + std::to_string(threads));
   std::vector<std::optional<Result>> results(restarts);
@@ -139,8 +138,8 @@ class FinerStages {
   /// The best (better_result) of `start` and its refinements at each finer resolution, each
   /// from the previous one's plan; each of at most `per_stage` evaluations (0: until it
   /// converges) and all within `cap` (0: none) and `deadline`. Its evaluations add theirs.
-  Result run(Result start, std::uint64_t seed, long per_stage, long cap,
-             Search::Clock::time_point deadline, bool check_at_cut, std::size_t levels) {
+  Result run(Result start, std::uint64_t seed, long per_stage, long cap, Search::Clock::time_point deadline,
+             bool check_at_cut, std::size_t levels) {
     Result best = std::move(start);
     const Result* from = &best;
     Result current;
@@ -195,8 +194,8 @@ std::uint64_t swarm_run_seed(std::uint64_t seed, int j) {
 /// options.refine.evaluations evaluations, and that of the first
 /// options.resolution.unbudgeted_doublings finer resolutions, options.resolution.evaluations
 /// each.
-Result single_run(const PlanProblems& plan, const PlannerOptions& options,
-                  std::uint64_t seed, Clock::time_point deadline) {
+Result single_run(const PlanProblems& plan, const PlannerOptions& options, std::uint64_t seed,
+                  Clock::time_point deadline) {
   if (options.cancelled()) throw Cancelled();
   const SearchProblems& problems = plan.problems;
   Search search(problems.search(), problems.report(), options);
@@ -236,8 +235,8 @@ Clock::time_point end_of(const PlannerOptions& options, Clock::time_point t0) {
 }
 
 /// restarts split the budget (or run their iterations) as given.
-Result plan_restarts(const Scenario& scenario, const PlannerOptions& options,
-                     const RouteSeed* route, Clock::time_point t0) {
+Result plan_restarts(const Scenario& scenario, const PlannerOptions& options, const RouteSeed* route,
+                     Clock::time_point t0) {
   const PlanProblems problems(scenario, options, route);
   const bool timed = options.time_budget_ms > 0;
   const int workers = std::min(options.threads, options.restarts);
@@ -248,14 +247,12 @@ Result plan_restarts(const Scenario& scenario, const PlannerOptions& options,
     // The budget left after the setup is split into waves of `workers` restarts each.
     slot = std::max(end_of(options, t0) - t_setup, Clock::duration::zero()) / waves;
   }
-  const Clock::time_point end_of_budget =
-      timed ? t_setup + slot * waves : Clock::time_point::max();
+  const Clock::time_point end_of_budget = timed ? t_setup + slot * waves : Clock::time_point::max();
   return run_restarts(options.restarts, options.threads, [&](int k) -> std::optional<Result> {
     if (options.cancelled()) throw Cancelled();
     // A restart whose share of the budget is already spent is not run (restart 0 always is).
     if (timed && k > 0 && Clock::now() >= end_of_budget) return std::nullopt;
-    const Clock::time_point deadline =
-        timed ? t_setup + slot * (k / workers + 1) : Clock::time_point::max();
+    const Clock::time_point deadline = timed ? t_setup + slot * (k / workers + 1) : Clock::time_point::max();
     return single_run(problems, options, restart_seed(options.seed, k), deadline);
   });
 }
@@ -269,12 +266,11 @@ Result plan_restarts(const Scenario& scenario, const PlannerOptions& options,
 /// scheduled strictness checks), so once the first run is complete a larger budget replays
 /// a smaller one's stages and goes on: never less strict, never a higher F (with an
 /// evaluation budget exactly; with a time budget up to where the clock cuts).
-Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options,
-                      const RouteSeed* route, Clock::time_point t0) {
+Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options, const RouteSeed* route,
+                      Clock::time_point t0) {
   const PlanProblems plan(scenario, options, route);
   const SearchProblems& problems = plan.problems;
-  const Clock::time_point end =
-      options.time_budget_ms > 0 ? end_of(options, t0) : Clock::time_point::max();
+  const Clock::time_point end = options.time_budget_ms > 0 ? end_of(options, t0) : Clock::time_point::max();
   const long cap = options.evaluation_budget;
   Search search(problems.search(), problems.report(), options);
   Search polish(problems.search(), problems.report(), refine_options(options));
@@ -346,10 +342,9 @@ Result plan(const Scenario& scenario, const PlannerOptions& given) {
   // Under a budget the portfolio, unless the caller asked for the paper's way of spending
   // it (refinement off: one long run whose schedules stretch over the budget, or restarts
   // that split it).
-  const bool portfolio = options.budgeted() && (options.until_strict || options.refine.enabled ||
-                                                options.evaluation_budget > 0);
-  Result best = portfolio ? plan_portfolio(scenario, options, seeds, t0)
-                          : plan_restarts(scenario, options, seeds, t0);
+  const bool portfolio =
+      options.budgeted() && (options.until_strict || options.refine.enabled || options.evaluation_budget > 0);
+  Result best = portfolio ? plan_portfolio(scenario, options, seeds, t0) : plan_restarts(scenario, options, seeds, t0);
   best.algorithm = options.algorithm;
   best.seed = options.seed;
   best.scenario = scenario.name;

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "hhpso/detail/format.hpp"
 #include "hhpso/auto_size.hpp"
+#include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/optimizers/registry.hpp"
 
@@ -27,8 +27,7 @@ const OptionFields<ConstraintMargins>& ConstraintMargins::fields() {
       {"slope", &O::slope, "subtracted from the max climb slope, added to the min glide slope",
        FieldRange::at_least(0)},
       {"turn", &O::turn, "radians subtracted from theta_max", FieldRange::at_least(0)},
-      {"nfz", &O::nfz, "metres every no-fly zone is inflated by (footprint and z range)",
-       FieldRange::at_least(0)},
+      {"nfz", &O::nfz, "metres every no-fly zone is inflated by (footprint and z range)", FieldRange::at_least(0)},
   };
   return table;
 }
@@ -39,16 +38,13 @@ const OptionFields<RefineOptions>& RefineOptions::fields() {
   using O = RefineOptions;
   static const OptionFields<O> table = {
       {"enabled", &O::enabled, "refine every run's plan (off in the paper configuration)"},
-      {"evaluations", &O::evaluations, "a refinement's evaluations without a budget",
-       FieldRange::at_least(0)},
+      {"evaluations", &O::evaluations, "a refinement's evaluations without a budget", FieldRange::at_least(0)},
       {"initial_step", &O::initial_step, "the first step as a fraction of each coordinate's range",
        FieldRange::above_up_to(0, 1)},
-      {"tolerance", &O::tolerance, "stop when the step is below this fraction of the ranges",
-       FieldRange::above(0)},
-      {"population", &O::population, "candidates a generation",
-       FieldRange::between(1, Limits::kMaxParticles)},
-      {"altitude_margin", &O::altitude_margin,
-       "the refinement's margins.altitude (it checks strictness itself)", FieldRange::at_least(0)},
+      {"tolerance", &O::tolerance, "stop when the step is below this fraction of the ranges", FieldRange::above(0)},
+      {"population", &O::population, "candidates a generation", FieldRange::between(1, Limits::kMaxParticles)},
+      {"altitude_margin", &O::altitude_margin, "the refinement's margins.altitude (it checks strictness itself)",
+       FieldRange::at_least(0)},
       {"budget_step", &O::budget_step, "the first step under a budget", FieldRange::above_up_to(0, 1)},
       {"budget_population", &O::budget_population, "candidates a generation under a budget",
        FieldRange::between(1, Limits::kMaxParticles)},
@@ -67,12 +63,10 @@ const OptionFields<ResolutionOptions>& ResolutionOptions::fields() {
   using O = ResolutionOptions;
   static const OptionFields<O> table = {
       {"doublings", &O::doublings, "finer resolutions after the first (0 = off)", FieldRange::between(0, 4)},
-      {"unbudgeted_doublings", &O::unbudgeted_doublings,
-       "the finer resolutions gone to without a budget", FieldRange::between(0, 4)},
-      {"evaluations", &O::evaluations, "each finer resolution's evaluations without a budget",
-       FieldRange::at_least(0)},
-      {"max_control_points", &O::max_control_points,
-       "no finer resolution with more decision control points than this",
+      {"unbudgeted_doublings", &O::unbudgeted_doublings, "the finer resolutions gone to without a budget",
+       FieldRange::between(0, 4)},
+      {"evaluations", &O::evaluations, "each finer resolution's evaluations without a budget", FieldRange::at_least(0)},
+      {"max_control_points", &O::max_control_points, "no finer resolution with more decision control points than this",
        FieldRange::between(1, Limits::kMaxControlPoints)},
   };
   return table;
@@ -85,22 +79,18 @@ const OptionFields<PlannerOptions>& PlannerOptions::fields() {
   static const OptionFields<O> table = {
       {"particles", &O::particles, "population size N (every algorithm)",
        FieldRange::between(1, Limits::kMaxParticles)},
-      {"iterations", &O::iterations, "I_max (without a time budget)",
-       FieldRange::between(1, Limits::kMaxIterations)},
+      {"iterations", &O::iterations, "I_max (without a time budget)", FieldRange::between(1, Limits::kMaxIterations)},
       {"time_budget_ms", &O::time_budget_ms, "wall-clock budget of the whole plan (0 = off)",
        FieldRange::between(0, Limits::kMaxTimeBudgetMs)},
       {"evaluation_budget", &O::evaluation_budget,
-       "fitness evaluations for the whole plan (0 = off): the same plan on any machine",
-       FieldRange::at_least(0)},
-      {"restarts", &O::restarts, "independent runs (the best wins)",
-       FieldRange::between(1, Limits::kMaxRestarts)},
+       "fitness evaluations for the whole plan (0 = off): the same plan on any machine", FieldRange::at_least(0)},
+      {"restarts", &O::restarts, "independent runs (the best wins)", FieldRange::between(1, Limits::kMaxRestarts)},
       {"threads", &O::threads, "threads the restarts run on (never changes the result)",
        FieldRange::between(1, Limits::kMaxThreads)},
       {"auto_size", &O::auto_size, "fit the waypoint count to the world (AutoSize)"},
       {"until_strict", &O::until_strict,
        "with a budget: spend it on the portfolio of refined runs even with refinement off"},
-      {"feasibility_first", &O::feasibility_first,
-       "compare points feasibility first (off: pure penalty)"},
+      {"feasibility_first", &O::feasibility_first, "compare points feasibility first (off: pure penalty)"},
       {"segment_checks", &O::segment_checks, "check the flown segments during the search"},
       {"strict_archive", &O::strict_archive, "keep the best strictly successful plan met"},
       {"feasible_archive", &O::feasible_archive, "keep the best feasible point met"},

@@ -102,8 +102,9 @@ Eigen::MatrixX2d simple_polygon_ccw(const Eigen::MatrixX2d& vertices) {
     area2 += a.x() * b.y() - a.y() * b.x();
   }
   Eigen::MatrixX2d ccw = area2 < 0 ? Eigen::MatrixX2d(vertices.colwise().reverse()) : vertices;
-  auto edge = [&](Eigen::Index i) { return "edge " + std::to_string(i) + " (vertices " + std::to_string(i) + "-" +
-                                           std::to_string((i + 1) % k) + ")"; };
+  auto edge = [&](Eigen::Index i) {
+    return "edge " + std::to_string(i) + " (vertices " + std::to_string(i) + "-" + std::to_string((i + 1) % k) + ")";
+  };
   for (Eigen::Index i = 0; i < k; ++i) {
     const Point a = row(ccw, i), b = row(ccw, (i + 1) % k), c = row(ccw, (i + 2) % k);
     // A spike: the next edge runs back along this one.
@@ -156,7 +157,7 @@ std::vector<Eigen::MatrixX2d> convex_partition(const Eigen::MatrixX2d& ccw) {
       std::rotate(out.begin(), std::find(out.begin(), out.end(), first), out.end());
       return out;
     };
-    std::vector<int> merged = rotate_to(p, a);  // a, ..., c (p holds c -> a, so c is last)
+    std::vector<int> merged = rotate_to(p, a);          // a, ..., c (p holds c -> a, so c is last)
     const std::vector<int> q_from_c = rotate_to(q, c);  // c, ..., a
     merged.insert(merged.end(), q_from_c.begin() + 1, q_from_c.end() - 1);
     const std::size_t m = merged.size();

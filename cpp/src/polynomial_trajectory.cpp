@@ -67,13 +67,15 @@ double PolynomialTrajectory::value(int piece, int axis, double tau, int order) c
   // Horner in τ over the derivative's coefficients j!/(j − order)! c_j.
   const int first = axis * (kDegree + 1);
   double out = 0.0;
-  for (int j = kDegree; j >= order; --j) out = out * tau + falling_factorial(j, order) * coefficients_(piece, first + j);
+  for (int j = kDegree; j >= order; --j)
+    out = out * tau + falling_factorial(j, order) * coefficients_(piece, first + j);
   return out;
 }
 
 Eigen::MatrixX4d PolynomialTrajectory::evaluate_in_pieces(const Eigen::VectorXi& pieces, const Eigen::VectorXd& tau,
-                                                           int order) const {
-  if (order < 0 || order > kDegree) throw InvalidInput("derivative order must be in 0..7, got " + std::to_string(order));
+                                                          int order) const {
+  if (order < 0 || order > kDegree)
+    throw InvalidInput("derivative order must be in 0..7, got " + std::to_string(order));
   if (pieces.size() != tau.size())
     throw InvalidInput("pieces and tau must have the same length, got " + std::to_string(pieces.size()) + " and " +
                        std::to_string(tau.size()));

@@ -34,11 +34,10 @@ void ProblemOptions::validate() const {
   if (waypoints > Limits::kMaxPlanWaypoints)
     throw InvalidInput("waypoints must be <= " + std::to_string(Limits::kMaxPlanWaypoints) + ", got " +
                        std::to_string(waypoints));
-  if (control_points < 2)
-    throw InvalidInput("control_points must be >= 2, got " + std::to_string(control_points));
+  if (control_points < 2) throw InvalidInput("control_points must be >= 2, got " + std::to_string(control_points));
   if (control_points > Limits::kMaxControlPoints)
-    throw InvalidInput("control_points must be <= " + std::to_string(Limits::kMaxControlPoints) +
-                       ", got " + std::to_string(control_points));
+    throw InvalidInput("control_points must be <= " + std::to_string(Limits::kMaxControlPoints) + ", got " +
+                       std::to_string(control_points));
   if (lead_in.rows() > Limits::kMaxLeadIn)
     throw InvalidInput("lead_in must hold at most " + std::to_string(Limits::kMaxLeadIn) + " points, got " +
                        std::to_string(lead_in.rows()));
@@ -71,8 +70,7 @@ Problem::Problem(const Scenario& scenario, const ProblemOptions& options)
 void Problem::fill_control(const double* xi, Points& control) const {
   const int m = options_.control_points + 1;
   control.row(0) = scenario().start.transpose();
-  for (int j = 0; j < options_.control_points; ++j)
-    control.row(j + 1) << xi[3 * j], xi[3 * j + 1], xi[3 * j + 2];
+  for (int j = 0; j < options_.control_points; ++j) control.row(j + 1) << xi[3 * j], xi[3 * j + 1], xi[3 * j + 2];
   control.row(m) = scenario().goal.transpose();
 }
 

@@ -33,8 +33,8 @@ Refiner::Refiner(int dimension, const RefineOptions& options)
   c_1_ = 2 / ((n + 1.3) * (n + 1.3) + mu_eff_);
   c_mu_ = std::min(1 - c_1_, 2 * (mu_eff_ - 2 + 1 / mu_eff_) / ((n + 2) * (n + 2) + mu_eff_));
   chi_n_ = std::sqrt(n) * (1 - 1 / (4 * n) + 1 / (21 * n * n));
-  for (Eigen::VectorXd* v : {&mean_, &old_mean_, &p_sigma_, &p_c_, &eig_, &step_, &whitened_, &range_, &lower_,
-                              &best_x_, &verified_x_})
+  for (Eigen::VectorXd* v :
+       {&mean_, &old_mean_, &p_sigma_, &p_c_, &eig_, &step_, &whitened_, &range_, &lower_, &best_x_, &verified_x_})
     v->resize(n_);
   for (Eigen::MatrixXd* m : {&C_, &B_, &BD_}) m->resize(n_, n_);
   xs_.resize(lambda_, n_);
@@ -106,8 +106,7 @@ Refiner::Outcome Refiner::run(Search& search, Eigen::VectorXd& x, bool strict, l
   double stall_f = best_f;
   bool cut = false;  // ended by the evaluation cap or the deadline (not by convergence)
   for (int gen = 1;; ++gen) {
-    if ((max_evaluations > 0 && spent() + lambda_ > max_evaluations) ||
-        (timed && Search::Clock::now() >= deadline)) {
+    if ((max_evaluations > 0 && spent() + lambda_ > max_evaluations) || (timed && Search::Clock::now() >= deadline)) {
       cut = true;
       break;
     }
@@ -161,7 +160,8 @@ Refiner::Outcome Refiner::run(Search& search, Eigen::VectorXd& x, bool strict, l
     C_ *= 1 - c_1_ - c_mu_;
     C_.noalias() += c_1_ * (p_c_ * p_c_.transpose());
     if (!h_sigma) C_ += c_1_ * c_c_ * (2 - c_c_) * C_;
-    for (int i = 0; i < mu_; ++i) C_.noalias() += c_mu_ * weights_[i] * ys_.col(order_[i]) * ys_.col(order_[i]).transpose();
+    for (int i = 0; i < mu_; ++i)
+      C_.noalias() += c_mu_ * weights_[i] * ys_.col(order_[i]) * ys_.col(order_[i]).transpose();
     sigma *= std::exp(std::min(1.0, (c_sigma_ / d_sigma_) * (ps_norm / chi_n_ - 1)));
     if (gen % decompose_every == 0) decompose();
   }

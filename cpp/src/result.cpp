@@ -46,11 +46,9 @@ Points points_from(const json& j, const char* key, const std::string& where) {
   Points p(static_cast<Eigen::Index>(a.size()), 3);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const json& row = a[i];
-    if (!row.is_array() || row.size() != 3)
-      throw InvalidInput(name + "[" + std::to_string(i) + "] must be [x, y, z]");
+    if (!row.is_array() || row.size() != 3) throw InvalidInput(name + "[" + std::to_string(i) + "] must be [x, y, z]");
     for (int c = 0; c < 3; ++c) {
-      if (!row[c].is_number())
-        throw InvalidInput(name + "[" + std::to_string(i) + "] must hold numbers");
+      if (!row[c].is_number()) throw InvalidInput(name + "[" + std::to_string(i) + "] must hold numbers");
       p(static_cast<Eigen::Index>(i), c) = row[c].get<double>();
     }
   }
@@ -82,9 +80,8 @@ std::string Result::to_json(int indent) const {
   j["certified"] = certification.certified;
   j["fitness"] = fitness();
   j["constraint_value"] = e.constraint_value;
-  j["objectives"] = {{"f1_length", e.f1_length},     {"f2_altitude", e.f2_altitude},
-                     {"f3_radar", e.f3_radar},       {"f4_missile", e.f4_missile},
-                     {"f5_smoothness", e.f5_smoothness}, {"objective", e.objective}};
+  j["objectives"] = {{"f1_length", e.f1_length},   {"f2_altitude", e.f2_altitude},     {"f3_radar", e.f3_radar},
+                     {"f4_missile", e.f4_missile}, {"f5_smoothness", e.f5_smoothness}, {"objective", e.objective}};
   j["constraints"] = {{"g1_climb", e.g1_climb},
                       {"g2_glide", e.g2_glide},
                       {"g3_turn", e.g3_turn},
@@ -122,8 +119,8 @@ Result Result::from_json(const std::string& text) {
   if (!alg.is_string()) throw InvalidInput("result.algorithm must be a string");
   r.algorithm = alg.get<std::string>();
   const json& seed = field(j, "seed", w);
-  if (!seed.is_number_integer() || (seed.is_number_integer() && !seed.is_number_unsigned() &&
-                                    seed.get<long long>() < 0))
+  if (!seed.is_number_integer() ||
+      (seed.is_number_integer() && !seed.is_number_unsigned() && seed.get<long long>() < 0))
     throw InvalidInput("result.seed must be an integer >= 0");
   r.seed = seed.get<std::uint64_t>();
   const json& sc = field(j, "scenario", w);
@@ -184,8 +181,7 @@ Result Result::from_json(const std::string& text) {
   return r;
 }
 
-Result make_result(const Problem& problem, const double* xi, const std::string& algorithm,
-                   std::uint64_t seed) {
+Result make_result(const Problem& problem, const double* xi, const std::string& algorithm, std::uint64_t seed) {
   const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(xi, problem.dimension());
   Result r;
   r.algorithm = algorithm;
@@ -198,8 +194,7 @@ Result make_result(const Problem& problem, const double* xi, const std::string& 
 }
 
 bool better_result(const Result& a, const Result& b) {
-  if (a.evaluation.strict_success != b.evaluation.strict_success)
-    return a.evaluation.strict_success;
+  if (a.evaluation.strict_success != b.evaluation.strict_success) return a.evaluation.strict_success;
   if (a.evaluation.success != b.evaluation.success) return a.evaluation.success;
   const double fa = a.fitness(), fb = b.fitness();
   if (fa != fb) return fa < fb;

@@ -47,8 +47,8 @@ double bulge_room(const Scenario& s, double side, double margin) {
   for (int it = 0; it < 40; ++it) {
     const double h = 0.5 * (lo + hi);
     const std::vector<Eigen::Vector2d> p = bulge(s, h, side, 64);
-    const bool fits = std::all_of(p.begin() + 1, p.end() - 1,
-                                  [&](const Eigen::Vector2d& q) { return inside(s, q, margin); });
+    const bool fits =
+        std::all_of(p.begin() + 1, p.end() - 1, [&](const Eigen::Vector2d& q) { return inside(s, q, margin); });
     (fits ? lo : hi) = h;
   }
   return lo;
@@ -73,8 +73,8 @@ double loop_room(const Scenario& s, double side, double margin) {
   return std::max(r, 0.0);
 }
 
-std::vector<Eigen::Vector2d> loop(const Scenario& s, double extra, double side, int turns,
-                                  double max_radius, double step) {
+std::vector<Eigen::Vector2d> loop(const Scenario& s, double extra, double side, int turns, double max_radius,
+                                  double step) {
   const Eigen::Vector2d a = s.start.head<2>(), b = s.goal.head<2>();
   const Eigen::Vector2d mid = 0.5 * (a + b);
   const Eigen::Vector2d n = side * left_normal(s);

@@ -121,9 +121,7 @@ class Grid {
       const double dx = std::abs(c % nx_ - gi), dy = std::abs(c / nx_ - gj);
       return cell_ * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
     };
-    auto weight = [&](int c) {
-      return 1.0 + kNearCost * std::max(0.0, 1.0 - clearance_[c] / kNearRange);
-    };
+    auto weight = [&](int c) { return 1.0 + kNearCost * std::max(0.0, 1.0 - clearance_[c] / kNearRange); };
     g[start] = 0;
     open.emplace(heuristic(start), start);
     while (!open.empty()) {
@@ -176,8 +174,7 @@ class Grid {
       std::size_t j = n - 1;
       for (; j > i + 1; --j) {
         const double need = std::min(low[j], kNearRange);
-        if (clearance_along(path[i], path[j]) >= std::max(need, kMinClearance + 0.5 * cell_) - 1e-9)
-          break;
+        if (clearance_along(path[i], path[j]) >= std::max(need, kMinClearance + 0.5 * cell_) - 1e-9) break;
       }
       out.push_back(path[j]);
       i = j;
@@ -186,19 +183,13 @@ class Grid {
   }
 
  private:
-  int index_x(double x) const {
-    return static_cast<int>(std::lround((x - s_->bounds.x_min) / cell_));
-  }
-  int index_y(double y) const {
-    return static_cast<int>(std::lround((y - s_->bounds.y_min) / cell_));
-  }
+  int index_x(double x) const { return static_cast<int>(std::lround((x - s_->bounds.x_min) / cell_)); }
+  int index_y(double y) const { return static_cast<int>(std::lround((y - s_->bounds.y_min) / cell_)); }
   int at(int i, int j) const { return j * nx_ + i; }
   int cell_of(const Eigen::Vector2d& p) const {
     return at(std::clamp(index_x(p.x()), 0, nx_ - 1), std::clamp(index_y(p.y()), 0, ny_ - 1));
   }
-  Eigen::Vector2d centre(int i, int j) const {
-    return {s_->bounds.x_min + i * cell_, s_->bounds.y_min + j * cell_};
-  }
+  Eigen::Vector2d centre(int i, int j) const { return {s_->bounds.x_min + i * cell_, s_->bounds.y_min + j * cell_}; }
 
   const Scenario* s_;
   double cell_ = kCell;
@@ -227,8 +218,8 @@ double detour_bound(const Scenario& s) {
   const double join = 2.0 * (kMinClearance + kCell);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double gap = (zones[i]->center() - zones[j]->center()).norm() -
-                         zones[i]->circumradius() - zones[j]->circumradius();
+      const double gap =
+          (zones[i]->center() - zones[j]->center()).norm() - zones[i]->circumradius() - zones[j]->circumradius();
       if (gap < join) root[find(i)] = find(j);
     }
   const Eigen::Vector2d a = s.start.head<2>(), b = s.goal.head<2>();
@@ -369,9 +360,9 @@ void fit_profile(const Problem& problem, double u, Eigen::VectorXd& xi) {
     Eigen::VectorXd rhs(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       const double floor = s.terrain.height(w(i, 0), w(i, 1)) + lim.terrain_clearance() + kAltitudeMargin;
-      const double z = u > 0 ? std::max({floor, s.start.z() - glide * arc[i],
-                                         s.goal.z() - climb * (arc[n - 1] - arc[i])})
-                             : s.start.z() + (s.goal.z() - s.start.z()) * arc[i] / arc[n - 1];
+      const double z = u > 0
+                           ? std::max({floor, s.start.z() - glide * arc[i], s.goal.z() - climb * (arc[n - 1] - arc[i])})
+                           : s.start.z() + (s.goal.z() - s.start.z()) * arc[i] / arc[n - 1];
       rhs[i] = z - basis(i, 0) * s.start.z() - basis(i, m) * s.goal.z();
     }
     const Eigen::VectorXd z = basis.middleCols(1, k).colPivHouseholderQr().solve(rhs);
@@ -434,8 +425,7 @@ RouteSeed::RouteSeed(const Scenario& scenario) : scenario_(scenario) {
           if (use < kLoopUseMin || !(max_radius[k] > 0)) continue;
           const double extra = target - straight;
           const int turns = std::max(1, static_cast<int>(std::ceil(extra / (2 * kPi * max_radius[k]))));
-          routes_.push_back(with_altitudes(
-              s, detail::loop(s, extra, sides[k], turns, max_radius[k], 2.0), 2.0));
+          routes_.push_back(with_altitudes(s, detail::loop(s, extra, sides[k], turns, max_radius[k], 2.0), 2.0));
           turns_.push_back(turns);
         }
         sides_.push_back(sides[k]);
@@ -465,14 +455,11 @@ RouteSeed::RouteSeed(const Scenario& scenario) : scenario_(scenario) {
   }
 }
 
-int RouteSeed::turns() const {
-  return turns_.empty() ? 0 : *std::max_element(turns_.begin(), turns_.end());
-}
+int RouteSeed::turns() const { return turns_.empty() ? 0 : *std::max_element(turns_.begin(), turns_.end()); }
 
 int RouteSeed::control_points(int given) const {
   const int cap = std::max(given, Limits::kMaxControlPoints);
-  if (need_ == Need::Slope && turns() > 0)
-    return std::clamp(kControlBase + kControlPerTurn * turns(), given, cap);
+  if (need_ == Need::Slope && turns() > 0) return std::clamp(kControlBase + kControlPerTurn * turns(), given, cap);
   if (need_ != Need::Blocked) return given;
   return std::clamp(kControlPerBend * bends_, given, cap);
 }
@@ -504,8 +491,7 @@ Points RouteSeed::resample(const Points& route, int n) {
   Points out(n, 3);
   const Eigen::Index k = route.rows();
   std::vector<double> arc(static_cast<std::size_t>(k), 0.0);
-  for (Eigen::Index i = 1; i < k; ++i)
-    arc[i] = arc[i - 1] + (route.row(i) - route.row(i - 1)).norm();
+  for (Eigen::Index i = 1; i < k; ++i) arc[i] = arc[i - 1] + (route.row(i) - route.row(i - 1)).norm();
   const double total = arc.back();
   Eigen::Index seg = 0;
   for (int i = 0; i < n; ++i) {
@@ -532,16 +518,18 @@ Matrix RouteSeed::fit(const Problem& problem) const {
       const double straight = (scenario_.goal - scenario_.start).head<2>().norm();
       const MapBounds& bd = scenario_.bounds;
       const auto route = [&](double h) {
-        return with_altitudes(scenario_, turns_[r] == 0
-            ? bulge(scenario_, h, sides_[r], 200)
-            : detail::loop(scenario_, h, sides_[r], turns_[r], radii_[r], 2.0), 2.0);
+        return with_altitudes(scenario_,
+                              turns_[r] == 0 ? bulge(scenario_, h, sides_[r], 200)
+                                             : detail::loop(scenario_, h, sides_[r], turns_[r], radii_[r], 2.0),
+                              2.0);
       };
-      double lo = 0.0, hi = turns_[r] == 0 ? std::max(bd.x_max - bd.x_min, bd.y_max - bd.y_min)
-                                           : 2.0 * (target - straight);
+      double lo = 0.0,
+             hi = turns_[r] == 0 ? std::max(bd.x_max - bd.x_min, bd.y_max - bd.y_min) : 2.0 * (target - straight);
       for (int it = 0; it < 40; ++it) {
         const double h = 0.5 * (lo + hi);
         fit_route(problem, route(h), waypoints);
-        if (horizontal_length(waypoints) < target) lo = h; else hi = h;
+        if (horizontal_length(waypoints) < target) lo = h;
+        else hi = h;
       }
       xi = fit_route(problem, route(hi), waypoints);
       low_profile(problem, xi);

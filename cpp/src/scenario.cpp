@@ -50,8 +50,8 @@ WorldBox MapBounds::world() const {
 }
 
 std::string WorldBox::describe() const {
-  return "[" + num(x_min) + ", " + num(x_max) + "] x [" + num(y_min) + ", " + num(y_max) + "] x [" + num(z_min) +
-         ", " + num(z_max) + "]";
+  return "[" + num(x_min) + ", " + num(x_max) + "] x [" + num(y_min) + ", " + num(y_max) + "] x [" + num(z_min) + ", " +
+         num(z_max) + "]";
 }
 
 double WorldBox::extent() const { return std::max({x_max - x_min, y_max - y_min, z_max - z_min}); }
@@ -64,13 +64,14 @@ void Scenario::validate() const {
   const double tx1 = terrain.x0() + terrain.width(), ty1 = terrain.y0() + terrain.depth();
   if (!world.contains_xy(terrain.x0(), terrain.y0()) || !world.contains_xy(tx1, ty1))
     throw InvalidInput("terrain grid [" + num(terrain.x0()) + ", " + num(tx1) + "] x [" + num(terrain.y0()) + ", " +
-                       num(ty1) + "] reaches outside the world box " + world.describe() +
-                       " (the map grown by " + num(Limits::kWorldMargin) + " map extents)");
+                       num(ty1) + "] reaches outside the world box " + world.describe() + " (the map grown by " +
+                       num(Limits::kWorldMargin) + " map extents)");
   if (terrain.min_height() < world.z_min || terrain.max_height() > world.z_max)
     throw InvalidInput("terrain heights " + num(terrain.min_height()) + ".." + num(terrain.max_height()) +
                        " reach outside the world box z range [" + num(world.z_min) + ", " + num(world.z_max) + "]");
   if (!(b.z_max > terrain.max_height()))
-    throw InvalidInput("map.z_max must be above the highest terrain (" + num(terrain.max_height()) + "), got " + num(b.z_max));
+    throw InvalidInput("map.z_max must be above the highest terrain (" + num(terrain.max_height()) + "), got " +
+                       num(b.z_max));
   const std::vector<int> sources = zone_sources(no_fly_zones);
   auto check_endpoint = [&](const char* name, const Vector3& p) {
     if (!p.allFinite()) throw InvalidInput(std::string(name) + " must be finite");
@@ -78,8 +79,7 @@ void Scenario::validate() const {
       throw InvalidInput(where(name, p) + " is outside the map [" + num(b.x_min) + ", " + num(b.x_max) + "] x [" +
                          num(b.y_min) + ", " + num(b.y_max) + "]");
     const double ground = terrain.height(p.x(), p.y());
-    if (p.z() < ground)
-      throw InvalidInput(where(name, p) + " is below the terrain (height " + num(ground) + " there)");
+    if (p.z() < ground) throw InvalidInput(where(name, p) + " is below the terrain (height " + num(ground) + " there)");
     if (p.z() > b.z_max) throw InvalidInput(where(name, p) + " is above map.z_max " + num(b.z_max));
     for (std::size_t i = 0; i < no_fly_zones.size(); ++i)
       if (no_fly_zones[i].contains(p))
@@ -126,7 +126,8 @@ void Scenario::validate() const {
   };
   if (!geo.empty()) {
     const nlohmann::json g = nlohmann::json::parse(geo, nullptr, false);
-    if (!g.is_object()) throw InvalidInput("geo must be a JSON object (docs/real-worlds.md), got '" + geo.substr(0, 40) + "'");
+    if (!g.is_object())
+      throw InvalidInput("geo must be a JSON object (docs/real-worlds.md), got '" + geo.substr(0, 40) + "'");
   }
   check_sites("radars", radars, Limits::kMaxRadars);
   check_sites("missiles", missiles, Limits::kMaxMissiles);

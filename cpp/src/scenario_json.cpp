@@ -109,7 +109,8 @@ std::vector<NoFlyZone> read_zone(JsonNode node) {
   const std::string shape = node.child("shape").text();
   const double z_min = node.number("z_min", NoFlyZone::kDefaultZMin);
   const double z_max = node.number("z_max", NoFlyZone::kDefaultZMax);
-  if (!(z_max > z_min)) throw InvalidInput(node.path() + ".z_max must be > z_min, got " + num(z_max) + " <= " + num(z_min));
+  if (!(z_max > z_min))
+    throw InvalidInput(node.path() + ".z_max must be > z_min, got " + num(z_max) + " <= " + num(z_min));
   auto wrap = [&](auto&& make) {
     try {
       return make();
@@ -122,7 +123,8 @@ std::vector<NoFlyZone> read_zone(JsonNode node) {
     const auto c = node.child("center").numbers(2, 2);
     const auto size = node.child("size").numbers(2, 2);
     for (int d = 0; d < 2; ++d)
-      if (!(size[d] > 0)) throw InvalidInput(node.path() + ".size[" + std::to_string(d) + "] must be > 0, got " + num(size[d]));
+      if (!(size[d] > 0))
+        throw InvalidInput(node.path() + ".size[" + std::to_string(d) + "] must be > 0, got " + num(size[d]));
     const double yaw = node.angle("yaw", 0.0);
     zone[0] = wrap([&] { return NoFlyZone::box(c[0], c[1], size[0], size[1], yaw, z_min, z_max); });
   } else if (shape == "cylinder") {
@@ -152,7 +154,10 @@ Json zone_json(const NoFlyZone& z) {
   Json j;
   switch (z.shape()) {
     case NoFlyZone::Shape::Box:
-      j = {{"shape", "box"}, {"center", {z.center().x(), z.center().y()}}, {"size", {z.length(), z.width()}}, {"yaw", z.yaw()}};
+      j = {{"shape", "box"},
+           {"center", {z.center().x(), z.center().y()}},
+           {"size", {z.length(), z.width()}},
+           {"yaw", z.yaw()}};
       break;
     case NoFlyZone::Shape::Cylinder:
       j = {{"shape", "cylinder"}, {"center", {z.center().x(), z.center().y()}}, {"radius", z.radius()}};
@@ -265,8 +270,11 @@ Scenario Scenario::load(const std::string& path) {
 std::string Scenario::to_json(bool frozen, int indent) const {
   Json j;
   j["name"] = name;
-  j["map"] = {{"x_min", bounds.x_min}, {"x_max", bounds.x_max}, {"y_min", bounds.y_min},
-              {"y_max", bounds.y_max}, {"z_max", bounds.z_max}};
+  j["map"] = {{"x_min", bounds.x_min},
+              {"x_max", bounds.x_max},
+              {"y_min", bounds.y_min},
+              {"y_max", bounds.y_max},
+              {"z_max", bounds.z_max}};
   j["start"] = point_json(start);
   j["goal"] = point_json(goal);
   // A flat or Perlin spec is written only when reading it back (over the map, as from_json
@@ -290,7 +298,10 @@ std::string Scenario::to_json(bool frozen, int indent) const {
       for (Eigen::Index l = 0; l < terrain.cols(); ++l) row.push_back(terrain.grid()(k, l));
       rows.push_back(std::move(row));
     }
-    j["terrain"] = {{"type", "grid"}, {"x0", terrain.x0()}, {"y0", terrain.y0()}, {"spacing", terrain.spacing()},
+    j["terrain"] = {{"type", "grid"},
+                    {"x0", terrain.x0()},
+                    {"y0", terrain.y0()},
+                    {"spacing", terrain.spacing()},
                     {"heights", rows}};
   }
   auto sites = [](const auto& list) {
@@ -304,8 +315,8 @@ std::string Scenario::to_json(bool frozen, int indent) const {
   for (std::size_t i = 0; i < no_fly_zones.size(); ++i)
     if (i == 0 || !no_fly_zones[i].same_whole(no_fly_zones[i - 1])) zones.push_back(zone_json(no_fly_zones[i]));
   j["no_fly_zones"] = zones;
-  j["vehicle"] = {{"h_safe", limits.h_safe}, {"theta_max", limits.theta_max},
-                  {"climb", limits.climb}, {"glide", limits.glide}};
+  j["vehicle"] = {
+      {"h_safe", limits.h_safe}, {"theta_max", limits.theta_max}, {"climb", limits.climb}, {"glide", limits.glide}};
   // Written only when set: a point vehicle's files stay as they were.
   if (limits.collision_radius != 0.0) j["vehicle"]["collision_radius"] = limits.collision_radius;
   j["radar_model"] = {{"sigma", radar_model.sigma}, {"zeta1", radar_model.zeta1}, {"zeta2", radar_model.zeta2}};

@@ -53,8 +53,7 @@ Search::Search(const Problem& search, const Problem& report, const PlannerOption
   const ConstraintMargins& m = options_.margins;
   tight_ = m.altitude != 0.0 || m.slope != 0.0 || m.turn != 0.0 ||
            (options_.segment_checks && !report.cost().segment_test().empty());
-  if (search.dimension() != report.dimension() ||
-      search.spline().waypoints() != report.spline().waypoints())
+  if (search.dimension() != report.dimension() || search.spline().waypoints() != report.spline().waypoints())
     throw InvalidInput("the search and report problems must have the same sizes");
   const int dim = search.dimension();
   const std::size_t lanes = static_cast<std::size_t>(batch_.capacity);
@@ -124,8 +123,8 @@ struct MidpointKernels {
     run(t, h_safe, w, n, stride, count, g4);
   }
 #if defined(HHPSO_X86_DISPATCH)
-  __attribute__((target("avx2"))) static void avx2(const Terrain& t, double h_safe, const double* w, int n,
-                                                    int stride, int count, double* g4) {
+  __attribute__((target("avx2"))) static void avx2(const Terrain& t, double h_safe, const double* w, int n, int stride,
+                                                   int count, double* g4) {
     run(t, h_safe, w, n, stride, count, g4);
   }
 #endif
@@ -161,8 +160,8 @@ void Search::finish_evaluation(const double* xi, const Evaluation& e, int cuts, 
   } else {
     const ConstraintMargins& m = options_.margins;
     const auto sq = [](double g) { return g > 0.0 ? g * g : 0.0; };
-    cv = sq(e.g1_climb + m.slope) + sq(e.g2_glide + m.slope) + sq(e.g3_turn + m.turn) + sq(g4 + m.altitude) +
-         e.h1_nfz + cuts;
+    cv = sq(e.g1_climb + m.slope) + sq(e.g2_glide + m.slope) + sq(e.g3_turn + m.turn) + sq(g4 + m.altitude) + e.h1_nfz +
+         cuts;
   }
   // The same evaluation tells whether the point is feasible on the scenario as given: the
   // search problem differs from it only by inflated zones, which hold the original ones.
@@ -318,15 +317,14 @@ Result Search::choose(const double* best_x, std::uint64_t seed) {
 Result Search::run(Optimizer& optimizer, std::uint64_t seed) {
   const Clock::time_point start = Clock::now();
   if (options_.time_budget_ms > 0) {
-    const auto budget = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double, std::milli>(options_.time_budget_ms));
+    const auto budget =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(options_.time_budget_ms));
     return run(optimizer, seed, start, start + budget);
   }
   return run(optimizer, seed, start, Clock::time_point::max());
 }
 
-Result Search::run(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
-                   Clock::time_point deadline) {
+Result Search::run(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start, Clock::time_point deadline) {
   return run_loop(optimizer, seed, start, deadline, deadline != Clock::time_point::max(), 0);
 }
 
@@ -335,8 +333,8 @@ Result Search::run_iterations(Optimizer& optimizer, std::uint64_t seed, Clock::t
   return run_loop(optimizer, seed, Clock::now(), deadline, false, max_evaluations);
 }
 
-Result Search::run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
-                        Clock::time_point deadline, bool by_clock, long max_evaluations) {
+Result Search::run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start, Clock::time_point deadline,
+                        bool by_clock, long max_evaluations) {
   const bool cut = !by_clock && deadline != Clock::time_point::max();
   const int i_max = options_.iterations;
   const bool schedule = optimizer.penalty_schedule();

@@ -80,8 +80,8 @@ bool SegmentZoneIntersector::hits(int zone, const Vector3& a, const Vector3& b) 
 
 bool SegmentZoneIntersector::hits(const Zone& z, const double* a, const double* b) const {
   // Footprint bounding boxes first.
-  if (std::max(a[0], b[0]) < z.x0 || std::min(a[0], b[0]) > z.x1 ||
-      std::max(a[1], b[1]) < z.y0 || std::min(a[1], b[1]) > z.y1)
+  if (std::max(a[0], b[0]) < z.x0 || std::min(a[0], b[0]) > z.x1 || std::max(a[1], b[1]) < z.y0 ||
+      std::min(a[1], b[1]) > z.y1)
     return false;
   const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
   double t0 = 0.0, t1 = 1.0;
@@ -118,10 +118,8 @@ bool SegmentZoneIntersector::hits(const Zone& z, const double* a, const double* 
       continue;
     }
     const double t = -f0 / df;
-    if (df > 0.0)
-      t0 = std::max(t0, t);
-    else
-      t1 = std::min(t1, t);
+    if (df > 0.0) t0 = std::max(t0, t);
+    else t1 = std::min(t1, t);
     if (t0 > t1) return false;
   }
   return true;
@@ -172,8 +170,8 @@ int SegmentZoneIntersector::segments_hit(const double* w, int n) const {
 // cells the zones were listed in wherever the box is on the grid, and no overflow elsewhere.
 // No branch: across polylines the loop vectorizes.
 HHPSO_ALWAYS_INLINE inline void SegmentZoneIntersector::near_zones(const double* __restrict ax, int stride, int lanes,
-                                                           unsigned long long* __restrict near) const {
-  const double *__restrict ay = ax + stride, *__restrict bx = ax + 3 * stride, *__restrict by = ax + 4 * stride;
+                                                                   unsigned long long* __restrict near) const {
+  const double* __restrict ay = ax + stride, * __restrict bx = ax + 3 * stride, * __restrict by = ax + 4 * stride;
   const unsigned long long every = zones_.size() == 64 ? ~0ULL : (1ULL << zones_.size()) - 1;
   const double top_x = gnx_ - 1.0, top_y = gny_ - 1.0;
   const double gx0 = gx0_, gy0 = gy0_, gx1 = gx1_, gy1 = gy1_, inv = inv_cell_;
@@ -187,20 +185,21 @@ HHPSO_ALWAYS_INLINE inline void SegmentZoneIntersector::near_zones(const double*
     const int i1 = static_cast<int>(std::min(std::max(0.0, (hx - gx0) * inv), top_x));
     const int j0 = static_cast<int>(std::min(std::max(0.0, (ly - gy0) * inv), top_y));
     const int j1 = static_cast<int>(std::min(std::max(0.0, (hy - gy0) * inv), top_y));
-    const unsigned long long cells = masks[j0 * gnx + i0] | masks[j0 * gnx + i1] | masks[j1 * gnx + i0] |
-                                     masks[j1 * gnx + i1];
+    const unsigned long long cells =
+        masks[j0 * gnx + i0] | masks[j0 * gnx + i1] | masks[j1 * gnx + i0] | masks[j1 * gnx + i1];
     const unsigned long long wide = 0 - static_cast<unsigned long long>((i1 - i0 > 1) | (j1 - j0 > 1));
     near[p] = ((cells & ~wide) | (every & wide)) & (0 - static_cast<unsigned long long>(on_grid));
   }
 }
 
-void SegmentZoneIntersector::near_zones_baseline(const double* ax, int stride, int lanes, unsigned long long* near) const {
+void SegmentZoneIntersector::near_zones_baseline(const double* ax, int stride, int lanes,
+                                                 unsigned long long* near) const {
   near_zones(ax, stride, lanes, near);
 }
 
 #if defined(HHPSO_X86_DISPATCH)
 __attribute__((target("avx2"))) void SegmentZoneIntersector::near_zones_avx2(const double* ax, int stride, int lanes,
-                                                                      unsigned long long* near) const {
+                                                                             unsigned long long* near) const {
   near_zones(ax, stride, lanes, near);
 }
 #endif
@@ -233,8 +232,7 @@ void SegmentZoneIntersector::segments_hit(const double* soa, int n, int stride, 
     for (int s = 0; s + 1 < n; ++s) {
       const double* ax = soa + static_cast<std::size_t>(3 * s) * stride + p0;
 #if defined(HHPSO_X86_DISPATCH)
-      if (active_isa() == Isa::Avx2)
-        near_zones_avx2(ax, stride, read, near);
+      if (active_isa() == Isa::Avx2) near_zones_avx2(ax, stride, read, near);
       else
 #endif
         near_zones_baseline(ax, stride, read, near);

@@ -70,15 +70,14 @@ using detail::num;
 
 /// Grid nodes along one side, checked against the limit before anything is allocated.
 int nodes_for(double extent, double spacing, const char* what) {
-  if (!(spacing > 0) || !std::isfinite(spacing))
-    throw InvalidInput("terrain.spacing must be > 0, got " + num(spacing));
+  if (!(spacing > 0) || !std::isfinite(spacing)) throw InvalidInput("terrain.spacing must be > 0, got " + num(spacing));
   if (!(extent > 0) || !std::isfinite(extent) || extent > 2 * Limits::kMaxCoordinate)
     throw InvalidInput(std::string("terrain ") + what + " must be > 0 and at most " + num(2 * Limits::kMaxCoordinate) +
                        " m, got " + num(extent));
   const double cells = std::ceil(extent / spacing - 1e-9);
   if (!(cells + 1 <= static_cast<double>(Limits::kMaxGridNodesPerSide)))
-    throw InvalidInput(std::string("terrain.spacing ") + num(spacing) + " is too fine: the " + what + " " + num(extent) +
-                       " m would need " + num(cells + 1) + " grid nodes, more than the limit " +
+    throw InvalidInput(std::string("terrain.spacing ") + num(spacing) + " is too fine: the " + what + " " +
+                       num(extent) + " m would need " + num(cells + 1) + " grid nodes, more than the limit " +
                        std::to_string(Limits::kMaxGridNodesPerSide) + " a side");
   return static_cast<int>(cells) + 1;
 }
@@ -147,8 +146,8 @@ Terrain Terrain::perlin(double x0, double y0, double width, double depth, double
     const PerlinNoise noise(seed + 0x9E3779B97F4A7C15ULL * (li + 1));
     for (int k = 0; k < rows; ++k)
       for (int l = 0; l < cols; ++l)
-        t.grid_(k, l) += layer.amplitude * noise(l * spacing * layer.frequency + 0.5,
-                                                 k * spacing * layer.frequency + 0.5);
+        t.grid_(k, l) +=
+            layer.amplitude * noise(l * spacing * layer.frequency + 0.5, k * spacing * layer.frequency + 0.5);
   }
   t.grid_.array() -= t.grid_.minCoeff();
   t.layers_ = std::move(layers);
@@ -158,11 +157,10 @@ Terrain Terrain::perlin(double x0, double y0, double width, double depth, double
 
 Terrain Terrain::grid(double x0, double y0, double spacing, Eigen::MatrixXd heights) {
   check_origin(x0, y0);
-  if (!(spacing > 0) || !std::isfinite(spacing))
-    throw InvalidInput("terrain.spacing must be > 0, got " + num(spacing));
+  if (!(spacing > 0) || !std::isfinite(spacing)) throw InvalidInput("terrain.spacing must be > 0, got " + num(spacing));
   if (heights.rows() < 2 || heights.cols() < 2)
-    throw InvalidInput("terrain.heights must be at least 2x2, got " + std::to_string(heights.rows()) +
-                       "x" + std::to_string(heights.cols()));
+    throw InvalidInput("terrain.heights must be at least 2x2, got " + std::to_string(heights.rows()) + "x" +
+                       std::to_string(heights.cols()));
   if (heights.rows() > Limits::kMaxGridNodesPerSide || heights.cols() > Limits::kMaxGridNodesPerSide)
     throw InvalidInput("terrain.heights must be at most " + std::to_string(Limits::kMaxGridNodesPerSide) + " x " +
                        std::to_string(Limits::kMaxGridNodesPerSide) + ", got " + std::to_string(heights.rows()) + "x" +

@@ -35,7 +35,7 @@ struct Family {
 
 struct Segment {
   const double* a;
-  double d[3];      // b − a
+  double d[3];        // b − a
   double u[2], v[2];  // grid units at a and b
   Segment(const double* a_, const double* b, const double* u_, const double* v_)
       : a(a_), d{b[0] - a_[0], b[1] - a_[1], b[2] - a_[2]}, u{u_[0], u_[1]}, v{v_[0], v_[1]} {}
@@ -176,8 +176,8 @@ class PrunedWalk {
     // own climb, and the steepest a triangle rises per grid unit times the grid units it
     // crosses), so nowhere on it is it below (c0 + c1 − rise) / 2. On low paths this skips
     // most short segments with no lookup at all.
-    const double rise = std::abs(seg.d[2]) + rise_u_ * std::abs(seg.u[1] - seg.u[0]) +
-                        rise_v_ * std::abs(seg.v[1] - seg.v[0]);
+    const double rise =
+        std::abs(seg.d[2]) + rise_u_ * std::abs(seg.u[1] - seg.u[0]) + rise_v_ * std::abs(seg.v[1] - seg.v[0]);
     if (0.5 * (c0 + c1 - rise) - margin_ >= lowest) return;
     const double span = std::max(std::abs(seg.u[1] - seg.u[0]), std::abs(seg.v[1] - seg.v[0]));
     // span <= 2e9 (usable), so the count fits an int before the cap.
@@ -311,8 +311,8 @@ double Terrain::min_clearance_along(const double* points, int n) const {
     for (int i = i0; i < i1; ++i) {
       const Segment seg(points + 3 * i, points + 3 * i + 3, none, none);
       const double start[3] = {seg.a[0] + 0.0 * seg.d[0], seg.a[1] + 0.0 * seg.d[1], seg.a[2] + 0.0 * seg.d[2]};
-      const bool shared = i > 0 && start[0] == end[0] && start[1] == end[1] &&
-                          std::memcmp(&start[2], &end[2], sizeof(double)) == 0;
+      const bool shared =
+          i > 0 && start[0] == end[0] && start[1] == end[1] && std::memcmp(&start[2], &end[2], sizeof(double)) == 0;
       near_end[i - i0] = shared ? end_clearance : seg.clearance(*this, 0.0);
       for (int c = 0; c < 3; ++c) end[c] = seg.a[c] + 1.0 * seg.d[c];
       far_end[i - i0] = end_clearance = seg.clearance(*this, 1.0);
@@ -325,10 +325,8 @@ double Terrain::min_clearance_along(const double* points, int n) const {
       u[0] = u[1], v[0] = v[1];
       u[1] = (b[0] - x0_) / spacing_, v[1] = (b[1] - y0_) / spacing_;
       const Segment seg(points + 3 * i, b, u, v);
-      if (walk.usable())
-        walk.interior(seg, near_end[i - i0], far_end[i - i0], crossings, lowest);
-      else
-        every_crossing(*this, seg, lowest);
+      if (walk.usable()) walk.interior(seg, near_end[i - i0], far_end[i - i0], crossings, lowest);
+      else every_crossing(*this, seg, lowest);
     }
   }
   crossings.flush();

@@ -37,10 +37,8 @@ NoFlyZone inflated_zone(const NoFlyZone& z, double d) {
   switch (z.shape()) {
     case NoFlyZone::Shape::Box:
       return NoFlyZone::box(z.center().x(), z.center().y(), z.length() + 2 * d, z.width() + 2 * d, z.yaw(), z0, z1);
-    case NoFlyZone::Shape::Cylinder:
-      return NoFlyZone::cylinder(z.center().x(), z.center().y(), z.radius() + d, z0, z1);
-    case NoFlyZone::Shape::Polygon:
-      return NoFlyZone::polygon(offset_polygon(z.vertices(), d), z0, z1);
+    case NoFlyZone::Shape::Cylinder: return NoFlyZone::cylinder(z.center().x(), z.center().y(), z.radius() + d, z0, z1);
+    case NoFlyZone::Shape::Polygon: return NoFlyZone::polygon(offset_polygon(z.vertices(), d), z0, z1);
   }
   return z;
 }

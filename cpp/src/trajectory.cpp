@@ -16,10 +16,9 @@ namespace {
 
 // Five-point Gauss–Legendre nodes and weights on [−1, 1]: arc length per grid interval is
 // exact to ~1e-12 for these smooth pieces.
-constexpr double kGaussX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
-                               0.9061798459386640};
-constexpr double kGaussW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                               0.4786286704993665, 0.2369268850561891};
+constexpr double kGaussX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+constexpr double kGaussW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                               0.2369268850561891};
 // A horizontal tangent shorter than this fraction of the tangent has no heading: yaw is held.
 constexpr double kVerticalFraction = 1e-6;
 
@@ -60,8 +59,8 @@ const std::vector<std::string>& TrajectoryTiming::profile_names() {
 Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehicle)
     : Trajectory(control_points, vehicle, vehicle.scale) {}
 
-Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehicle, double scale,
-                       int grid_intervals, double initial_speed, const TrajectoryTiming& timing)
+Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehicle, double scale, int grid_intervals,
+                       double initial_speed, const TrajectoryTiming& timing)
     : vehicle_(vehicle),
       scale_(scale),
       timing_(timing),
@@ -274,9 +273,8 @@ TrajectorySample Trajectory::sample(double t) const {
   // interval).
   const double u1 = l.s_dot / g;
   const double u2 = (l.s_ddot - g1 * u1 * u1) / g;
-  const double u3 = timing_.profile == TimingProfile::kSmooth
-                        ? (l.s_dddot - g2 * u1 * u1 * u1 - 3.0 * g1 * u1 * u2) / g
-                        : (-g2 * u1 * u1 * u1 - 3.0 * g1 * u1 * u2) / g;
+  const double u3 = timing_.profile == TimingProfile::kSmooth ? (l.s_dddot - g2 * u1 * u1 * u1 - 3.0 * g1 * u1 * u2) / g
+                                                              : (-g2 * u1 * u1 * u1 - 3.0 * g1 * u1 * u2) / g;
   TrajectorySample out;
   out.t = std::clamp(t, 0.0, duration());
   out.position = d.r0;  // the same sum as an order-0 evaluation, to the bit
@@ -321,7 +319,8 @@ TrajectorySamples Trajectory::sample_at_rate(double rate_hz) const {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw InvalidInput("rate must be > 0 Hz, got " + num(rate_hz));
   const double steps = duration() * rate_hz;
   if (steps > Limits::kMaxTrajectorySamples)
-    throw InvalidInput("rate " + num(rate_hz) + " Hz gives more than " + num(Limits::kMaxTrajectorySamples) + " samples");
+    throw InvalidInput("rate " + num(rate_hz) + " Hz gives more than " + num(Limits::kMaxTrajectorySamples) +
+                       " samples");
   // t_i = i / rate while t_i < duration (1e-9 s short of it counts as the end), then the end.
   const Eigen::Index inner = static_cast<Eigen::Index>(std::ceil(steps - 1e-9 * rate_hz));
   Eigen::VectorXd times(inner + 1);

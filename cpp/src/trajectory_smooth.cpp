@@ -113,8 +113,8 @@ void Trajectory::time_smooth() {
     Eigen::VectorXd x(n + 1);
     const double jg_23 = std::cbrt(jg_b) * std::cbrt(jg_b);
     for (int k = 0; k <= n; ++k)
-      x[k] = std::min({v_b * v_b, an_b * f.inv_curvature[k], w_b * w_b * f.inv_yaw_per_metre_sq[k],
-                       jg_23 * f.inv_path_jerk_23[k]});
+      x[k] = std::min(
+          {v_b * v_b, an_b * f.inv_curvature[k], w_b * w_b * f.inv_yaw_per_metre_sq[k], jg_23 * f.inv_path_jerk_23[k]});
     // The average over a window of T holds positions within v·T of each other: the limit at a
     // node must hold that far around it.
     speed_sq_ = erode(x, arc_, v_b * (1.0 + kSecondWindow) * window_);
@@ -128,17 +128,19 @@ void Trajectory::time_smooth() {
     speed_sq_[0] = 0.0;
     speed_sq_[n] = 0.0;
     for (int k = 0; k < n; ++k)
-      speed_sq_[k + 1] = std::min(speed_sq_[k + 1], speed_sq_[k] + 2.0 * tangential(k, speed_sq_[k]) * (arc_[k + 1] - arc_[k]));
+      speed_sq_[k + 1] =
+          std::min(speed_sq_[k + 1], speed_sq_[k] + 2.0 * tangential(k, speed_sq_[k]) * (arc_[k + 1] - arc_[k]));
     for (int k = n; k > 0; --k)
-      speed_sq_[k - 1] = std::min(speed_sq_[k - 1], speed_sq_[k] + 2.0 * tangential(k, speed_sq_[k]) * (arc_[k] - arc_[k - 1]));
+      speed_sq_[k - 1] =
+          std::min(speed_sq_[k - 1], speed_sq_[k] + 2.0 * tangential(k, speed_sq_[k]) * (arc_[k] - arc_[k - 1]));
     set_times();
     integral_[0] = integral2_[0] = 0.0;
     for (int k = 0; k < n; ++k) {
       const double h = times_[k + 1] - times_[k], w = std::sqrt(speed_sq_[k]);
       const double accel = (speed_sq_[k + 1] - speed_sq_[k]) / (2.0 * (arc_[k + 1] - arc_[k]));
       integral_[k + 1] = integral_[k] + arc_[k] * h + 0.5 * w * h * h + accel * h * h * h / 6.0;
-      integral2_[k + 1] = integral2_[k] + integral_[k] * h + 0.5 * arc_[k] * h * h + w * h * h * h / 6.0 +
-                          accel * h * h * h * h / 24.0;
+      integral2_[k + 1] =
+          integral2_[k] + integral_[k] * h + 0.5 * arc_[k] * h * h + w * h * h * h / 6.0 + accel * h * h * h * h / 24.0;
     }
     duration_ = times_[n] + (1.0 + kSecondWindow) * window_;
 

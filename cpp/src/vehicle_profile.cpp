@@ -48,22 +48,30 @@ void reject_unknown(const Json& j, const std::set<std::string>& known, const std
 // The Mellinger gains by their JSON names (the firmware's parameter names).
 const std::vector<std::pair<const char*, double MellingerGains::*>>& mellinger_fields() {
   static const std::vector<std::pair<const char*, double MellingerGains::*>> fields{
-      {"kp_xy", &MellingerGains::kp_xy},   {"kd_xy", &MellingerGains::kd_xy},
-      {"ki_xy", &MellingerGains::ki_xy},   {"i_range_xy", &MellingerGains::i_range_xy},
-      {"kp_z", &MellingerGains::kp_z},     {"kd_z", &MellingerGains::kd_z},
-      {"ki_z", &MellingerGains::ki_z},     {"i_range_z", &MellingerGains::i_range_z},
-      {"kR_xy", &MellingerGains::kR_xy},   {"kw_xy", &MellingerGains::kw_xy},
-      {"ki_m_xy", &MellingerGains::ki_m_xy}, {"i_range_m_xy", &MellingerGains::i_range_m_xy},
-      {"kR_z", &MellingerGains::kR_z},     {"kw_z", &MellingerGains::kw_z},
-      {"ki_m_z", &MellingerGains::ki_m_z}, {"i_range_m_z", &MellingerGains::i_range_m_z},
+      {"kp_xy", &MellingerGains::kp_xy},
+      {"kd_xy", &MellingerGains::kd_xy},
+      {"ki_xy", &MellingerGains::ki_xy},
+      {"i_range_xy", &MellingerGains::i_range_xy},
+      {"kp_z", &MellingerGains::kp_z},
+      {"kd_z", &MellingerGains::kd_z},
+      {"ki_z", &MellingerGains::ki_z},
+      {"i_range_z", &MellingerGains::i_range_z},
+      {"kR_xy", &MellingerGains::kR_xy},
+      {"kw_xy", &MellingerGains::kw_xy},
+      {"ki_m_xy", &MellingerGains::ki_m_xy},
+      {"i_range_m_xy", &MellingerGains::i_range_m_xy},
+      {"kR_z", &MellingerGains::kR_z},
+      {"kw_z", &MellingerGains::kw_z},
+      {"ki_m_z", &MellingerGains::ki_m_z},
+      {"i_range_m_z", &MellingerGains::i_range_m_z},
       {"kd_omega_rp", &MellingerGains::kd_omega_rp}};
   return fields;
 }
 
 // Gains that must be > 0 (the others, integral and derivative extras, may be 0).
 bool mellinger_gain_required_positive(const std::string& name) {
-  return name == "kp_xy" || name == "kd_xy" || name == "kp_z" || name == "kd_z" || name == "kR_xy" ||
-         name == "kw_xy" || name == "kR_z" || name == "kw_z";
+  return name == "kp_xy" || name == "kd_xy" || name == "kp_z" || name == "kd_z" || name == "kR_xy" || name == "kw_xy" ||
+         name == "kR_z" || name == "kw_z";
 }
 
 }  // namespace
@@ -79,8 +87,8 @@ void VehicleProfile::validate() const {
   auto in_range = [&](const std::string& field, double v, double lo, double hi, bool zero_ok = false) {
     const bool ok = std::isfinite(v) && v <= hi && (zero_ok ? v >= 0 : v > 0) && (v >= lo || (zero_ok && v == 0));
     if (!ok)
-      throw InvalidInput("vehicle '" + name + "': " + field + " must be " + (zero_ok ? "in [0, " : "in (0, ") + num(hi) +
-                         "]" + (lo > 0 ? " and at least " + num(lo) : std::string()) + ", got " + num(v));
+      throw InvalidInput("vehicle '" + name + "': " + field + " must be " + (zero_ok ? "in [0, " : "in (0, ") +
+                         num(hi) + "]" + (lo > 0 ? " and at least " + num(lo) : std::string()) + ", got " + num(v));
   };
   in_range("scale", scale, Limits::kMinVehicleScale, Limits::kMaxVehicleScale);
   in_range("limits.v_max", v_max, 0, Limits::kMaxVehicleSpeed);
@@ -105,9 +113,11 @@ void VehicleProfile::validate() const {
   in_range("controller.k_omega", controller.k_omega, 0, Limits::kMaxControllerGain);
   const auto& types = ControllerGains::controller_types();
   if (std::find(types.begin(), types.end(), controller.type) == types.end())
-    throw InvalidInput("vehicle '" + name + "': controller.type must be se3 or mellinger, got '" + controller.type + "'");
+    throw InvalidInput("vehicle '" + name + "': controller.type must be se3 or mellinger, got '" + controller.type +
+                       "'");
   if (controller.type == "mellinger" && !controller.has_mellinger)
-    throw InvalidInput("vehicle '" + name + "': controller.type is mellinger but controller.mellinger (its gains) is missing");
+    throw InvalidInput("vehicle '" + name +
+                       "': controller.type is mellinger but controller.mellinger (its gains) is missing");
   if (controller.has_mellinger)
     for (const auto& [key, field] : mellinger_fields())
       in_range(std::string("controller.mellinger.") + key, controller.mellinger.*field, 0, Limits::kMaxControllerGain,
@@ -122,8 +132,7 @@ VehicleProfile VehicleProfile::from_json(const std::string& text) {
     throw InvalidInput(detail::printable(std::string("vehicle profile: ") + e.what()));
   }
   if (!doc.is_object()) throw InvalidInput("vehicle profile must be a JSON object");
-  reject_unknown(doc, {"name", "description", "scale", "limits", "body", "controller", "sources"},
-                 "vehicle profile: ");
+  reject_unknown(doc, {"name", "description", "scale", "limits", "body", "controller", "sources"}, "vehicle profile: ");
   VehicleProfile p;
   if (doc.contains("name")) p.name = read_text(doc["name"], "name");
   if (doc.contains("description")) p.description = read_text(doc["description"], "description");
@@ -152,8 +161,15 @@ VehicleProfile VehicleProfile::from_json(const std::string& text) {
   if (doc.contains("body")) {
     const Json& b = doc["body"];
     if (!b.is_object()) throw InvalidInput("body must be an object");
-    const std::set<std::string> keys{"mass", "inertia", "arm_length", "k_f", "k_m", "motor_time_constant",
-                                     "max_rotor_speed", "drag_coefficient", "collision_radius"};
+    const std::set<std::string> keys{"mass",
+                                     "inertia",
+                                     "arm_length",
+                                     "k_f",
+                                     "k_m",
+                                     "motor_time_constant",
+                                     "max_rotor_speed",
+                                     "drag_coefficient",
+                                     "collision_radius"};
     reject_unknown(b, keys, "body.");
     for (const auto& key : keys)
       if (!b.contains(key)) throw InvalidInput("body." + key + " is required");
@@ -252,8 +268,11 @@ std::string VehicleProfile::to_json(int indent) const {
                  {"max_rotor_speed", body.max_rotor_speed},
                  {"drag_coefficient", body.drag_coefficient},
                  {"collision_radius", body.collision_radius}};
-    j["controller"] = {{"type", controller.type}, {"k_x", controller.k_x}, {"k_v", controller.k_v},
-                       {"k_R", controller.k_R}, {"k_omega", controller.k_omega}};
+    j["controller"] = {{"type", controller.type},
+                       {"k_x", controller.k_x},
+                       {"k_v", controller.k_v},
+                       {"k_R", controller.k_R},
+                       {"k_omega", controller.k_omega}};
     if (controller.has_mellinger) {
       Json m;
       for (const auto& [key, field] : mellinger_fields()) m[key] = controller.mellinger.*field;

@@ -126,8 +126,8 @@ std::vector<Violation> violations(const ConstraintTerms& t) {
       }
   for (int i = 0; i + 1 < n; ++i)
     if (!(t.segment_clearance[i] >= t.h_safe))  // as the strict check: NaN fails
-      out.push_back({ViolationKind::TerrainSegment, i, -1, t.h_safe - t.segment_clearance[i], t.segment_clearance[i],
-                     t.h_safe});
+      out.push_back(
+          {ViolationKind::TerrainSegment, i, -1, t.h_safe - t.segment_clearance[i], t.segment_clearance[i], t.h_safe});
   return out;
 }
 

@@ -23,26 +23,26 @@ namespace {
 struct Printer {
   int received = 0;
   void summary(const lcm::ReceiveBuffer*, const std::string& ch, const hhpso::lcmt_plan_summary* m) {
-    std::printf("%s: plan summary: %s seed %lld on '%s', fitness %.4f, CV %.4f, success %s, strict %s\n",
-                ch.c_str(), m->algorithm.c_str(), static_cast<long long>(m->seed), m->scenario.c_str(),
-                m->fitness, m->constraint_value, m->success ? "yes" : "no", m->strict_success ? "yes" : "no");
+    std::printf("%s: plan summary: %s seed %lld on '%s', fitness %.4f, CV %.4f, success %s, strict %s\n", ch.c_str(),
+                m->algorithm.c_str(), static_cast<long long>(m->seed), m->scenario.c_str(), m->fitness,
+                m->constraint_value, m->success ? "yes" : "no", m->strict_success ? "yes" : "no");
     ++received;
   }
   void bspline(const lcm::ReceiveBuffer*, const std::string& ch, const hhpso::lcmt_bspline* m) {
-    std::printf("%s: B-spline: degree %d, %d knots, %d control points, %.3f s\n", ch.c_str(), m->degree,
-                m->num_knots, m->num_control_points, m->duration_s);
+    std::printf("%s: B-spline: degree %d, %d knots, %d control points, %.3f s\n", ch.c_str(), m->degree, m->num_knots,
+                m->num_control_points, m->duration_s);
     ++received;
   }
   void trajectory(const lcm::ReceiveBuffer*, const std::string& ch, const hhpso::lcmt_trajectory* m) {
     double v = 0;
     for (const auto& row : m->velocity) v = std::max(v, std::sqrt(row[0] * row[0] + row[1] * row[1] + row[2] * row[2]));
-    std::printf("%s: trajectory: vehicle %s, %d samples at %g Hz, %.3f s, top speed %.3f m/s (v_max %g)\n",
-                ch.c_str(), m->vehicle.c_str(), m->num_samples, m->rate_hz, m->duration_s, v, m->v_max);
+    std::printf("%s: trajectory: vehicle %s, %d samples at %g Hz, %.3f s, top speed %.3f m/s (v_max %g)\n", ch.c_str(),
+                m->vehicle.c_str(), m->num_samples, m->rate_hz, m->duration_s, v, m->v_max);
     ++received;
   }
   void setpoint(const lcm::ReceiveBuffer*, const std::string& ch, const hhpso::lcmt_trajectory_setpoint* m) {
-    std::printf("%s: t %.2f s  position %.3f %.3f %.3f  yaw %.3f\n", ch.c_str(), m->t, m->position[0],
-                m->position[1], m->position[2], m->yaw);
+    std::printf("%s: t %.2f s  position %.3f %.3f %.3f  yaw %.3f\n", ch.c_str(), m->t, m->position[0], m->position[1],
+                m->position[2], m->yaw);
     ++received;
   }
 };

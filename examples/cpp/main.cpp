@@ -30,8 +30,8 @@ void print(const char* title, const hhpso::Evaluation& e) {
   std::printf("  F %.6f  CV %.6f  fitness(r=%g) %.6f\n", e.objective, e.constraint_value, hhpso::kFinalPenalty,
               e.fitness(hhpso::kFinalPenalty));
   std::printf("  success %s  strict %s  (conditions %d/5, first segment in a zone %d, lowest clearance %.3f m)\n",
-              e.success ? "yes" : "no", e.strict_success ? "yes" : "no", e.conditions_met(),
-              e.first_segment_in_nfz, e.min_polyline_clearance);
+              e.success ? "yes" : "no", e.strict_success ? "yes" : "no", e.conditions_met(), e.first_segment_in_nfz,
+              e.min_polyline_clearance);
 }
 
 }  // namespace
@@ -50,8 +50,8 @@ int main(int argc, char** argv) {
     const hhpso::CostModel& cost = problem.cost();
     std::printf("hhpso %s\n", HHPSO_VERSION_STRING);
     std::printf("scenario '%s': %zu radars, %zu missiles, %zu no-fly zones, terrain up to %.1f m\n",
-                scenario.name.c_str(), scenario.radars.size(), scenario.missiles.size(),
-                scenario.no_fly_zones.size(), scenario.terrain.max_height());
+                scenario.name.c_str(), scenario.radars.size(), scenario.missiles.size(), scenario.no_fly_zones.size(),
+                scenario.terrain.max_height());
 
     // 1. The straight line, sampled at the problem's number of waypoints.
     const int n = problem.spline().waypoints();

@@ -34,7 +34,10 @@ class StderrCapture {
     saved_ = file_ ? ::dup(2) : -1;
     if (saved_ >= 0) ::dup2(::fileno(file_), 2);
   }
-  ~StderrCapture() { restore(); if (file_) std::fclose(file_); }
+  ~StderrCapture() {
+    restore();
+    if (file_) std::fclose(file_);
+  }
   std::string text() {
     restore();
     if (!file_) return "";
@@ -81,7 +84,8 @@ void check_url(const std::string& url) {
   const std::string provider = colon == std::string::npos ? "" : url.substr(0, colon);
   for (const char* known : {"udpm", "memq", "file", "tcpq", "mpudpm"})
     if (provider == known) return;
-  throw InvalidInput("lcm url '" + url + "' is malformed: expected PROVIDER://... with PROVIDER one of udpm, "
+  throw InvalidInput("lcm url '" + url +
+                     "' is malformed: expected PROVIDER://... with PROVIDER one of udpm, "
                      "memq, file, tcpq (e.g. udpm://239.255.76.67:7667?ttl=0)");
 }
 
@@ -93,7 +97,8 @@ LcmChannels LcmChannels::from_base(const std::string& base) {
 }
 
 std::int64_t lcm_utime_now() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 lcmt_plan_summary make_lcm_plan_summary(const Result& result, std::int64_t utime) {

@@ -31,8 +31,7 @@ Vector3 Controller::limit_tilt(Vector3 force) {
 double Controller::limited_yaw(double reference_yaw, const Eigen::Matrix3d& r) {
   const double yaw_now = std::atan2(r(1, 0), r(0, 0));
   const double yaw_error = std::remainder(reference_yaw - yaw_now, 2.0 * M_PI);
-  return std::abs(yaw_error) <= kMaxHeadingError ? reference_yaw
-                                                 : yaw_now + std::copysign(kMaxHeadingError, yaw_error);
+  return std::abs(yaw_error) <= kMaxHeadingError ? reference_yaw : yaw_now + std::copysign(kMaxHeadingError, yaw_error);
 }
 
 Eigen::Matrix3d Controller::desired_attitude(const Vector3& force, double yaw) {

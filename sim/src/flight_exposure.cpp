@@ -58,8 +58,7 @@ Eigen::VectorXd waypoint_times(const PolynomialTrajectory& flown, const Trajecto
   const double flown_length = arc[intervals];
   Eigen::VectorXd times(n);
   for (int i = 0; i < n; ++i)
-    times[i] = flown_length > 0 ? interpolate(arc, t, fraction[i] * flown_length)
-                                : fraction[i] * flown.duration();
+    times[i] = flown_length > 0 ? interpolate(arc, t, fraction[i] * flown_length) : fraction[i] * flown.duration();
   return times;
 }
 

@@ -48,9 +48,9 @@ ControlOutput MellingerController::update(const BodyState& state, const Trajecto
   position_integral_.z() = clamp(position_integral_.z(), g.i_range_z);
 
   const Vector3 kp(g.kp_xy, g.kp_xy, g.kp_z), kd(g.kd_xy, g.kd_xy, g.kd_z), ki(g.ki_xy, g.ki_xy, g.ki_z);
-  const Vector3 force = limit_tilt(
-      mass_ * (reference.acceleration + kGravity * Vector3::UnitZ() + kp.cwiseProduct(e_p) + kd.cwiseProduct(e_v) +
-               ki.cwiseProduct(position_integral_)));
+  const Vector3 force =
+      limit_tilt(mass_ * (reference.acceleration + kGravity * Vector3::UnitZ() + kp.cwiseProduct(e_p) +
+                          kd.cwiseProduct(e_v) + ki.cwiseProduct(position_integral_)));
 
   const Eigen::Matrix3d& r = state.rotation;
   out.thrust = std::max(0.0, force.dot(r.col(2)));

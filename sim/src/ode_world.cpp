@@ -6,8 +6,8 @@
 #include <mutex>
 #include <vector>
 
-#include <Eigen/Core>
 #include <ode/threading_impl.h>
+#include <Eigen/Core>
 
 #include "hhpso/controller.hpp"
 #include "hhpso/error.hpp"

@@ -50,7 +50,7 @@ struct Simulator::World {
   dGeomID body_geom = nullptr;
   dGeomID probe = nullptr;  // the body's sphere on its own, to ask what a position touches
   std::vector<std::shared_ptr<sim_detail::Mesh>> meshes;  // the terrain one shared by equal worlds
-  std::vector<std::string> names;  // per static geom, its data pointer indexes this
+  std::vector<std::string> names;                         // per static geom, its data pointer indexes this
 
  private:
   void name(dGeomID g, const std::string& what);

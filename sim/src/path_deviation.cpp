@@ -48,8 +48,7 @@ PathDeviation path_deviation(const Points& points, const Points& path) {
   }
   auto chunk_distance_sq = [&](const Vector3& p, Eigen::Index c, double best) {
     const Eigen::Index first = c * kChunk, last = std::min(segments, first + kChunk);
-    for (Eigen::Index k = first; k < last; ++k)
-      best = std::min(best, segment_distance_sq(p, vertex(k), vertex(k + 1)));
+    for (Eigen::Index k = first; k < last; ++k) best = std::min(best, segment_distance_sq(p, vertex(k), vertex(k + 1)));
     return best;
   };
   PathDeviation out;

@@ -30,9 +30,9 @@ ControlOutput Se3Controller::update(const BodyState& state, const TrajectorySamp
   const Vector3 e_v = state.velocity - reference.velocity;
   // The air drag of the reference velocity is fed forward (in still air: the wind is unknown
   // to the controller).
-  const Vector3 force = limit_tilt(mass_ * (-gains_.k_x * e_x - gains_.k_v * e_v + kGravity * Vector3::UnitZ() +
-                                            reference.acceleration) +
-                                   drag_ * reference.velocity);
+  const Vector3 force =
+      limit_tilt(mass_ * (-gains_.k_x * e_x - gains_.k_v * e_v + kGravity * Vector3::UnitZ() + reference.acceleration) +
+                 drag_ * reference.velocity);
   out.position_error = e_x;
 
   const Eigen::Matrix3d& r = state.rotation;
@@ -43,8 +43,7 @@ ControlOutput Se3Controller::update(const BodyState& state, const TrajectorySamp
   const Vector3 e_omega = state.body_rates - r.transpose() * rd * omega_d;
   out.attitude_error = 0.5 * (3.0 - (rd.transpose() * r).trace());
   const Vector3 j_omega = inertia_.cwiseProduct(state.body_rates);
-  out.moment = inertia_.cwiseProduct(-gains_.k_R * e_r - gains_.k_omega * e_omega) +
-               state.body_rates.cross(j_omega);
+  out.moment = inertia_.cwiseProduct(-gains_.k_R * e_r - gains_.k_omega * e_omega) + state.body_rates.cross(j_omega);
   return out;
 }
 

@@ -12,7 +12,8 @@ using detail::num;
 
 void SimOptions::validate() const {
   auto positive = [](const char* field, double v) {
-    if (!(v > 0) || !std::isfinite(v)) throw InvalidInput(std::string(field) + " must be > 0 and finite, got " + num(v));
+    if (!(v > 0) || !std::isfinite(v))
+      throw InvalidInput(std::string(field) + " must be > 0 and finite, got " + num(v));
   };
   auto non_negative = [](const char* field, double v) {
     if (!(v >= 0) || !std::isfinite(v))

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <ode/ode.h>
+#include <Eigen/Geometry>
 
 #include "hhpso/detail/format.hpp"
 #include "hhpso/error.hpp"
@@ -35,11 +35,7 @@ Simulator::Simulator(const Scenario& scenario, const VehicleProfile& vehicle, Si
     : Simulator(scenario, vehicle, vehicle.scale, options) {}
 
 Simulator::Simulator(const Scenario& scenario, const VehicleProfile& vehicle, double scale, SimOptions options)
-    : scenario_(scenario),
-      vehicle_(vehicle),
-      scale_(scale),
-      options_(options),
-      mixer_(body_of(vehicle)) {
+    : scenario_(scenario), vehicle_(vehicle), scale_(scale), options_(options), mixer_(body_of(vehicle)) {
   if (!(scale > 0) || !std::isfinite(scale)) throw InvalidInput("scale must be > 0 and finite, got " + num(scale));
   options_.validate();
   controller_ = Controller::make(vehicle, options_.controller);
@@ -152,10 +148,10 @@ std::pair<FlightReport::Outcome, std::string> Simulator::breach(const Vector3& f
   const Vector3 a = from / scale_, b = to / scale_;
   const MapBounds& m = scenario_.bounds;
   const double margin = kMapMargin * std::min(m.x_max - m.x_min, m.y_max - m.y_min);
-  if (b.x() < m.x_min - margin || b.x() > m.x_max + margin || b.y() < m.y_min - margin ||
-      b.y() > m.y_max + margin || b.z() > m.z_max + margin)
-    return {Outcome::LeftMap, "outside the map [" + num(m.x_min) + ", " + num(m.x_max) + "] x [" + num(m.y_min) +
-                                  ", " + num(m.y_max) + "] below " + num(m.z_max) + " (+" + num(margin) + " m)"};
+  if (b.x() < m.x_min - margin || b.x() > m.x_max + margin || b.y() < m.y_min - margin || b.y() > m.y_max + margin ||
+      b.z() > m.z_max + margin)
+    return {Outcome::LeftMap, "outside the map [" + num(m.x_min) + ", " + num(m.x_max) + "] x [" + num(m.y_min) + ", " +
+                                  num(m.y_max) + "] below " + num(m.z_max) + " (+" + num(margin) + " m)"};
   const std::string hit = contact(to);
   if (!hit.empty()) return {hit == "terrain" ? Outcome::Crashed : Outcome::EnteredZone, hit};
   if (b.z() < scenario_.terrain.height(b.x(), b.y())) return {Outcome::Crashed, "below the terrain surface"};
@@ -173,10 +169,10 @@ class Simulator::Flying {
   explicit Flying(Simulator& sim) : sim_(sim) {
     std::thread::id none;
     if (!sim_.flying_in_.compare_exchange_strong(none, std::this_thread::get_id()))
-      throw std::logic_error("this Simulator is already flying" +
-                             std::string(none == std::this_thread::get_id() ? " (fly called from its own hook)"
-                                                                            : " in another thread") +
-                             ": one Simulator flies one flight at a time; make one per thread");
+      throw std::logic_error(
+          "this Simulator is already flying" +
+          std::string(none == std::this_thread::get_id() ? " (fly called from its own hook)" : " in another thread") +
+          ": one Simulator flies one flight at a time; make one per thread");
   }
   ~Flying() { sim_.flying_in_.store(std::thread::id()); }
   Flying(const Flying&) = delete;
@@ -223,12 +219,14 @@ FlightReport Simulator::fly(const PolynomialTrajectory& polynomials, const StepH
 }
 
 FlightReport Simulator::fly_on(const Trajectory& trajectory, const StepHook& hook) {
-  return fly_on(reference_of(trajectory), trajectory.duration(), trajectory.sample(trajectory.duration()).position, hook);
+  return fly_on(reference_of(trajectory), trajectory.duration(), trajectory.sample(trajectory.duration()).position,
+                hook);
 }
 
 FlightReport Simulator::fly(const Reference& reference, double duration, const Vector3& start, double start_yaw,
                             const Vector3& goal, const StepHook& hook) {
-  if (!(duration >= 0) || !std::isfinite(duration)) throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
+  if (!(duration >= 0) || !std::isfinite(duration))
+    throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
   const Flying flying(*this);
   init_ode();
   check_start(start);
@@ -239,7 +237,8 @@ FlightReport Simulator::fly(const Reference& reference, double duration, const V
 }
 
 FlightReport Simulator::fly_on(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook) {
-  if (!(duration >= 0) || !std::isfinite(duration)) throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
+  if (!(duration >= 0) || !std::isfinite(duration))
+    throw InvalidInput("duration must be >= 0 and finite, got " + num(duration));
   if (!placed_) throw InvalidInput("fly_on needs a vehicle in the air: fly() or set_state() first");
   const Flying flying(*this);
   init_ode();
@@ -262,7 +261,8 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   const double step_count = std::ceil((duration + options_.settle_time) / dt - 1e-9);
   if (step_count > Limits::kMaxFlightSteps)
     throw InvalidInput("the flight of " + num(duration + options_.settle_time) + " s takes " + num(step_count) +
-                       " steps of " + num(dt) + " s, more than " + num(Limits::kMaxFlightSteps) + ": take a larger step");
+                       " steps of " + num(dt) + " s, more than " + num(Limits::kMaxFlightSteps) +
+                       ": take a larger step");
   if ((duration + options_.settle_time) * options_.history_rate > Limits::kMaxHistorySamples)
     throw InvalidInput("the flight of " + num(duration + options_.settle_time) + " s at history_rate " +
                        num(options_.history_rate) + " Hz keeps more than " + num(Limits::kMaxHistorySamples) +
@@ -314,8 +314,8 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
     // soon overflow (an abort inside ODE, not a report).
     if (s.body_rates.norm() > Limits::kMaxBodyRate || s.velocity.norm() > Limits::kMaxBodySpeed) {
       end_with(FlightReport::Outcome::Diverged, t, s.position,
-               "body rate " + num(s.body_rates.norm()) + " rad/s or speed " + num(s.velocity.norm()) +
-                   " m/s beyond " + num(Limits::kMaxBodyRate) + " / " + num(Limits::kMaxBodySpeed));
+               "body rate " + num(s.body_rates.norm()) + " rad/s or speed " + num(s.velocity.norm()) + " m/s beyond " +
+                   num(Limits::kMaxBodyRate) + " / " + num(Limits::kMaxBodySpeed));
       break;
     }
     const TrajectorySample ref = reference(t);
@@ -380,7 +380,8 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   report.flight_time = t;
   report.rms_tracking_error = error_samples ? std::sqrt(sum_sq / error_samples) : 0.0;
   report.final_distance = (s.position - goal).norm();
-  report.reached_goal = report.outcome == FlightReport::Outcome::Completed && report.final_distance <= options_.goal_tolerance;
+  report.reached_goal =
+      report.outcome == FlightReport::Outcome::Completed && report.final_distance <= options_.goal_tolerance;
   if (!std::isfinite(report.min_clearance_scenario)) report.min_clearance_scenario = 0.0;
 
   const std::size_t n = ht.size();

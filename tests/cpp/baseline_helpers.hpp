@@ -8,25 +8,23 @@
 
 #include <gtest/gtest.h>
 
+#include "helpers.hpp"
 #include "hhpso/cost.hpp"
 #include "hhpso/hhpso.hpp"
 #include "hhpso/scenario_generator.hpp"
-#include "helpers.hpp"
 
 namespace hhpso_test {
 
 /// A valid result of `o` on `s`: n waypoints from S to T, finite fitness, the history of
 /// every iteration, the scenario's own evaluation.
-inline void expect_valid(const hhpso::Result& r, const hhpso::Scenario& s,
-                         const hhpso::PlannerOptions& o) {
+inline void expect_valid(const hhpso::Result& r, const hhpso::Scenario& s, const hhpso::PlannerOptions& o) {
   EXPECT_EQ(r.algorithm, o.algorithm);
   ASSERT_EQ(r.waypoints.rows(), o.problem.waypoints);
   // k + 2 points, or 2k + 1 where the refinement's finer resolution won (ResolutionOptions).
   const Eigen::Index m = r.control_points.rows(), k = o.problem.control_points;
   ASSERT_TRUE(m == k + 2 || (o.refine.enabled && m == 2 * k + 1)) << m;
   EXPECT_LT((hhpso::Vector3(r.waypoints.row(0).transpose()) - s.start).norm(), 1e-9);
-  EXPECT_LT((hhpso::Vector3(r.waypoints.row(r.waypoints.rows() - 1).transpose()) - s.goal).norm(),
-            1e-9);
+  EXPECT_LT((hhpso::Vector3(r.waypoints.row(r.waypoints.rows() - 1).transpose()) - s.goal).norm(), 1e-9);
   EXPECT_TRUE(std::isfinite(r.fitness()));
   EXPECT_EQ(r.iterations, o.iterations);
   EXPECT_EQ(r.history_fitness.size(), static_cast<std::size_t>(o.iterations));
@@ -41,8 +39,7 @@ inline void expect_plans_every_scenario(const std::string& algorithm) {
   for (int k = 1; k <= 4; ++k)
     for (bool as_published : {true, false}) {
       SCOPED_TRACE("scenario " + std::to_string(k) + (as_published ? " paper" : " defaults"));
-      hhpso::PlannerOptions o =
-          as_published ? hhpso::PlannerOptions::paper(algorithm) : hhpso::PlannerOptions{};
+      hhpso::PlannerOptions o = as_published ? hhpso::PlannerOptions::paper(algorithm) : hhpso::PlannerOptions{};
       o.algorithm = algorithm;
       o.seed = 3;
       expect_valid(hhpso::plan(paper(k), o), paper(k), o);

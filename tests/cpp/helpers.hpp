@@ -13,11 +13,10 @@ namespace hhpso_test {
 
 /// The paper's scenario k (1..4), generated once per test program.
 inline const hhpso::Scenario& paper(int k) {
-  static const hhpso::Scenario s[4] = {
-      hhpso::generate_scenario(hhpso::paper_scenario_options(1)),
-      hhpso::generate_scenario(hhpso::paper_scenario_options(2)),
-      hhpso::generate_scenario(hhpso::paper_scenario_options(3)),
-      hhpso::generate_scenario(hhpso::paper_scenario_options(4))};
+  static const hhpso::Scenario s[4] = {hhpso::generate_scenario(hhpso::paper_scenario_options(1)),
+                                       hhpso::generate_scenario(hhpso::paper_scenario_options(2)),
+                                       hhpso::generate_scenario(hhpso::paper_scenario_options(3)),
+                                       hhpso::generate_scenario(hhpso::paper_scenario_options(4))};
   return s[k - 1];
 }
 
@@ -58,8 +57,6 @@ inline hhpso::Points straight(const hhpso::Vector3& a, const hhpso::Vector3& b, 
 inline double alpha_paper(double z) { return -1.5377e-10 * z * z - 2.6997e-5 * z + 0.4211; }
 inline double beta_paper(double z) { return 2.5063e-9 * z * z - 6.3014e-6 * z - 0.3257; }
 
-inline std::string source_path(const std::string& relative) {
-  return std::string(HHPSO_SOURCE_DIR) + "/" + relative;
-}
+inline std::string source_path(const std::string& relative) { return std::string(HHPSO_SOURCE_DIR) + "/" + relative; }
 
 }  // namespace hhpso_test

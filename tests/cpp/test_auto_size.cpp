@@ -55,8 +55,7 @@ TEST(AutoSize, LargerMapsGetMoreWaypoints) {
 TEST(AutoSize, ScaleReadsZonesTerrainAndClimb) {
   Scenario s = world_of_side(100);
   EXPECT_TRUE(std::isinf(AutoSize::scale(s).terrain_feature));  // flat ground
-  const Eigen::MatrixX2d triangle =
-      (Eigen::MatrixX2d(3, 2) << 20, 20, 23, 20, 20, 30).finished();
+  const Eigen::MatrixX2d triangle = (Eigen::MatrixX2d(3, 2) << 20, 20, 23, 20, 20, 30).finished();
   s.no_fly_zones.push_back(NoFlyZone::polygon(triangle));
   EXPECT_NEAR(AutoSize::scale(s).zone_width, 3.0 * 10.0 / std::hypot(3.0, 10.0), 1e-9);
   // A goal 60 m above a start 127 m away: the climb limit needs a longer horizontal path.

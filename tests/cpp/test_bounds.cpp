@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
-#include "hhpso/error.hpp"
 #include "hhpso/bounds.hpp"
+#include "hhpso/error.hpp"
 
 using namespace hhpso;
 
@@ -47,4 +47,3 @@ TEST(BoundsHandling, EveryRuleEndsInsideTheBox) {
   EXPECT_EQ(to_string(BoundsHandling::Random), "random");
   EXPECT_THROW(bounds_handling_from_string("wrap"), InvalidInput);
 }
-

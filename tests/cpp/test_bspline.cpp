@@ -204,14 +204,16 @@ TEST(BSpline, DerivativesAtAnyParameter) {
       const double h = 1e-6;
       const double a = std::max(0.0, t - h), b = std::min(1.0, t + h);
       for (int k = 1; k <= 2; ++k) {
-        const Eigen::RowVector3d fd = (sp.derivatives(P, b, k - 1).row(k - 1) - sp.derivatives(P, a, k - 1).row(k - 1)) / (b - a);
+        const Eigen::RowVector3d fd =
+            (sp.derivatives(P, b, k - 1).row(k - 1) - sp.derivatives(P, a, k - 1).row(k - 1)) / (b - a);
         EXPECT_LT((d.row(k) - fd).norm(), 1e-4 * (1 + d.row(k).norm())) << "order " << k << " t " << t;
       }
     }
     // The third derivative is constant on each knot span: compare with the difference of
     // second derivatives across the middle of a span.
     const double mid = 0.5 * (u[3] + u[4]), h = 1e-3 * (u[4] - u[3]);
-    const Eigen::RowVector3d fd3 = (sp.derivatives(P, mid + h, 2).row(2) - sp.derivatives(P, mid - h, 2).row(2)) / (2 * h);
+    const Eigen::RowVector3d fd3 =
+        (sp.derivatives(P, mid + h, 2).row(2) - sp.derivatives(P, mid - h, 2).row(2)) / (2 * h);
     EXPECT_LT((sp.derivatives(P, mid, 3).row(3) - fd3).norm(), 1e-6 * (1 + fd3.norm()));
   }
   // The end derivatives of a clamped cubic: r'(0) = 3 (p1 - p0) / u4.

@@ -53,10 +53,10 @@ TEST(ZoneClearance, PointDistanceIsTheProductDistance) {
   const NoFlyZone box = NoFlyZone::box(0, 0, 10, 4, 0.0, 0.0, 10.0);  // [-5, 5] × [-2, 2] × [0, 10]
   EXPECT_DOUBLE_EQ(zone_distance(box, Vector3(0, 0, 5)), 0.0);
   EXPECT_DOUBLE_EQ(zone_distance(box, Vector3(8, 0, 5)), 3.0);
-  EXPECT_DOUBLE_EQ(zone_distance(box, Vector3(8, 6, 5)), 5.0);    // a corner: (3, 4)
-  EXPECT_DOUBLE_EQ(zone_distance(box, Vector3(8, 0, 14)), 5.0);   // an edge: (3, 4) in xz
+  EXPECT_DOUBLE_EQ(zone_distance(box, Vector3(8, 6, 5)), 5.0);   // a corner: (3, 4)
+  EXPECT_DOUBLE_EQ(zone_distance(box, Vector3(8, 0, 14)), 5.0);  // an edge: (3, 4) in xz
   const NoFlyZone cyl = NoFlyZone::cylinder(0, 0, 2, 0.0, 10.0);
-  EXPECT_DOUBLE_EQ(zone_distance(cyl, Vector3(5, 0, -4)), 5.0);   // the rim: (3, 4)
+  EXPECT_DOUBLE_EQ(zone_distance(cyl, Vector3(5, 0, -4)), 5.0);  // the rim: (3, 4)
 }
 
 TEST(ZoneClearance, SegmentDistanceMatchesDenseSampling) {
@@ -67,7 +67,8 @@ TEST(ZoneClearance, SegmentDistanceMatchesDenseSampling) {
     const auto [a, b] = random_segment(rng, 40);
     for (const NoFlyZone& z : s.no_fly_zones) {
       double sampled = INFINITY;
-      for (int i = 0; i <= kSamples; ++i) sampled = std::min(sampled, zone_distance(z, a + (b - a) * (i / double(kSamples))));
+      for (int i = 0; i <= kSamples; ++i)
+        sampled = std::min(sampled, zone_distance(z, a + (b - a) * (i / double(kSamples))));
       const double exact = zone_distance(z, a, b);
       EXPECT_LE(exact, sampled + kZoneDistanceTolerance);
       // The sampling is 1/kSamples of the segment off at most.
@@ -196,7 +197,8 @@ TEST(Certification, ARadiusMakesPlansKeepTheClearance) {
     double exact = INFINITY;
     for (Eigen::Index i = 0; i + 1 < plan.waypoints.rows(); ++i)
       for (const NoFlyZone& z : s.no_fly_zones)
-        exact = std::min(exact, zone_distance(z, plan.waypoints.row(i).transpose(), plan.waypoints.row(i + 1).transpose()));
+        exact =
+            std::min(exact, zone_distance(z, plan.waypoints.row(i).transpose(), plan.waypoints.row(i + 1).transpose()));
     EXPECT_NEAR(plan.certification.zone_clearance, exact, kCertificationTolerance);
     EXPECT_GT(exact, r);
   }

@@ -12,9 +12,7 @@
 using namespace hhpso;
 using namespace hhpso_test;
 
-TEST(Cipde, PlansEveryBuiltInScenarioInBothModes) {
-  expect_plans_every_scenario("cipde");
-}
+TEST(Cipde, PlansEveryBuiltInScenarioInBothModes) { expect_plans_every_scenario("cipde"); }
 
 TEST(Cipde, DeterministicPerSeedAndThreadCount) { expect_deterministic("cipde"); }
 
@@ -33,11 +31,10 @@ TEST(Cipde, CollectiveVectorOfTheMBest) {
     const Eigen::VectorXd f = cipde.objectives(), cv = cipde.constraint_values();
     std::vector<int> order(x.rows());
     for (int k = 0; k < x.rows(); ++k) order[k] = k;
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return search.better(f[a], cv[a], f[b], cv[b], r); });
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return search.better(f[a], cv[a], f[b], cv[b], r); });
     // m = 3: weights 3/6, 2/6, 1/6 from the best down.
-    const Eigen::VectorXd expected = (3.0 * x.row(order[0]) + 2.0 * x.row(order[1]) +
-                                      1.0 * x.row(order[2])).transpose() / 6.0;
+    const Eigen::VectorXd expected =
+        (3.0 * x.row(order[0]) + 2.0 * x.row(order[1]) + 1.0 * x.row(order[2])).transpose() / 6.0;
     cipde.step(search, (g + 1) / 25.0, r);
     EXPECT_LT((cipde.collective() - expected).norm(), 1e-9);
   }
@@ -50,7 +47,6 @@ TEST(Cipde, BadOptionsNameTheField) {
     o.validate();
     FAIL() << "no error";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("cipde.collective must be"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("cipde.collective must be"), std::string::npos) << e.what();
   }
 }

@@ -11,9 +11,7 @@
 using namespace hhpso;
 using namespace hhpso_test;
 
-TEST(Cipso, PlansEveryBuiltInScenarioInBothModes) {
-  expect_plans_every_scenario("cipso");
-}
+TEST(Cipso, PlansEveryBuiltInScenarioInBothModes) { expect_plans_every_scenario("cipso"); }
 
 TEST(Cipso, DeterministicPerSeedAndThreadCount) { expect_deterministic("cipso"); }
 
@@ -50,7 +48,6 @@ TEST(Cipso, BadOptionsNameTheField) {
     o.validate();
     FAIL() << "no error";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("cipso.velocity_clamp must be"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("cipso.velocity_clamp must be"), std::string::npos) << e.what();
   }
 }

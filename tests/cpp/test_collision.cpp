@@ -19,9 +19,9 @@ constexpr double kPi = 3.14159265358979323846;
 std::vector<NoFlyZone> zones() {
   Eigen::MatrixX2d tri(3, 2);
   tri << 70, 70, 80, 70, 75, 80;
-  return {NoFlyZone::box(50, 50, 10, 10, 0.0),       // [45, 55]²
-          NoFlyZone::cylinder(20, 80, 5),            //
-          NoFlyZone::polygon(tri),                   //
+  return {NoFlyZone::box(50, 50, 10, 10, 0.0),  // [45, 55]²
+          NoFlyZone::cylinder(20, 80, 5),       //
+          NoFlyZone::polygon(tri),              //
           NoFlyZone::box(20, 20, 8, 2, kPi / 4, 0.0, 10.0)};
 }
 
@@ -53,13 +53,13 @@ TEST(CollisionWorld, PointQueries) {
   EXPECT_EQ(w.zone_containing(Vector3(50, 50, 10)), 0);
   EXPECT_EQ(w.zone_containing(Vector3(54.9, 45.1, -3)), 0);
   EXPECT_EQ(w.zone_containing(Vector3(56, 50, 10)), -1);
-  EXPECT_EQ(w.zone_containing(Vector3(23, 83, 40)), 1);  // r = 4.24 < 5
+  EXPECT_EQ(w.zone_containing(Vector3(23, 83, 40)), 1);   // r = 4.24 < 5
   EXPECT_EQ(w.zone_containing(Vector3(24, 84, 40)), -1);  // r = 5.66 > 5
   EXPECT_EQ(w.zone_containing(Vector3(75, 72, 5)), 2);
   EXPECT_EQ(w.zone_containing(Vector3(71, 79, 5)), -1);
   EXPECT_EQ(w.zone_containing(Vector3(20, 20, 5)), 3);
-  EXPECT_EQ(w.zone_containing(Vector3(20, 20, 11)), -1);  // above z_max
-  EXPECT_EQ(w.zone_containing(Vector3(20, 20, -1)), -1);  // below z_min
+  EXPECT_EQ(w.zone_containing(Vector3(20, 20, 11)), -1);     // above z_max
+  EXPECT_EQ(w.zone_containing(Vector3(20, 20, -1)), -1);     // below z_min
   EXPECT_EQ(w.zone_containing(Vector3(22.5, 22.5, 5)), 3);   // along the 45° axis, 3.54 < 4
   EXPECT_EQ(w.zone_containing(Vector3(22.5, 17.5, 5)), -1);  // across it, 3.54 > 1
 }
@@ -91,11 +91,11 @@ TEST(CollisionWorld, SegmentQueries) {
 TEST(CollisionWorld, FirstSegmentHit) {
   const CollisionWorld w(zones());
   Points p(5, 3);
-  p << 5, 50, 10,   //
-      30, 50, 10,   // segment 0: clear
-      40, 40, 10,   // segment 1: clear
-      60, 48, 10,   // segment 2: crosses the box ([45,55]²) with both ends outside
-      90, 48, 10;   // segment 3: starts outside, clear
+  p << 5, 50, 10,  //
+      30, 50, 10,  // segment 0: clear
+      40, 40, 10,  // segment 1: clear
+      60, 48, 10,  // segment 2: crosses the box ([45,55]²) with both ends outside
+      90, 48, 10;  // segment 3: starts outside, clear
   EXPECT_EQ(w.first_segment_hit(p), 2);
   // Removing the cut: clear.
   p.row(3) << 40, 60, 10;
@@ -128,8 +128,7 @@ TEST(CollisionWorld, RandomSegmentsAgreeWithSampling) {
         const Vector3 p = a + (b - a) * (k / 40000.0);
         close = zs[fcl].contains(p);
       }
-      ASSERT_TRUE(close) << "FCL reports zone " << fcl << " for " << a.transpose() << " -> "
-                         << b.transpose();
+      ASSERT_TRUE(close) << "FCL reports zone " << fcl << " for " << a.transpose() << " -> " << b.transpose();
     }
   }
   EXPECT_GT(hits, 20);

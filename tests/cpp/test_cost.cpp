@@ -50,8 +50,7 @@ Brute brute_force(const Scenario& s, const Points& w) {
     for (const Radar& r : s.radars) {
       const double d = (p - r.position).norm();
       if (d <= r.range)
-        b.f3 += 1.0 / (1.0 + s.radar_model.zeta2 *
-                                 std::pow(std::pow(d, 4) / s.radar_model.sigma, s.radar_model.zeta1));
+        b.f3 += 1.0 / (1.0 + s.radar_model.zeta2 * std::pow(std::pow(d, 4) / s.radar_model.sigma, s.radar_model.zeta1));
     }
     for (const Missile& m : s.missiles) {
       const double d = (p - m.position).norm();
@@ -138,7 +137,7 @@ TEST(Cost, EndPointsAreNotInteriorWaypoints) {
   const Evaluation e = eval(s, w);
   EXPECT_EQ(e.f3_radar, 0.0);
   EXPECT_EQ(e.f4_missile, 0.0);
-  EXPECT_NEAR(e.f2_altitude, 20.0 / 4, 1e-12);  // (10 + 10) / n, n = 4
+  EXPECT_NEAR(e.f2_altitude, 20.0 / 4, 1e-12);    // (10 + 10) / n, n = 4
   EXPECT_NEAR(e.g4_altitude, 5.0 - 10.0, 1e-12);  // S and T at 1 m do not count
   // f5 is the mean over the n − 2 interior turning points (eq. 12's 1/(n−1) over the
   // paper's n − 1 interior points): one straight interior point and one 90° turn.
@@ -234,8 +233,7 @@ TEST(Cost, AltitudeOnHills) {
 TEST(Cost, ClimbAndGlideSlopes) {
   const Scenario s = flat_world();
   // Horizontal steps of 10 m: slopes 0.2, −0.1, 0, 0.4, −0.5.
-  const Points w = points({{10, 10, 10}, {20, 10, 12}, {30, 10, 11}, {40, 10, 11}, {50, 10, 15},
-                           {60, 10, 10}});
+  const Points w = points({{10, 10, 10}, {20, 10, 12}, {30, 10, 11}, {40, 10, 11}, {50, 10, 15}, {60, 10, 10}});
   const Evaluation e = eval(s, w);
   const double z[] = {10, 12, 11, 11, 15};
   const double slope[] = {0.2, -0.1, 0.0, 0.4, -0.5};
@@ -287,8 +285,7 @@ TEST(Cost, ThreatsOnAPath) {
   const double d2 = 9 + 25;  // to the second missile
   EXPECT_NEAR(e.f4_missile, 1e4 / (1e4 + 625) + 1e4 / (1e4 + d2 * d2), 1e-12);
   EXPECT_NEAR(e.objective,
-              0.2 * e.f1_length + 0.1 * e.f2_altitude + 0.3 * e.f3_radar + 0.3 * e.f4_missile +
-                  0.1 * e.f5_smoothness,
+              0.2 * e.f1_length + 0.1 * e.f2_altitude + 0.3 * e.f3_radar + 0.3 * e.f4_missile + 0.1 * e.f5_smoothness,
               1e-12);
   // The end points are not counted (interior waypoints only).
   const Evaluation ends = eval(s, points({{30, 10, 5}, {45, 10, 5}, {60, 10, 5}}));
@@ -305,8 +302,7 @@ TEST(Cost, WeightsAndRadarModelFromTheScenario) {
   const Points w = points({{10, 10, 5}, {30, 10, 4}, {40, 30, 5}, {90, 10, 5}});
   const Evaluation e = eval(s, w);
   EXPECT_NEAR(e.f3_radar, 1.0 / (1 + 1e-3 * 256.0), 1e-12);
-  EXPECT_NEAR(e.objective,
-              e.f1_length + 2 * e.f2_altitude + 3 * e.f3_radar + 4 * e.f4_missile + 5 * e.f5_smoothness,
+  EXPECT_NEAR(e.objective, e.f1_length + 2 * e.f2_altitude + 3 * e.f3_radar + 4 * e.f4_missile + 5 * e.f5_smoothness,
               1e-12);
 }
 
@@ -424,8 +420,7 @@ TEST(Cost, ConstraintValueIsSumOfSquaredViolationsPlusH1) {
   const Points w = points({{10, 10, 10}, {30, 10, 3}, {40, 10, 12}, {40, 40, 12}, {60, 40, 12}});
   const Evaluation e = eval(s, w);
   const double expect = std::pow(std::max(0.0, e.g1_climb), 2) + std::pow(std::max(0.0, e.g2_glide), 2) +
-                        std::pow(std::max(0.0, e.g3_turn), 2) + std::pow(std::max(0.0, e.g4_altitude), 2) +
-                        e.h1_nfz;
+                        std::pow(std::max(0.0, e.g3_turn), 2) + std::pow(std::max(0.0, e.g4_altitude), 2) + e.h1_nfz;
   EXPECT_EQ(e.h1_nfz, 1);
   EXPECT_GT(e.g1_climb, 0.0);
   EXPECT_GT(e.g3_turn, 0.0);
@@ -504,8 +499,7 @@ TEST(Cost, BroadPhaseMatchesBruteForce) {
                   m.position.z() + 14 * u01(rng);
             } else {
               const NoFlyZone& z = s.no_fly_zones[int(u01(rng) * s.no_fly_zones.size()) % s.no_fly_zones.size()];
-              w.row(i) << z.center().x() + 12 * (u01(rng) - 0.5), z.center().y() + 12 * (u01(rng) - 0.5),
-                  40 * u01(rng);
+              w.row(i) << z.center().x() + 12 * (u01(rng) - 0.5), z.center().y() + 12 * (u01(rng) - 0.5), 40 * u01(rng);
             }
           } else {  // anywhere, including outside the map
             w.row(i) << -20 + 140 * u01(rng), -20 + 140 * u01(rng), -5 + 60 * u01(rng);
@@ -607,11 +601,12 @@ TEST(Cost, DomeTopsOfACellKeepEveryPointInReach) {
     std::frexp(2 * range / 32.0, &exponent);
     const double cell = std::ldexp(1.0, exponent - 1), x0 = site.x() - range;
     for (int line = 1; x0 + line * cell < site.x() + range; ++line) {
-      for (const double x : {std::nextafter(x0 + line * cell, -inf), x0 + line * cell,
-                             std::nextafter(x0 + line * cell, inf)}) {
+      for (const double x :
+           {std::nextafter(x0 + line * cell, -inf), x0 + line * cell, std::nextafter(x0 + line * cell, inf)}) {
         const double dh = std::abs(x - site.x());
         const double up = std::sqrt(std::max(0.0, range * range - dh * dh));
-        for (const double z : {site.z() + up, std::nextafter(site.z() + up, -inf), std::nextafter(site.z() + up, inf)}) {
+        for (const double z :
+             {site.z() + up, std::nextafter(site.z() + up, -inf), std::nextafter(site.z() + up, inf)}) {
           Points w(3, 3);
           w << -500, -500, 10, x, site.y(), z, -500, 400, 10;
           Evaluation e;
@@ -703,14 +698,14 @@ TEST(Cost, TurningAnglesWithinAFewUlpOfLibmAtan2) {
     const double a1 = angle(rng);
     double turn = angle(rng);
     if (t % 7 == 0) turn = (t % 14 == 0 ? 1 : -1) * std::ldexp(u01(rng), -int(u01(rng) * 40));  // near 0
-    if (t % 11 == 0) turn = kPi - std::ldexp(u01(rng), -int(u01(rng) * 40));  // near reversal
+    if (t % 11 == 0) turn = kPi - std::ldexp(u01(rng), -int(u01(rng) * 40));                    // near reversal
     if (t % 13 == 0) turn = (t % 26 == 0 ? 0.5 : -0.5) * kPi;
     const double l1 = std::ldexp(0.5 + u01(rng), -int(u01(rng) * 20));
     const double l2 = std::ldexp(0.5 + u01(rng), int(u01(rng) * 6));
-    const Points w = points({{50, 50, 10},
-                             {50 + l1 * std::cos(a1), 50 + l1 * std::sin(a1), 10},
-                             {50 + l1 * std::cos(a1) + l2 * std::cos(a1 + turn),
-                              50 + l1 * std::sin(a1) + l2 * std::sin(a1 + turn), 10}});
+    const Points w = points(
+        {{50, 50, 10},
+         {50 + l1 * std::cos(a1), 50 + l1 * std::sin(a1), 10},
+         {50 + l1 * std::cos(a1) + l2 * std::cos(a1 + turn), 50 + l1 * std::sin(a1) + l2 * std::sin(a1 + turn), 10}});
     const double ax = w(1, 0) - w(0, 0), ay = w(1, 1) - w(0, 1), bx = w(2, 0) - w(1, 0), by = w(2, 1) - w(1, 1);
     const double expected = std::atan2(std::abs(ax * by - ay * bx), ax * bx + ay * by);
     Evaluation e;
@@ -832,8 +827,8 @@ TEST(Cost, LeadInAddsTheTurnAtTheJunction) {
   EXPECT_EQ(aligned.f5_smoothness, 0.0);
   EXPECT_TRUE(aligned.strict_success);
   // A gentle 30° turn passes; a lead-in ending on the start takes the heading before it.
-  const Evaluation gentle = model.evaluate(w, points({{10 - 10 * std::cos(deg(30)), 10 - 10 * std::sin(deg(30)), 10},
-                                                      {10, 10, 10}}));
+  const Evaluation gentle =
+      model.evaluate(w, points({{10 - 10 * std::cos(deg(30)), 10 - 10 * std::sin(deg(30)), 10}, {10, 10, 10}}));
   EXPECT_NEAR(gentle.g3_turn, deg(30) - deg(45), 1e-12);
   EXPECT_TRUE(gentle.strict_success);
   // A vertical lead-in has no heading: the junction turns by 0.

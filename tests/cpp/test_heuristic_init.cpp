@@ -78,9 +78,9 @@ class HeuristicInitRules : public ::testing::TestWithParam<int> {};
 
 TEST_P(HeuristicInitRules, SamplesFollowTheRules) {
   const Scenario s = generate_scenario(paper_scenario_options(GetParam()));
-  for (const auto& [k, band] : {std::pair{2, LateralBand::Clamp}, std::pair{4, LateralBand::Clamp},
-                                std::pair{4, LateralBand::Truncate}, std::pair{6, LateralBand::Clamp},
-                                std::pair{10, LateralBand::Truncate}}) {
+  for (const auto& [k, band] :
+       {std::pair{2, LateralBand::Clamp}, std::pair{4, LateralBand::Clamp}, std::pair{4, LateralBand::Truncate},
+        std::pair{6, LateralBand::Clamp}, std::pair{10, LateralBand::Truncate}}) {
     const Problem p = make_problem(s, k);
     HeuristicInitOptions o;
     o.lateral_band = band;
@@ -236,8 +236,8 @@ struct LateralDraw {
   double y, y_prime, lo, hi, half_width;
 };
 
-std::vector<LateralDraw> lateral_draws(const Scenario& s, const Problem& p, const HeuristicInitializer& h,
-                                       int samples, std::uint64_t seed) {
+std::vector<LateralDraw> lateral_draws(const Scenario& s, const Problem& p, const HeuristicInitializer& h, int samples,
+                                       std::uint64_t seed) {
   const int k = p.decision_points();
   const double dD = h.options().lateral_spread * h.delta_l();
   const auto in_map = [&](const Eigen::Vector2d& q) {
@@ -281,7 +281,8 @@ TEST(HeuristicInit, ClampedBandEdgesCarryExactlyTheMassOutsideTheBand) {
   double expected = 0, variance = 0;
   long observed = 0;
   for (const LateralDraw& d : draws) {
-    const double outside = std::max(0.0, d.lo - (d.y_prime - d.half_width)) + std::max(0.0, d.y_prime + d.half_width - d.hi);
+    const double outside =
+        std::max(0.0, d.lo - (d.y_prime - d.half_width)) + std::max(0.0, d.y_prime + d.half_width - d.hi);
     const double mass = std::min(1.0, outside / (2 * d.half_width));
     expected += mass;
     variance += mass * (1 - mass);

@@ -53,8 +53,7 @@ TEST(Jade, AdaptationAndArchiveFollowThePaper) {
     for (int i = 0; i < o.particles; ++i) {
       if (jade.population().row(i) == before.row(i)) continue;
       ++changed;
-      EXPECT_TRUE(search.better(jade.objectives()[i], jade.constraint_values()[i], f_before[i],
-                                cv_before[i], r));
+      EXPECT_TRUE(search.better(jade.objectives()[i], jade.constraint_values()[i], f_before[i], cv_before[i], r));
       replaced.push_back(before.row(i).transpose());
     }
     EXPECT_EQ(static_cast<std::size_t>(changed), s_cr.size());
@@ -63,8 +62,7 @@ TEST(Jade, AdaptationAndArchiveFollowThePaper) {
     cuts += archived + changed > jade.archive_capacity();
     for (int a = 0; a < jade.archive_size(); ++a) {
       const Eigen::VectorXd member = jade.archive().row(a).transpose();
-      EXPECT_TRUE(std::any_of(replaced.begin(), replaced.end(),
-                              [&](const Eigen::VectorXd& x) { return x == member; }))
+      EXPECT_TRUE(std::any_of(replaced.begin(), replaced.end(), [&](const Eigen::VectorXd& x) { return x == member; }))
           << "archive member " << a << " was never a replaced parent";
     }
     if (s_cr.empty()) {

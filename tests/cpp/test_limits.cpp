@@ -20,9 +20,7 @@ using namespace hhpso_test;
 namespace {
 
 /// A document with `extra` spliced in after the start and goal (",\"key\": value, ...").
-std::string doc(const std::string& extra) {
-  return R"({"start": [5, 5, 10], "goal": [95, 95, 10])" + extra + "}";
-}
+std::string doc(const std::string& extra) { return R"({"start": [5, 5, 10], "goal": [95, 95, 10])" + extra + "}"; }
 
 /// from_json must throw InvalidInput whose message holds `fragment`.
 void expect_rejected(const std::string& text, const std::string& fragment) {
@@ -67,7 +65,10 @@ TEST(Limits, DocumentsThatAreNotUtf8JsonAreRejected) {
   expect_rejected(valid + std::string(1, '\0'), "NUL byte");
   expect_rejected(valid + std::string(1, '\0') + "garbage", "NUL byte");
   expect_rejected("\xFF\xFE{\0\"\0", "UTF-16");
-  expect_rejected(R"({"name": "caf)" "\xC3\x28" R"(", "start": [5, 5, 10], "goal": [95, 95, 10]})", "not UTF-8");
+  expect_rejected(R"({"name": "caf)"
+                  "\xC3\x28"
+                  R"(", "start": [5, 5, 10], "goal": [95, 95, 10]})",
+                  "not UTF-8");
   expect_rejected("\x89PNG\r\n\x1a\n", "not UTF-8");
   // A UTF-8 byte-order mark is fine, and so is UTF-8 text in a string.
   EXPECT_NO_THROW(Scenario::from_json("\xEF\xBB\xBF" + valid));
@@ -80,14 +81,15 @@ TEST(Limits, MapAndTerrainSizesAreCheckedBeforeAllocating) {
   expect_rejected(doc(R"(, "map": {"x_max": 1e12})"), "map.x_max");
   expect_rejected(doc(R"(, "map": {"x_min": 0, "x_max": 1e7, "y_max": 1e7})"), "terrain.spacing 1 is too fine");
   expect_rejected(doc(R"(, "terrain": {"type": "flat", "spacing": 1e-9})"), "terrain.spacing");
-  expect_rejected(doc(R"(, "terrain": {"type": "perlin", "spacing": 0.01, "layers": [)" +
-                      repeat(R"({"frequency": 0.05, "amplitude": 2},)", 9) + R"({"frequency": 0.05, "amplitude": 2}]})"),
-                  "terrain.spacing");
-  expect_rejected(doc(R"(, "terrain": {"type": "perlin", "spacing": 0.05, "layers": [)" +
-                      repeat(R"({"frequency": 0.05, "amplitude": 2},)", 9) + R"({"frequency": 0.05, "amplitude": 2}]})"),
-                  "noise values, more than the limit");
-  expect_rejected(doc(R"(, "terrain": {"type": "grid", "spacing": 1e12, "heights": [[0, 0], [0, 0]]})"),
-                  "terrain");
+  expect_rejected(
+      doc(R"(, "terrain": {"type": "perlin", "spacing": 0.01, "layers": [)" +
+          repeat(R"({"frequency": 0.05, "amplitude": 2},)", 9) + R"({"frequency": 0.05, "amplitude": 2}]})"),
+      "terrain.spacing");
+  expect_rejected(
+      doc(R"(, "terrain": {"type": "perlin", "spacing": 0.05, "layers": [)" +
+          repeat(R"({"frequency": 0.05, "amplitude": 2},)", 9) + R"({"frequency": 0.05, "amplitude": 2}]})"),
+      "noise values, more than the limit");
+  expect_rejected(doc(R"(, "terrain": {"type": "grid", "spacing": 1e12, "heights": [[0, 0], [0, 0]]})"), "terrain");
   expect_rejected(doc(R"(, "terrain": {"type": "perlin", "layers": [{"frequency": 1e300, "amplitude": 1}]})"),
                   "terrain.layers[0].frequency");
   // All of that without building a single large grid.
@@ -99,8 +101,9 @@ TEST(Limits, CoordinatesMustLieInTheWorldBox) {
                   "no_fly_zones[0]");
   expect_rejected(doc(R"(, "no_fly_zones": [{"shape": "cylinder", "center": [5000, 50], "radius": 4}])"),
                   "no_fly_zones[0] footprint");
-  expect_rejected(doc(R"(, "no_fly_zones": [{"shape": "box", "center": [50, 50], "size": [4, 4], "z_min": 1e300, "z_max": 1e301}])"),
-                  "no_fly_zones[0] z range");
+  expect_rejected(
+      doc(R"(, "no_fly_zones": [{"shape": "box", "center": [50, 50], "size": [4, 4], "z_min": 1e300, "z_max": 1e301}])"),
+      "no_fly_zones[0] z range");
   expect_rejected(doc(R"(, "radars": [{"position": [50, 50, 1e12], "range": 10}])"), "radars[0].position");
   expect_rejected(doc(R"(, "missiles": [{"position": [50, 50], "range": 1e77}])"), "missiles[0].range");
   expect_rejected(doc(R"(, "radars": [{"position": [50, 50], "range": 1e308}])"), "radars[0].range");
@@ -128,7 +131,8 @@ TEST(Limits, ScenariosBuiltInCodeGetTheSameChecks) {
   EXPECT_THROW(NoFlyZone::box(1e308, 0, 1, 1, 0), InvalidInput);
   EXPECT_THROW(NoFlyZone::cylinder(0, 0, 1e300), InvalidInput);
   EXPECT_THROW(Terrain::flat(0, 0, 1e12, 1e12, 1.0), InvalidInput);
-  EXPECT_THROW(Terrain::perlin(0, 0, 100, 100, 1.0, std::vector<PerlinLayer>(17, PerlinLayer{0.1, 1}), 0), InvalidInput);
+  EXPECT_THROW(Terrain::perlin(0, 0, 100, 100, 1.0, std::vector<PerlinLayer>(17, PerlinLayer{0.1, 1}), 0),
+               InvalidInput);
   EXPECT_THROW(Problem(flat_world(), ProblemOptions{1000000, 4}), InvalidInput);
   EXPECT_THROW(Problem(flat_world(), ProblemOptions{35, 1000}), InvalidInput);
 }
@@ -155,12 +159,15 @@ TEST(Limits, EverythingInsideTheLimitsIsFinite) {
   s.limits.climb = {Limits::kMaxSlopeCoefficient, -Limits::kMaxSlopeCoefficient, Limits::kMaxSlopeCoefficient};
   s.limits.glide = {-Limits::kMaxSlopeCoefficient, Limits::kMaxSlopeCoefficient, -Limits::kMaxSlopeCoefficient};
   const CostModel model(s);
-  const Points w = points({{5, 5, 10}, {world.x_max, world.y_min, world.z_max}, {world.x_min, world.y_max, world.z_min},
-                           {world.x_min, world.y_max, world.z_min}, {95, 95, 10}});
+  const Points w = points({{5, 5, 10},
+                           {world.x_max, world.y_min, world.z_max},
+                           {world.x_min, world.y_max, world.z_min},
+                           {world.x_min, world.y_max, world.z_min},
+                           {95, 95, 10}});
   const Evaluation e = model.evaluate(w);
-  for (double v : {e.f1_length, e.f2_altitude, e.f3_radar, e.f4_missile, e.f5_smoothness, e.g1_climb, e.g2_glide,
-                   e.g3_turn, e.g4_altitude, e.constraint_value, e.objective, e.min_polyline_clearance,
-                   e.fitness(Limits::kMaxPenalty)})
+  for (double v :
+       {e.f1_length, e.f2_altitude, e.f3_radar, e.f4_missile, e.f5_smoothness, e.g1_climb, e.g2_glide, e.g3_turn,
+        e.g4_altitude, e.constraint_value, e.objective, e.min_polyline_clearance, e.fitness(Limits::kMaxPenalty)})
     EXPECT_TRUE(std::isfinite(v)) << v;
 }
 

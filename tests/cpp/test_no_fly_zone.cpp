@@ -26,8 +26,7 @@ double boundary_distance(const NoFlyZone& z, double x, double y) {
       const double u = c * dx + s * dy, v = -s * dx + c * dy;
       return std::min(std::abs(std::abs(u) - z.length() / 2), std::abs(std::abs(v) - z.width() / 2));
     }
-    case NoFlyZone::Shape::Cylinder:
-      return std::abs(std::hypot(x - z.center().x(), y - z.center().y()) - z.radius());
+    case NoFlyZone::Shape::Cylinder: return std::abs(std::hypot(x - z.center().x(), y - z.center().y()) - z.radius());
     case NoFlyZone::Shape::Polygon: {
       const auto& v = z.vertices();
       double best = 1e300;
@@ -51,8 +50,7 @@ bool inside_reference(const NoFlyZone& z, const Vector3& p) {
       const double dx = p.x() - z.center().x(), dy = p.y() - z.center().y();
       return std::abs(c * dx + s * dy) <= z.length() / 2 && std::abs(-s * dx + c * dy) <= z.width() / 2;
     }
-    case NoFlyZone::Shape::Cylinder:
-      return std::hypot(p.x() - z.center().x(), p.y() - z.center().y()) <= z.radius();
+    case NoFlyZone::Shape::Cylinder: return std::hypot(p.x() - z.center().x(), p.y() - z.center().y()) <= z.radius();
     case NoFlyZone::Shape::Polygon: {
       const auto& v = z.vertices();  // counter-clockwise: inside is left of every edge
       for (int i = 0; i < v.rows(); ++i) {
@@ -200,8 +198,7 @@ TEST_P(ZoneAgainstFcl, AnalyticAgreesWithFcl) {
   std::uniform_real_distribution<double> ux(lo.x() - pad.x(), hi.x() + pad.x());
   std::uniform_real_distribution<double> uy(lo.y() - pad.y(), hi.y() + pad.y());
   const bool finite_z = z.z_max() < 1000;
-  std::uniform_real_distribution<double> uz(finite_z ? z.z_min() - 5 : -20,
-                                            finite_z ? z.z_max() + 5 : 120);
+  std::uniform_real_distribution<double> uz(finite_z ? z.z_min() - 5 : -20, finite_z ? z.z_max() + 5 : 120);
   int inside = 0, checked = 0;
   for (int i = 0; i < 5000; ++i) {
     const Vector3 p(ux(rng), uy(rng), uz(rng));
@@ -215,7 +212,7 @@ TEST_P(ZoneAgainstFcl, AnalyticAgreesWithFcl) {
     ++checked;
   }
   EXPECT_GT(checked, 4900);
-  EXPECT_GT(inside, 200);            // both answers occur often
+  EXPECT_GT(inside, 200);  // both answers occur often
   EXPECT_LT(inside, checked - 200);
 }
 

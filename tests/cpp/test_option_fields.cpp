@@ -53,8 +53,7 @@ bool set_number(S& s, const OptionField<S>& f, double v) {
 
 template <class S>
 bool is_real(const OptionField<S>& f) {
-  return std::holds_alternative<double S::*>(f.member) ||
-         std::holds_alternative<std::optional<double> S::*>(f.member);
+  return std::holds_alternative<double S::*>(f.member) || std::holds_alternative<std::optional<double> S::*>(f.member);
 }
 
 template <class S>
@@ -104,8 +103,8 @@ TEST(OptionFields, EveryTableIsWhatValidationEnforces) {
 
 TEST(OptionFields, AChoiceIsReadAndWrittenByName) {
   const auto& fields = PsoOptions::fields();
-  const auto it = std::find_if(fields.begin(), fields.end(),
-                               [](const auto& f) { return f.name == "init_lateral_band"; });
+  const auto it =
+      std::find_if(fields.begin(), fields.end(), [](const auto& f) { return f.name == "init_lateral_band"; });
   ASSERT_NE(it, fields.end());
   const auto& c = std::get<OptionField<PsoOptions>::Choice>(it->member);
   PsoOptions o;

@@ -2,12 +2,12 @@
 // with every algorithm, the ablations as pieces of one loop, and bad options.
 #include <algorithm>
 #include <chrono>
-#include <memory>
-#include <thread>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <set>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -209,10 +209,11 @@ TEST(Restarts, TheBestWinsWhateverTheThreads) {
     EXPECT_EQ(best.restart, 4) << threads;
     EXPECT_EQ(best.evaluations, 700);
   }
-  EXPECT_THROW(run_restarts(3, 2, [](int k) -> Result {
-                 if (k == 1) throw InvalidInput("boom");
-                 return Result{};
-               }),
+  EXPECT_THROW(run_restarts(3, 2,
+                            [](int k) -> Result {
+                              if (k == 1) throw InvalidInput("boom");
+                              return Result{};
+                            }),
                InvalidInput);
 }
 
@@ -268,8 +269,8 @@ TEST(Planner, ALeadInTurnsThePlanAtTheStart) {
   // without the lead-in leaves straight for the goal, a 90° turn at the junction; with it the
   // plan bends so that the turn stays within θ_max.
   const Scenario s = flat_world();
-  const Points lead_in = points({{s.start.x() - 6, s.start.y() + 6, s.start.z()},
-                                 {s.start.x() - 3, s.start.y() + 3, s.start.z()}});
+  const Points lead_in =
+      points({{s.start.x() - 6, s.start.y() + 6, s.start.z()}, {s.start.x() - 3, s.start.y() + 3, s.start.z()}});
   PlannerOptions o;
   o.seed = 4;
   const Result plain = plan(s, o);

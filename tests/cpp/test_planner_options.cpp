@@ -99,4 +99,3 @@ TEST(PlannerOptions, BadOptionsNameTheOptionAndTheValue) {
     EXPECT_NE(msg.find(c.expect), std::string::npos) << "got: '" << msg << "'";
   }
 }
-

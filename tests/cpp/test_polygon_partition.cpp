@@ -56,9 +56,9 @@ double area(const Eigen::MatrixX2d& v) {
 
 std::vector<Eigen::MatrixX2d> test_polygons() {
   return {
-      make({{10, 10}, {60, 10}, {60, 30}, {30, 30}, {30, 80}, {10, 80}}),  // L
+      make({{10, 10}, {60, 10}, {60, 30}, {30, 30}, {30, 80}, {10, 80}}),                      // L
       make({{10, 10}, {90, 10}, {90, 90}, {70, 90}, {70, 30}, {30, 30}, {30, 90}, {10, 90}}),  // U
-      make({{20, 20}, {80, 20}, {50, 50}, {80, 80}, {20, 80}}).colwise().reverse(),  // clockwise notch
+      make({{20, 20}, {80, 20}, {50, 50}, {80, 80}, {20, 80}}).colwise().reverse(),            // clockwise notch
       make({{10, 10}, {50, 10}, {90, 10}, {90, 50}, {50, 50}, {50, 90}, {10, 90}, {10, 50}}),  // straight vertices
       spiky(40, 7),
       spiky(200, 11),

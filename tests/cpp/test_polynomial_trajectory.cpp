@@ -21,9 +21,9 @@ PolynomialTrajectory two_pieces() {
   d << 1.0, 2.0;
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(2, 32);
   c(0, 0) = 1, c(0, 1) = 2, c(0, 2) = 3;  // x
-  c(0, 8 + 7) = 1;                         // y
-  c(0, 16) = 5;                            // z
-  c(0, 24 + 1) = 0.5;                      // yaw
+  c(0, 8 + 7) = 1;                        // y
+  c(0, 16) = 5;                           // z
+  c(0, 24 + 1) = 0.5;                     // yaw
   c(1, 0) = 6, c(1, 3) = 1;
   c(1, 8 + 1) = -1;
   c(1, 16) = 5, c(1, 16 + 2) = -1;
@@ -53,7 +53,7 @@ TEST(PolynomialTrajectory, ValuesAndDerivativesAreThePolynomials) {
   EXPECT_DOUBLE_EQ(a(0, 0), 6.0);
   EXPECT_DOUBLE_EQ(v(1, 0), 6 + 0.125);  // τ = 0.5 in piece 1
   EXPECT_DOUBLE_EQ(j(1, 0), 6.0);
-  EXPECT_DOUBLE_EQ(v(2, 2), 5 - 4.0);    // the end: τ = 2 in piece 1
+  EXPECT_DOUBLE_EQ(v(2, 2), 5 - 4.0);  // the end: τ = 2 in piece 1
   EXPECT_DOUBLE_EQ(p.evaluate(t, 1)(2, 3), 4.0);
 }
 

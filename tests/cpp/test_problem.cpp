@@ -4,8 +4,8 @@
 #include <cstring>
 #include <iterator>
 #include <limits>
-#include <string>
 #include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -24,8 +24,7 @@ namespace {
 
 Eigen::VectorXd random_xi(const Problem& p, std::mt19937_64& rng) {
   Eigen::VectorXd xi(p.dimension());
-  for (int k = 0; k < xi.size(); ++k)
-    xi(k) = std::uniform_real_distribution<double>(p.lower()(k), p.upper()(k))(rng);
+  for (int k = 0; k < xi.size(); ++k) xi(k) = std::uniform_real_distribution<double>(p.lower()(k), p.upper()(k))(rng);
   return xi;
 }
 
@@ -174,15 +173,15 @@ namespace {
 
 // Every field of two breakdowns, compared bit for bit (NaN equals NaN).
 void expect_same_bits(const Evaluation& a, const Evaluation& b, const std::string& where) {
-  const double da[] = {a.f1_length, a.f2_altitude, a.f3_radar, a.f4_missile, a.f5_smoothness, a.g1_climb,
-                       a.g2_glide,  a.g3_turn,     a.g4_altitude, a.constraint_value, a.objective,
-                       a.min_polyline_clearance};
-  const double db[] = {b.f1_length, b.f2_altitude, b.f3_radar, b.f4_missile, b.f5_smoothness, b.g1_climb,
-                       b.g2_glide,  b.g3_turn,     b.g4_altitude, b.constraint_value, b.objective,
-                       b.min_polyline_clearance};
+  const double da[] = {a.f1_length,     a.f2_altitude,      a.f3_radar,  a.f4_missile,
+                       a.f5_smoothness, a.g1_climb,         a.g2_glide,  a.g3_turn,
+                       a.g4_altitude,   a.constraint_value, a.objective, a.min_polyline_clearance};
+  const double db[] = {b.f1_length,     b.f2_altitude,      b.f3_radar,  b.f4_missile,
+                       b.f5_smoothness, b.g1_climb,         b.g2_glide,  b.g3_turn,
+                       b.g4_altitude,   b.constraint_value, b.objective, b.min_polyline_clearance};
   for (std::size_t k = 0; k < std::size(da); ++k)
-    EXPECT_EQ(0, std::memcmp(&da[k], &db[k], sizeof(double))) << where << " field " << k << ": " << da[k]
-                                                              << " vs " << db[k];
+    EXPECT_EQ(0, std::memcmp(&da[k], &db[k], sizeof(double)))
+        << where << " field " << k << ": " << da[k] << " vs " << db[k];
   EXPECT_EQ(a.h1_nfz, b.h1_nfz) << where;
   EXPECT_EQ(a.success, b.success) << where;
   EXPECT_EQ(a.first_segment_in_nfz, b.first_segment_in_nfz) << where;
@@ -200,55 +199,55 @@ TEST(Problem, BatchEvaluationEqualsTheSingleOneToTheLastBit) {
   if (best_isa() == Isa::Avx2) levels.push_back(Isa::Avx2);
   const Isa before = active_isa();
   for (Isa isa : levels)
-  for (int k = 1; k <= 5; ++k) {
-    set_active_isa(isa);
-    Scenario world = paper(std::min(k, 4));
-    if (k == 5) world.radar_model.zeta1 = 0.7;
-    for (int cp : {2, 4, 7}) {
-      ProblemOptions o;
-      o.control_points = cp;
-      o.waypoints = k >= 4 ? 35 : k == 3 ? 60 + 30 * cp : 20 + 3 * cp;  // k = 3: more than a block of 64
-      const Problem p(world, o);
-      Problem::Workspace ws(p);
-      Problem::BatchWorkspace batch(p, 40);
-      std::mt19937_64 rng(100 * k + cp);
-      for (int count : {1, 7, 16, 17, 30, 40}) {
-        std::vector<double> xs(static_cast<std::size_t>(count) * p.dimension());
-        const Vector3 d = p.scenario().goal - p.scenario().start;
-        for (int q = 0; q < count; ++q) {
-          const bool near_line = q % 2 == 1;
-          for (int j = 0; j < cp; ++j) {
-            const Vector3 c = p.scenario().start + d * ((j + 1.0) / (cp + 1.0));
-            for (int a = 0; a < 3; ++a) {
-              const int i = 3 * j + a;
-              std::uniform_real_distribution<double> u(p.lower()(i), p.upper()(i));
-              std::uniform_real_distribution<double> jitter(-12, 12);
-              double v = near_line ? c(a) + jitter(rng) : u(rng);
-              if (near_line && a == 2) v = p.scenario().terrain.height(c.x(), c.y()) + 8 + jitter(rng) / 3;
-              xs[static_cast<std::size_t>(q) * p.dimension() + i] = std::clamp(v, p.lower()(i), p.upper()(i));
+    for (int k = 1; k <= 5; ++k) {
+      set_active_isa(isa);
+      Scenario world = paper(std::min(k, 4));
+      if (k == 5) world.radar_model.zeta1 = 0.7;
+      for (int cp : {2, 4, 7}) {
+        ProblemOptions o;
+        o.control_points = cp;
+        o.waypoints = k >= 4 ? 35 : k == 3 ? 60 + 30 * cp : 20 + 3 * cp;  // k = 3: more than a block of 64
+        const Problem p(world, o);
+        Problem::Workspace ws(p);
+        Problem::BatchWorkspace batch(p, 40);
+        std::mt19937_64 rng(100 * k + cp);
+        for (int count : {1, 7, 16, 17, 30, 40}) {
+          std::vector<double> xs(static_cast<std::size_t>(count) * p.dimension());
+          const Vector3 d = p.scenario().goal - p.scenario().start;
+          for (int q = 0; q < count; ++q) {
+            const bool near_line = q % 2 == 1;
+            for (int j = 0; j < cp; ++j) {
+              const Vector3 c = p.scenario().start + d * ((j + 1.0) / (cp + 1.0));
+              for (int a = 0; a < 3; ++a) {
+                const int i = 3 * j + a;
+                std::uniform_real_distribution<double> u(p.lower()(i), p.upper()(i));
+                std::uniform_real_distribution<double> jitter(-12, 12);
+                double v = near_line ? c(a) + jitter(rng) : u(rng);
+                if (near_line && a == 2) v = p.scenario().terrain.height(c.x(), c.y()) + 8 + jitter(rng) / 3;
+                xs[static_cast<std::size_t>(q) * p.dimension() + i] = std::clamp(v, p.lower()(i), p.upper()(i));
+              }
             }
           }
-        }
-        p.evaluate_batch(xs.data(), count, batch);
-        std::vector<double> fit(count);
-        p.fitness_batch(xs.data(), count, 0.37, batch, fit.data());
-        for (int q = 0; q < count; ++q) {
-          Evaluation single;
-          p.evaluate(xs.data() + static_cast<std::size_t>(q) * p.dimension(), ws, single);
-          // evaluate_batch's results were overwritten by fitness_batch's identical chunks.
-          const std::string where = std::string(isa_name(isa)) + " scenario " + std::to_string(k) + " cp " +
-                                    std::to_string(cp) + " count " + std::to_string(count) + " path " +
-                                    std::to_string(q);
-          if (count <= batch.capacity) expect_same_bits(batch.evaluations[q], single, where);
-          EXPECT_EQ(fit[q], p.fitness(xs.data() + static_cast<std::size_t>(q) * p.dimension(), 0.37, ws)) << where;
-          // The batch's waypoints are the single evaluation's.
-          Points w(p.spline().waypoints(), 3);
-          batch.copy_waypoints(q, w.data());
-          EXPECT_EQ(0, std::memcmp(w.data(), ws.waypoints.data(), sizeof(double) * w.size())) << where;
+          p.evaluate_batch(xs.data(), count, batch);
+          std::vector<double> fit(count);
+          p.fitness_batch(xs.data(), count, 0.37, batch, fit.data());
+          for (int q = 0; q < count; ++q) {
+            Evaluation single;
+            p.evaluate(xs.data() + static_cast<std::size_t>(q) * p.dimension(), ws, single);
+            // evaluate_batch's results were overwritten by fitness_batch's identical chunks.
+            const std::string where = std::string(isa_name(isa)) + " scenario " + std::to_string(k) + " cp " +
+                                      std::to_string(cp) + " count " + std::to_string(count) + " path " +
+                                      std::to_string(q);
+            if (count <= batch.capacity) expect_same_bits(batch.evaluations[q], single, where);
+            EXPECT_EQ(fit[q], p.fitness(xs.data() + static_cast<std::size_t>(q) * p.dimension(), 0.37, ws)) << where;
+            // The batch's waypoints are the single evaluation's.
+            Points w(p.spline().waypoints(), 3);
+            batch.copy_waypoints(q, w.data());
+            EXPECT_EQ(0, std::memcmp(w.data(), ws.waypoints.data(), sizeof(double) * w.size())) << where;
+          }
         }
       }
     }
-  }
   set_active_isa(before);
 }
 
@@ -276,7 +275,8 @@ TEST(Problem, LeadInEntersTheTurningTermsOnly) {
   const Scenario& s = paper(3);
   ProblemOptions with;
   // Arriving at the start heading south-east, across the way to the goal (north-east).
-  with.lead_in = points({{s.start.x() - 6, s.start.y() + 6, s.start.z()}, {s.start.x() - 3, s.start.y() + 3, s.start.z()}});
+  with.lead_in =
+      points({{s.start.x() - 6, s.start.y() + 6, s.start.z()}, {s.start.x() - 3, s.start.y() + 3, s.start.z()}});
   const Problem plain(s), led(s, with);
   Problem::Workspace wp(plain), wl(led);
   std::mt19937_64 rng(11);
@@ -307,7 +307,8 @@ TEST(Problem, LeadInEntersTheTurningTermsOnly) {
 TEST(Problem, BatchEvaluationSeesTheLeadInLikeTheSingleOne) {
   const Scenario& s = paper(3);
   ProblemOptions with;
-  with.lead_in = points({{s.start.x() - 6, s.start.y() + 6, s.start.z()}, {s.start.x() - 3, s.start.y() + 3, s.start.z()}});
+  with.lead_in =
+      points({{s.start.x() - 6, s.start.y() + 6, s.start.z()}, {s.start.x() - 3, s.start.y() + 3, s.start.z()}});
   const Problem led(s, with);
   Problem::Workspace ws(led);
   Problem::BatchWorkspace batch(led, 24);

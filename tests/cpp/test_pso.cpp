@@ -19,7 +19,6 @@ using namespace hhpso_test;
 
 namespace {
 
-
 Problem make_problem(const Scenario& s, const PlannerOptions& o) { return Problem(s, o.problem); }
 
 // A PSO inside its search layer, as Search::run drives it.
@@ -67,9 +66,8 @@ TEST(Pso, MutationNeverMakesAParticleWorse) {
         const Swarm before = opt.swarm();
         std::vector<int> order(before.size());
         for (int k = 0; k < before.size(); ++k) order[k] = k;
-        std::sort(order.begin(), order.end(), [&](int a, int b) {
-          return opt.better(before.f[a], before.cv[a], before.f[b], before.cv[b], r);
-        });
+        std::sort(order.begin(), order.end(),
+                  [&](int a, int b) { return opt.better(before.f[a], before.cv[a], before.f[b], before.cv[b], r); });
         const int accepted = opt.pso.mutate(opt.search, r);
         accepted_total += accepted;
         const Swarm& after = opt.swarm();
@@ -98,8 +96,7 @@ TEST(Pso, MutationNeverMakesAParticleWorse) {
         }
         EXPECT_EQ(changed, accepted);
         // The global best is never worse.
-        EXPECT_FALSE(opt.better(before.global_f, before.global_cv, after.global_f,
-                                after.global_cv, r));
+        EXPECT_FALSE(opt.better(before.global_f, before.global_cv, after.global_f, after.global_cv, r));
       }
     }
     EXPECT_GT(accepted_total, 0);  // the operator does something
@@ -124,10 +121,8 @@ TEST(Pso, InjectionKeepsTheBestNOfSwarmAndNewcomers) {
         Eigen::VectorXd xi(p.dimension());
         Problem::Workspace ws(p);
         auto draw = [&] {
-          if (o.pieces().heuristic_init)
-            init.sample(rng, xi.data());
-          else
-            sample_uniform(p, rng, xi.data());
+          if (o.pieces().heuristic_init) init.sample(rng, xi.data());
+          else sample_uniform(p, rng, xi.data());
         };
         for (int k = 0; k < before.size(); ++k) draw();
         std::vector<std::pair<double, double>> all;  // (f, cv) of the union
@@ -156,9 +151,8 @@ TEST(Pso, InjectionKeepsTheBestNOfSwarmAndNewcomers) {
         // themselves as their personal best.
         std::vector<int> order(before.size());
         for (int k = 0; k < before.size(); ++k) order[k] = k;
-        std::sort(order.begin(), order.end(), [&](int a, int b) {
-          return before.f[a] + r * before.cv[a] < before.f[b] + r * before.cv[b];
-        });
+        std::sort(order.begin(), order.end(),
+                  [&](int a, int b) { return before.f[a] + r * before.cv[a] < before.f[b] + r * before.cv[b]; });
         for (int i = 0; i < before.size(); ++i) {
           const int k = order[i];
           const bool replaced = after.x.row(k) != before.x.row(k);
@@ -196,4 +190,3 @@ TEST(Pso, MovesStayInTheBoundsAndRespectTheVelocityClamp) {
       }
   }
 }
-

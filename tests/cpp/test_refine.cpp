@@ -116,7 +116,7 @@ TEST(Resolution, NoFinerResolutionAboveTheCap) {
   PlannerOptions o;
   o.evaluation_budget = 8000;
   EXPECT_EQ(plan(paper(2), o).control_points.rows(), 15);  // 13 decision points won here
-  o.resolution.max_control_points = 12;  // 4 -> 7, not 13
+  o.resolution.max_control_points = 12;                    // 4 -> 7, not 13
   const Result r = plan(paper(2), o);
   EXPECT_TRUE(r.control_points.rows() == 6 || r.control_points.rows() == 9) << r.control_points.rows();
   o.resolution.max_control_points = 0;

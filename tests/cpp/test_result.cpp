@@ -87,10 +87,10 @@ TEST(Result, JsonHasTheIssuesTopLevelKeys) {
   const auto j = nlohmann::json::parse(r.to_json());
   std::set<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.insert(it.key());
-  const std::set<std::string> expected = {
-      "algorithm", "seed",        "scenario",       "success",    "strict_success", "certified",
-      "fitness",   "constraint_value", "objectives", "constraints", "certification", "waypoints",
-      "control_points", "evaluations", "time_s",   "history"};
+  const std::set<std::string> expected = {"algorithm",      "seed",        "scenario",      "success",
+                                          "strict_success", "certified",   "fitness",       "constraint_value",
+                                          "objectives",     "constraints", "certification", "waypoints",
+                                          "control_points", "evaluations", "time_s",        "history"};
   EXPECT_EQ(keys, expected);
   for (const char* k : {"zone_clearance", "nearest_zone", "terrain_clearance"})
     EXPECT_TRUE(j["certification"].contains(k)) << k;

@@ -6,9 +6,9 @@
 
 #include "helpers.hpp"
 #include "hhpso/auto_size.hpp"
+#include "hhpso/optimizers/pso.hpp"
 #include "hhpso/planner.hpp"
 #include "hhpso/problem.hpp"
-#include "hhpso/optimizers/pso.hpp"
 #include "hhpso/route_seed.hpp"
 #include "hhpso/search.hpp"
 
@@ -82,8 +82,7 @@ TEST(RouteSeed, BlockedRouteGoesThroughTheGapAndAvoidsTheZones) {
   EXPECT_TRUE(route.row(0).isApprox(s.start.transpose()));
   EXPECT_TRUE(route.row(route.rows() - 1).isApprox(s.goal.transpose()));
   for (Eigen::Index i = 0; i + 1 < route.rows(); ++i)
-    EXPECT_TRUE(misses_zones(s, route.row(i).transpose(), route.row(i + 1).transpose()))
-        << "segment " << i;
+    EXPECT_TRUE(misses_zones(s, route.row(i).transpose(), route.row(i + 1).transpose())) << "segment " << i;
   for (const Gap& g : kGaps) {
     bool through = false;
     for (Eigen::Index i = 0; i < route.rows(); ++i)

@@ -116,9 +116,8 @@ void expect_same(const Scenario& a, const Scenario& b) {
 }
 
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("hhpso-test-" + std::to_string(std::random_device{}()) + "-" +
-                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const fs::path d = fs::temp_directory_path() / ("hhpso-test-" + std::to_string(std::random_device{}()) + "-" +
+                                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::create_directories(d);
   return d;
 }
@@ -212,8 +211,7 @@ TEST(Scenario, TerrainNotCoveringTheMapRoundTrips) {
   // Terrains built in C++ over other extents than the map must read back with the same
   // heights (a Perlin terrain is shifted by its own lowest node, so its extent matters).
   for (const Terrain& t : {Terrain::perlin(0, 0, 50, 60, 1.0, {{0.05, 10.0}}, 4),
-                           Terrain::perlin(0, 0, 100, 100, 2.0, {{0.05, 10.0}}, 4),
-                           Terrain::flat(0, 0, 40, 40, 1.0)}) {
+                           Terrain::perlin(0, 0, 100, 100, 2.0, {{0.05, 10.0}}, 4), Terrain::flat(0, 0, 40, 40, 1.0)}) {
     Scenario s = flat_world();
     s.terrain = t;
     s.start.z() = t.height(5, 5) + 10;
@@ -397,8 +395,7 @@ TEST(ScenarioBadInput, BadGrids) {
   expect_invalid(head + "[]}}", {"terrain.heights"});
   expect_invalid(head + "[[0, 1], [1, \"x\"]]}}", {"terrain.heights[1][1]"});
   expect_invalid(head + "5}}", {"terrain.heights"});
-  expect_invalid(R"({"start": [5, 5, 10], "goal": [95, 95, 10], "terrain": {"type": "grid"}})",
-                 {"terrain.heights"});
+  expect_invalid(R"({"start": [5, 5, 10], "goal": [95, 95, 10], "terrain": {"type": "grid"}})", {"terrain.heights"});
   expect_invalid(R"({"start": [5, 5, 10], "goal": [95, 95, 10],
                      "terrain": {"type": "perlin", "layers": [{"frequency": -1, "amplitude": 3}]}})",
                  {"terrain.layers[0].frequency"});
@@ -422,7 +419,8 @@ TEST(ScenarioBadInput, UnknownKeysSuggestTheLikelyKey) {
                  {R"(radar is not a known key (did you mean "radars"?))"});
   // A key the document leaves out is still a candidate.
   expect_invalid(R"({"start": [5, 5, 10], "goal": [95, 95, 10], "misiles": []})", {R"((did you mean "missiles"?))"});
-  expect_invalid(with(R"("h_safe": 4)", R"("H_Safe": 4)"), {R"(vehicle.H_Safe is not a known key (did you mean "h_safe"?))"});
+  expect_invalid(with(R"("h_safe": 4)", R"("H_Safe": 4)"),
+                 {R"(vehicle.H_Safe is not a known key (did you mean "h_safe"?))"});
   expect_invalid(with(R"("radius": 3)", R"("radius": 3, "z_mx": 1)"), {R"((did you mean "z_max"?))"});
   // No guess where no known key is close: a key of another format is not "corrected".
   try {
@@ -442,8 +440,9 @@ TEST(ScenarioBadInput, BadPolygons) {
 // A non-convex polygon is read as its convex pieces, named in messages by its JSON index, and
 // written back as the one polygon the user wrote.
 TEST(Scenario, NonConvexPolygonRoundTrip) {
-  const std::string doc = with(R"({"shape": "polygon", "vertices": [[45, 25], [50, 25], [48, 30]]})",
-                               R"({"shape": "polygon", "vertices": [[40, 20], [56, 20], [56, 24], [44, 24], [44, 34], [40, 34]]},
+  const std::string doc =
+      with(R"({"shape": "polygon", "vertices": [[45, 25], [50, 25], [48, 30]]})",
+           R"({"shape": "polygon", "vertices": [[40, 20], [56, 20], [56, 24], [44, 24], [44, 34], [40, 34]]},
                                   {"shape": "cylinder", "center": [52, 32], "radius": 1})");
   const Scenario s = Scenario::from_json(doc);
   ASSERT_EQ(s.no_fly_zones.size(), 5u);  // box, cylinder, two pieces of the L, cylinder
@@ -467,7 +466,8 @@ TEST(Scenario, NonConvexPolygonRoundTrip) {
 }
 
 TEST(Scenario, GeoBlockIsKept) {
-  const std::string doc = with(R"("name": "unit")", R"("name": "unit", "geo": {"crs": "EPSG:32632", "origin": [1, 2]})");
+  const std::string doc =
+      with(R"("name": "unit")", R"("name": "unit", "geo": {"crs": "EPSG:32632", "origin": [1, 2]})");
   const Scenario s = Scenario::from_json(doc);
   EXPECT_NE(s.geo.find("EPSG:32632"), std::string::npos);
   const Scenario back = Scenario::from_json(s.to_json());

@@ -10,10 +10,10 @@
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
-#include "hhpso/isa.hpp"
 #include "hhpso/collision.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/hhpso.hpp"
+#include "hhpso/isa.hpp"
 #include "hhpso/scenario_generator.hpp"
 #include "hhpso/segment_zone_intersector.hpp"
 
@@ -21,7 +21,6 @@ using namespace hhpso;
 using namespace hhpso_test;
 
 namespace {
-
 
 // An optimizer that evaluates a fixed list of points at initialization and then reports,
 // as its best, the point best_at(iteration) of that list.
@@ -36,9 +35,7 @@ class Scripted final : public Optimizer {
     current_ = best_at_(0);
   }
   void step(Search&, double, double) override { current_ = best_at_(++iteration_); }
-  BestPoint best() const override {
-    return {points_[current_].data(), f_[current_], cv_[current_]};
-  }
+  BestPoint best() const override { return {points_[current_].data(), f_[current_], cv_[current_]}; }
   int steps() const { return iteration_; }
 
  private:
@@ -61,8 +58,7 @@ Points2 two_points(const Problem& p) {
   EXPECT_TRUE(r.strict_success());
   Points2 out;
   out.strict.resize(p.dimension());
-  for (int j = 0; j < p.decision_points(); ++j)
-    out.strict.segment<3>(3 * j) = r.control_points.row(j + 1).transpose();
+  for (int j = 0; j < p.decision_points(); ++j) out.strict.segment<3>(3 * j) = r.control_points.row(j + 1).transpose();
   out.buried = out.strict;
   for (int d = 2; d < p.dimension(); d += 3) out.buried[d] = p.lower()[d];
   return out;
@@ -85,10 +81,10 @@ TEST(Search, FeasibilityFirstComparison) {
   const Problem p(paper(1), o.problem);
   o.feasibility_first = true;
   const Search ff(p, p, o);
-  EXPECT_TRUE(ff.better(5.0, 0.0, 1.0, 1e-9, 10));   // feasible beats infeasible
+  EXPECT_TRUE(ff.better(5.0, 0.0, 1.0, 1e-9, 10));  // feasible beats infeasible
   EXPECT_FALSE(ff.better(1.0, 1e-9, 5.0, 0.0, 10));
-  EXPECT_TRUE(ff.better(1.0, 0.0, 2.0, 0.0, 10));    // both feasible: objective
-  EXPECT_TRUE(ff.better(1.0, 0.1, 1.5, 0.1, 10));    // both infeasible: penalized fitness
+  EXPECT_TRUE(ff.better(1.0, 0.0, 2.0, 0.0, 10));  // both feasible: objective
+  EXPECT_TRUE(ff.better(1.0, 0.1, 1.5, 0.1, 10));  // both infeasible: penalized fitness
   EXPECT_TRUE(ff.better(2.0, 0.1, 1.0, 0.3, 10));
   o.feasibility_first = false;
   const Search pen(p, p, o);
@@ -127,37 +123,37 @@ TEST(Search, BatchEvaluationEqualsOneByOne) {
   if (best_isa() == Isa::Avx2) levels.push_back(Isa::Avx2);
   const Isa before = active_isa();
   for (const Isa isa : levels)
-  for (bool paper_mode : {false, true}) {
-    set_active_isa(isa);
-    PlannerOptions o = paper_mode ? PlannerOptions::paper() : PlannerOptions();
-    o.particles = 12;  // chunks of 12: populations of 30 take three
-    const SearchProblems problems(paper(4), o);
-    const Points2 pts = two_points(problems.report());
-    const int dim = problems.search().dimension();
-    std::mt19937_64 rng(paper_mode ? 1 : 2);
-    std::normal_distribution<double> jitter(0.0, 2.0);
-    std::vector<double> xs;
-    const int count = 30;
-    for (int q = 0; q < count; ++q)
-      for (int d = 0; d < dim; ++d)
-        xs.push_back(std::clamp(pts.strict[d] + (q % 3 == 0 ? 0.0 : jitter(rng) * (1 + q % 4)),
-                                problems.search().lower()[d], problems.search().upper()[d]));
-    Search one(problems.search(), problems.report(), o), batch(problems.search(), problems.report(), o);
-    one.reset(5);
-    batch.reset(5);
-    std::vector<double> f1(count), cv1(count), f2(count), cv2(count);
-    for (int q = 0; q < count; ++q) one.evaluate(xs.data() + q * dim, f1[q], cv1[q]);
-    batch.evaluate_batch(xs.data(), count, f2.data(), cv2.data());
-    EXPECT_EQ(f1, f2);
-    EXPECT_EQ(cv1, cv2);
-    EXPECT_EQ(one.evaluations(), batch.evaluations());
-    ASSERT_EQ(one.feasible_point() != nullptr, batch.feasible_point() != nullptr);
-    if (one.feasible_point()) EXPECT_EQ(*one.feasible_point(), *batch.feasible_point());
-    int feasible = 0, infeasible = 0;
-    for (double cv : cv1) (cv <= 0 ? feasible : infeasible) += 1;
-    EXPECT_GT(feasible, 0);
-    EXPECT_GT(infeasible, 0);
-  }
+    for (bool paper_mode : {false, true}) {
+      set_active_isa(isa);
+      PlannerOptions o = paper_mode ? PlannerOptions::paper() : PlannerOptions();
+      o.particles = 12;  // chunks of 12: populations of 30 take three
+      const SearchProblems problems(paper(4), o);
+      const Points2 pts = two_points(problems.report());
+      const int dim = problems.search().dimension();
+      std::mt19937_64 rng(paper_mode ? 1 : 2);
+      std::normal_distribution<double> jitter(0.0, 2.0);
+      std::vector<double> xs;
+      const int count = 30;
+      for (int q = 0; q < count; ++q)
+        for (int d = 0; d < dim; ++d)
+          xs.push_back(std::clamp(pts.strict[d] + (q % 3 == 0 ? 0.0 : jitter(rng) * (1 + q % 4)),
+                                  problems.search().lower()[d], problems.search().upper()[d]));
+      Search one(problems.search(), problems.report(), o), batch(problems.search(), problems.report(), o);
+      one.reset(5);
+      batch.reset(5);
+      std::vector<double> f1(count), cv1(count), f2(count), cv2(count);
+      for (int q = 0; q < count; ++q) one.evaluate(xs.data() + q * dim, f1[q], cv1[q]);
+      batch.evaluate_batch(xs.data(), count, f2.data(), cv2.data());
+      EXPECT_EQ(f1, f2);
+      EXPECT_EQ(cv1, cv2);
+      EXPECT_EQ(one.evaluations(), batch.evaluations());
+      ASSERT_EQ(one.feasible_point() != nullptr, batch.feasible_point() != nullptr);
+      if (one.feasible_point()) EXPECT_EQ(*one.feasible_point(), *batch.feasible_point());
+      int feasible = 0, infeasible = 0;
+      for (double cv : cv1) (cv <= 0 ? feasible : infeasible) += 1;
+      EXPECT_GT(feasible, 0);
+      EXPECT_GT(infeasible, 0);
+    }
   set_active_isa(before);
 }
 

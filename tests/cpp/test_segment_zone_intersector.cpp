@@ -68,7 +68,8 @@ TEST(SegmentZoneIntersector, AgreesWithFclOnRandomAndGrazingSegments) {
     const double off = offsets[static_cast<int>(u01(rng) * 9) % 9];
     const double zc = z0 + (z1 - z0) * u01(rng);
     if (kind == 0) {  // random, about the zone
-      a = Vector3(zone.center().x() + 10 * sym(rng), zone.center().y() + 10 * sym(rng), z0 - 3 + (z1 - z0 + 6) * u01(rng));
+      a = Vector3(zone.center().x() + 10 * sym(rng), zone.center().y() + 10 * sym(rng),
+                  z0 - 3 + (z1 - z0 + 6) * u01(rng));
       b = a + Vector3(8 * sym(rng), 8 * sym(rng), 4 * sym(rng));
     } else if (kind == 1 && zone.shape() != NoFlyZone::Shape::Cylinder) {
       // Along an edge's line (a face of the prism), shifted outward by off, or through a
@@ -129,14 +130,14 @@ TEST(SegmentZoneIntersector, AgreesWithFclOnRandomAndGrazingSegments) {
           << b.transpose() << " analytic " << analytic << " fcl " << fcl;
     }
   }
-  EXPECT_GT(hits, total / 5);       // the sample does exercise hits ...
-  EXPECT_LT(hits, total * 4 / 5);   // ... and misses
+  EXPECT_GT(hits, total / 5);      // the sample does exercise hits ...
+  EXPECT_LT(hits, total * 4 / 5);  // ... and misses
   EXPECT_GT(grazing, total / 2);
   // Only at rounding distance (above): never for random segments or offsets of 1e-3 m.
   EXPECT_EQ(random_disagreements, 0);
   EXPECT_EQ(clear_disagreements, 0);
-  std::printf("%d of %d grazing segments within rounding of touching judged differently by FCL\n",
-              disagreements, grazing);
+  std::printf("%d of %d grazing segments within rounding of touching judged differently by FCL\n", disagreements,
+              grazing);
 }
 
 TEST(SegmentZoneIntersector, TouchingCountsAsAHitExactly) {
@@ -156,22 +157,24 @@ TEST(SegmentZoneIntersector, TouchingCountsAsAHitExactly) {
   };
   const double e = 1e-8;
   const std::vector<Case> cases = {
-      {{52, 40, 5}, {52, 60, 5}, true},          // in the face x = 52
+      {{52, 40, 5}, {52, 60, 5}, true},  // in the face x = 52
       {{52 + e, 40, 5}, {52 + e, 60, 5}, false},
-      {{50, 54, 5}, {54, 50, 5}, true},          // through the corner (52, 52) diagonally
+      {{50, 54, 5}, {54, 50, 5}, true},  // through the corner (52, 52) diagonally
       {{50 + e, 54, 5}, {54 + e, 50, 5}, false},
-      {{10, 22, 5}, {30, 22, 5}, true, false},   // tangent to the cylinder at (20, 22)
+      {{10, 22, 5}, {30, 22, 5}, true, false},  // tangent to the cylinder at (20, 22)
       {{10, 22 + e, 5}, {30, 22 + e, 5}, false},
-      {{40, 50, 10}, {60, 50, 10}, true},        // on the top cap
+      {{40, 50, 10}, {60, 50, 10}, true},  // on the top cap
       {{40, 50, 10 + e}, {60, 50, 10 + e}, false},
-      {{50, 40, 5}, {50, 48, 5}, true},          // ending on the face y = 48
+      {{50, 40, 5}, {50, 48, 5}, true},  // ending on the face y = 48
       {{50, 40, 5}, {50, 48 - e, 5}, false},
   };
   for (const Case& c : cases) {
     EXPECT_EQ(test.first_segment_hit(points({{c.a.x(), c.a.y(), c.a.z()}, {c.b.x(), c.b.y(), c.b.z()}}).data(), 2) == 0,
               c.hit)
         << c.a.transpose() << " -> " << c.b.transpose();
-    if (c.fcl_exact) EXPECT_EQ(world.zone_hit_by_segment(c.a, c.b) >= 0, c.hit) << "FCL: " << c.a.transpose() << " -> " << c.b.transpose();
+    if (c.fcl_exact)
+      EXPECT_EQ(world.zone_hit_by_segment(c.a, c.b) >= 0, c.hit)
+          << "FCL: " << c.a.transpose() << " -> " << c.b.transpose();
   }
 }
 
@@ -209,7 +212,6 @@ TEST(SegmentZoneIntersector, CountsTheCornerCutBetweenWaypoints) {
   EXPECT_EQ(SegmentZoneIntersector(low).segments_hit(path.data(), 3), 0);
 }
 
-
 TEST(SegmentZoneIntersector, HugeZRangesStillBlock) {
   Eigen::MatrixX2d square(4, 2);
   square << 48, 48, 52, 48, 52, 52, 48, 52;
@@ -237,10 +239,8 @@ TEST(SegmentZoneIntersector, BatchCountsEqualTheSingleOnesOnEveryInstructionSet)
     std::vector<NoFlyZone> zones;
     for (int k = 0; k < count; ++k) {
       const double x = 10 + 80 * u01(rng), y = 10 + 80 * u01(rng), size = 1 + 4 * u01(rng);
-      if (k % 3 == 0)
-        zones.push_back(NoFlyZone::cylinder(x, y, size, -100, 5 + 20 * u01(rng)));
-      else
-        zones.push_back(NoFlyZone::box(x, y, size, 0.6 * size, 3 * u01(rng)));
+      if (k % 3 == 0) zones.push_back(NoFlyZone::cylinder(x, y, size, -100, 5 + 20 * u01(rng)));
+      else zones.push_back(NoFlyZone::box(x, y, size, 0.6 * size, 3 * u01(rng)));
     }
     return zones;
   };

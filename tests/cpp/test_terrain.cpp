@@ -17,8 +17,7 @@ using namespace hhpso;
 namespace {
 
 // A grid sampled from the plane a + b x + c y.
-Terrain plane_grid(double x0, double y0, double spacing, int rows, int cols, double a, double b,
-                   double c) {
+Terrain plane_grid(double x0, double y0, double spacing, int rows, int cols, double a, double b, double c) {
   Eigen::MatrixXd h(rows, cols);
   for (int k = 0; k < rows; ++k)
     for (int l = 0; l < cols; ++l) h(k, l) = a + b * (x0 + l * spacing) + c * (y0 + k * spacing);
@@ -37,8 +36,7 @@ Terrain random_grid(int rows, int cols, double spacing, unsigned seed, double x0
 // Independent triangle interpolation: the cell [x_l, x_l+1] × [y_k, y_k+1] is split by the
 // diagonal (x_l, y_k)–(x_l+1, y_k+1); the lower-right triangle (fx >= fy) holds the (l+1, k)
 // corner, the upper-left one the (l, k+1) corner.
-double reference_height(const Eigen::MatrixXd& h, double x0, double y0, double s, double x,
-                        double y) {
+double reference_height(const Eigen::MatrixXd& h, double x0, double y0, double s, double x, double y) {
   const double gx = std::clamp((x - x0) / s, 0.0, double(h.cols() - 1));
   const double gy = std::clamp((y - y0) / s, 0.0, double(h.rows() - 1));
   int l = std::min(int(std::floor(gx)), int(h.cols()) - 2);
@@ -132,8 +130,7 @@ TEST(Terrain, MatchesReferenceInterpolationOnRandomGrid) {
   std::uniform_real_distribution<double> ux(x0 - 5, x0 + s * 7 + 5), uy(y0 - 5, y0 + s * 10 + 5);
   for (int i = 0; i < 5000; ++i) {
     const double x = ux(rng), y = uy(rng);
-    ASSERT_NEAR(t.height(x, y), reference_height(t.grid(), x0, y0, s, x, y), 1e-9)
-        << "x=" << x << " y=" << y;
+    ASSERT_NEAR(t.height(x, y), reference_height(t.grid(), x0, y0, s, x, y), 1e-9) << "x=" << x << " y=" << y;
   }
 }
 
@@ -209,17 +206,20 @@ TEST(Terrain, MinClearanceAlongAgreesWithDenseSampling) {
   const Eigen::MatrixXd& g = t.grid();
   for (int k = 0; k + 1 < g.rows(); ++k)
     for (int l = 0; l + 1 < g.cols(); ++l)
-      max_slope = std::max({max_slope, std::abs(g(k, l + 1) - g(k, l)),
-                            std::abs(g(k + 1, l) - g(k, l)), std::abs(g(k + 1, l + 1) - g(k, l))});
+      max_slope = std::max({max_slope, std::abs(g(k, l + 1) - g(k, l)), std::abs(g(k + 1, l) - g(k, l)),
+                            std::abs(g(k + 1, l + 1) - g(k, l))});
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> ux(-5, 55), uy(-5, 45), uz(0, 25);
   const int samples = 20000;
   for (int trial = 0; trial < 200; ++trial) {
     Vector3 a(ux(rng), uy(rng), uz(rng)), b(ux(rng), uy(rng), uz(rng));
-    if (trial % 10 == 0) b.head<2>() = a.head<2>();                    // vertical segment
-    if (trial % 10 == 1) b = a + Vector3(3.0, 0.0, 0.5);                // along a grid row
-    if (trial % 10 == 2) b = a + Vector3(4.0, 4.0, 0.0);                // along the diagonals
-    if (trial % 10 == 3) { a.x() = 10.0; b.x() = 10.0; }               // on a grid line
+    if (trial % 10 == 0) b.head<2>() = a.head<2>();       // vertical segment
+    if (trial % 10 == 1) b = a + Vector3(3.0, 0.0, 0.5);  // along a grid row
+    if (trial % 10 == 2) b = a + Vector3(4.0, 4.0, 0.0);  // along the diagonals
+    if (trial % 10 == 3) {
+      a.x() = 10.0;
+      b.x() = 10.0;
+    }  // on a grid line
     double dense = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= samples; ++i) {
       const Vector3 p = a + (b - a) * (double(i) / samples);
@@ -229,8 +229,7 @@ TEST(Terrain, MinClearanceAlongAgreesWithDenseSampling) {
     const double step = (b - a).head<2>().norm() / samples;
     const double slack = 2 * max_slope * step + std::abs(b.z() - a.z()) / samples + 1e-9;
     ASSERT_LE(exact, dense + 1e-9) << "trial " << trial;
-    ASSERT_GE(exact, dense - slack) << "trial " << trial << " a=" << a.transpose()
-                                    << " b=" << b.transpose();
+    ASSERT_GE(exact, dense - slack) << "trial " << trial << " a=" << a.transpose() << " b=" << b.transpose();
     // The ends are part of the segment.
     ASSERT_LE(exact, a.z() - t.height(a.x(), a.y()) + 1e-9);
     ASSERT_LE(exact, b.z() - t.height(b.x(), b.y()) + 1e-9);
@@ -369,9 +368,11 @@ TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
       Vector3 a = point(mode), b;
       switch (trial % 8) {
         case 0: b = point(mode); break;
-        case 1: b = a + Vector3(spacing * (uniform(rng) * 10 - 5), spacing * (uniform(rng) * 10 - 5), uniform(rng) * 4 - 2); break;
+        case 1:
+          b = a + Vector3(spacing * (uniform(rng) * 10 - 5), spacing * (uniform(rng) * 10 - 5), uniform(rng) * 4 - 2);
+          break;
         case 2: b = a + Vector3(spacing * 3, spacing * 3, 0.5); break;  // along the diagonals
-        case 3: b = a + Vector3(0, 0, 5); break;                         // vertical
+        case 3: b = a + Vector3(0, 0, 5); break;                        // vertical
         case 4: b = a + Vector3(spacing * 7, 0, -1); break;             // along a grid row
         case 5: b = Vector3(a.x() + (uniform(rng) < 0.5 ? -1 : 1) * 1e6, a.y() + 3e5 * uniform(rng), a.z()); break;
         case 6:  // both ends on the ground
@@ -382,8 +383,8 @@ TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
         default: b = a + Vector3(spacing * 0.3, spacing * 0.2, 0.1); break;
       }
       const double plain = plain_walk(t, a, b), pruned = t.min_clearance_along(a, b);
-      ASSERT_TRUE(same_bits(plain, pruned)) << "world " << world << " trial " << trial << ": " << plain << " vs "
-                                            << pruned;
+      ASSERT_TRUE(same_bits(plain, pruned))
+          << "world " << world << " trial " << trial << ": " << plain << " vs " << pruned;
       ++compared;
     }
     for (int trial = 0; trial < 400; ++trial) {
@@ -392,10 +393,8 @@ TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
       std::vector<double> path(3 * n);
       Vector3 p = point(mode);
       for (int i = 0; i < n; ++i) {
-        if (trial % 2)
-          p = point(mode);
-        else
-          p += Vector3(spacing * (uniform(rng) * 6 - 3), spacing * (uniform(rng) * 6 - 3), uniform(rng) * 2 - 1);
+        if (trial % 2) p = point(mode);
+        else p += Vector3(spacing * (uniform(rng) * 6 - 3), spacing * (uniform(rng) * 6 - 3), uniform(rng) * 2 - 1);
         for (int c = 0; c < 3; ++c) path[3 * i + c] = p[c];
       }
       const double plain = plain_walk(t, path);
@@ -403,16 +402,16 @@ TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
       for (const Isa isa : levels) {
         set_active_isa(isa);
         const double pruned = t.min_clearance_along(path.data(), n);
-        ASSERT_TRUE(same_bits(plain, pruned)) << "world " << world << " path " << trial << " " << isa_name(isa) << ": "
-                                              << plain << " vs " << pruned;
+        ASSERT_TRUE(same_bits(plain, pruned))
+            << "world " << world << " path " << trial << " " << isa_name(isa) << ": " << plain << " vs " << pruned;
       }
       ++compared;
     }
     // Non-finite and huge coordinates take the plain walk.
     const std::vector<double> with_nan = {1, 2, 3, std::nan(""), 2, 3, 5, 5, 5};
     EXPECT_TRUE(std::isnan(t.min_clearance_along(with_nan.data(), 3)) == std::isnan(plain_walk(t, with_nan)));
-    for (const std::vector<double>& far : {std::vector<double>{-1e10, -1e10, 5, 1e10, 1e10, 5},
-                                           std::vector<double>{-1e300, 5, 5, 1e300, 7, -1e299}})
+    for (const std::vector<double>& far :
+         {std::vector<double>{-1e10, -1e10, 5, 1e10, 1e10, 5}, std::vector<double>{-1e300, 5, 5, 1e300, 7, -1e299}})
       EXPECT_TRUE(same_bits(t.min_clearance_along(far.data(), 2), plain_walk(t, far)));
   }
   set_active_isa(before);
@@ -423,9 +422,7 @@ TEST(Terrain, PrunedClearanceWalkEqualsThePlainWalkToTheBit) {
 // the clearance along a segment can change.
 TEST(Terrain, MaxRiseIsTheSteepestStepBetweenNeighbours) {
   Eigen::MatrixXd h(3, 4);  // rows along y, columns along x
-  h << 0, 1, -2, 0,
-       4, 1, 0, 0.5,
-       4, 1, 0, 0;
+  h << 0, 1, -2, 0, 4, 1, 0, 0.5, 4, 1, 0, 0;
   const Terrain t = Terrain::grid(0, 0, 2.0, h);
   EXPECT_EQ(t.max_rise_x(), 3.0);  // 1 → −2 in the first row
   EXPECT_EQ(t.max_rise_y(), 4.0);  // 0 → 4 in the first column
@@ -445,12 +442,23 @@ TEST(Terrain, PrunedClearanceWalkFindsAGrazedSpike) {
     for (const Vector3& dir : {Vector3(1, 0, 0), Vector3(0, 1, 0), Vector3(1, 1, 0), Vector3(1, -1, 0)}) {
       const Vector3 over(100, 100, 8.0);
       EXPECT_EQ(t.min_clearance_along(over - reach * dir, over + reach * dir), 0.0) << reach;
-      EXPECT_EQ(t.min_clearance_along(over - reach * dir + Vector3(0, 0, 0.25), over + reach * dir + Vector3(0, 0, 0.25)),
-                0.25)
+      EXPECT_EQ(
+          t.min_clearance_along(over - reach * dir + Vector3(0, 0, 0.25), over + reach * dir + Vector3(0, 0, 0.25)),
+          0.25)
           << reach;
       // As the middle segment of a polyline whose other segments are much lower.
-      const std::vector<double> path = {0, 200, 3.5, 1, 199, 3.5, (over - reach * dir).x(), (over - reach * dir).y(), 8.0,
-                                        (over + reach * dir).x(), (over + reach * dir).y(), 8.0};
+      const std::vector<double> path = {0,
+                                        200,
+                                        3.5,
+                                        1,
+                                        199,
+                                        3.5,
+                                        (over - reach * dir).x(),
+                                        (over - reach * dir).y(),
+                                        8.0,
+                                        (over + reach * dir).x(),
+                                        (over + reach * dir).y(),
+                                        8.0};
       EXPECT_EQ(t.min_clearance_along(path.data(), 4), 0.0) << reach;
     }
   }

@@ -45,8 +45,7 @@ TEST(Threats, RadarAtTenMetresIsAboutOneTenth) {
 TEST(Threats, RadarMatchesEquationOneAtChosenDistances) {
   const RadarModel m;
   for (double d : {0.0, 1.0, 2.5, 5.0, 7.0, 9.999, 10.0}) {
-    EXPECT_NEAR(radar_probability(d, 10.0, m), radar_by_hand(d, 10.0, m.sigma, 1.0, 3.75e-6), 1e-14)
-        << "d = " << d;
+    EXPECT_NEAR(radar_probability(d, 10.0, m), radar_by_hand(d, 10.0, m.sigma, 1.0, 3.75e-6), 1e-14) << "d = " << d;
     EXPECT_NEAR(radar_probability_sq(d * d, 10.0, m), radar_probability(d, 10.0, m), 1e-15);
   }
   // P_R(5 m) = 1 / (1 + 3.75e-6 · 625 / σ) = 1 / (1 + 0.562224) = 0.640113.
@@ -59,8 +58,7 @@ TEST(Threats, RadarWithOtherParameters) {
   m.zeta1 = 0.7;
   m.zeta2 = 2e-3;
   for (double d : {0.0, 1.0, 3.0, 8.0, 15.0, 19.9}) {
-    EXPECT_NEAR(radar_probability(d, 20.0, m), radar_by_hand(d, 20.0, 0.5, 0.7, 2e-3), 1e-13)
-        << "d = " << d;
+    EXPECT_NEAR(radar_probability(d, 20.0, m), radar_by_hand(d, 20.0, 0.5, 0.7, 2e-3), 1e-13) << "d = " << d;
   }
 }
 

@@ -14,14 +14,16 @@ TEST(VehicleProfile, BuiltinsAreTheShippedFiles) {
   ASSERT_EQ(names, (std::vector<std::string>{"crazyflie", "generic"}));
   for (const auto& name : names) {
     const VehicleProfile compiled_in = VehicleProfile::builtin(name);
-    const VehicleProfile file = VehicleProfile::load(std::string(HHPSO_SOURCE_DIR) + "/data/vehicles/" + name + ".json");
+    const VehicleProfile file =
+        VehicleProfile::load(std::string(HHPSO_SOURCE_DIR) + "/data/vehicles/" + name + ".json");
     EXPECT_EQ(compiled_in.name, name);
     EXPECT_EQ(compiled_in.v_max, file.v_max);
     EXPECT_EQ(compiled_in.a_max, file.a_max);
     EXPECT_EQ(compiled_in.yaw_rate_max, file.yaw_rate_max);
     EXPECT_EQ(compiled_in.scale, file.scale);
     // Every limit says where it comes from.
-    for (const char* key : {"v_max", "a_max", "yaw_rate_max_deg"}) EXPECT_TRUE(compiled_in.sources.count(key)) << name << " " << key;
+    for (const char* key : {"v_max", "a_max", "yaw_rate_max_deg"})
+      EXPECT_TRUE(compiled_in.sources.count(key)) << name << " " << key;
   }
   const VehicleProfile cf = VehicleProfile::builtin("crazyflie");
   EXPECT_EQ(cf.scale, 0.1);
@@ -54,15 +56,24 @@ TEST(VehicleProfile, BadInputNamesTheField) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message(R"({"limits": {"v_max": -1, "a_max": 3, "yaw_rate_max": 1}})").find("limits.v_max must be in (0, 1000], got -1"), std::string::npos);
-  EXPECT_NE(message(R"({"limits": {"v_max": 1, "a_max": 3}})").find("yaw_rate_max"), std::string::npos);
-  EXPECT_NE(message(R"({"limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1, "vmax": 2}})").find("limits.vmax is not a known key"), std::string::npos);
-  EXPECT_NE(message(R"({"mass": 1, "limits": {}})").find("mass is not a known key"), std::string::npos);
-  EXPECT_NE(message(R"({"limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1, "vmax": 2}})").find(R"((did you mean "v_max"?))"),
+  EXPECT_NE(message(R"({"limits": {"v_max": -1, "a_max": 3, "yaw_rate_max": 1}})")
+                .find("limits.v_max must be in (0, 1000], got -1"),
             std::string::npos);
-  EXPECT_NE(message(R"({"limits": {"v_max": "fast", "a_max": 3, "yaw_rate_max": 1}})").find("limits.v_max must be a number"), std::string::npos);
+  EXPECT_NE(message(R"({"limits": {"v_max": 1, "a_max": 3}})").find("yaw_rate_max"), std::string::npos);
+  EXPECT_NE(message(R"({"limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1, "vmax": 2}})")
+                .find("limits.vmax is not a known key"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"mass": 1, "limits": {}})").find("mass is not a known key"), std::string::npos);
+  EXPECT_NE(message(R"({"limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1, "vmax": 2}})")
+                .find(R"((did you mean "v_max"?))"),
+            std::string::npos);
+  EXPECT_NE(
+      message(R"({"limits": {"v_max": "fast", "a_max": 3, "yaw_rate_max": 1}})").find("limits.v_max must be a number"),
+      std::string::npos);
   EXPECT_NE(message("{oops").find("malformed JSON"), std::string::npos);
-  EXPECT_NE(message(R"({"scale": 0, "limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1}})").find("scale must be in (0, 1000000] and at least 1e-06, got 0"), std::string::npos);
+  EXPECT_NE(message(R"({"scale": 0, "limits": {"v_max": 1, "a_max": 3, "yaw_rate_max": 1}})")
+                .find("scale must be in (0, 1000000] and at least 1e-06, got 0"),
+            std::string::npos);
   EXPECT_THROW(VehicleProfile::builtin("jumbo"), InvalidInput);
   EXPECT_THROW(VehicleProfile::named_or_file("/no/such/profile.json"), InvalidInput);
   EXPECT_THROW(VehicleProfile::load("/no/such/profile.json"), InvalidInput);
@@ -105,7 +116,8 @@ TEST(VehicleProfile, BadBodyNamesTheField) {
   EXPECT_NE(message("{" + limits + "," + body + "}").find("together"), std::string::npos);
   std::string bad = body;
   bad.replace(bad.find("\"mass\": 1"), 9, "\"mass\": -1");
-  EXPECT_NE(message("{" + limits + "," + bad + "," + controller + "}").find("body.mass must be in (0, 10000], got -1"), std::string::npos);
+  EXPECT_NE(message("{" + limits + "," + bad + "," + controller + "}").find("body.mass must be in (0, 10000], got -1"),
+            std::string::npos);
   // Absurd but finite numbers (1e308) would abort inside ODE: each is refused, named.
   for (const char* field : {"\"arm_length\": ", "\"k_m\": ", "\"k_f\": ", "\"drag_coefficient\": ",
                             "\"max_rotor_speed\": ", "\"collision_radius\": "}) {
@@ -152,7 +164,8 @@ TEST(VehicleProfile, ControllerTypeAndMellingerGains) {
     EXPECT_NE(at, std::string::npos) << from;
     return text.replace(at, from.size(), to);
   };
-  EXPECT_NE(message(with("\"type\": \"mellinger\"", "\"type\": \"pid\"")).find("controller.type must be se3 or mellinger, got 'pid'"),
+  EXPECT_NE(message(with("\"type\": \"mellinger\"", "\"type\": \"pid\""))
+                .find("controller.type must be se3 or mellinger, got 'pid'"),
             std::string::npos);
   EXPECT_NE(message(with("\"type\": \"mellinger\"", "\"type\": 3")).find("controller.type must be a string"),
             std::string::npos);

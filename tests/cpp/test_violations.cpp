@@ -46,10 +46,8 @@ void expect_agrees(const CostModel& model, const Points& w, const Points& lead_i
                                                   {ViolationKind::Turn, e.g3_turn},
                                                   {ViolationKind::Altitude, e.g4_altitude}};
   for (const auto& [kind, g] : gs) {
-    if (g > 0)
-      EXPECT_EQ(largest(v, kind), g) << violation_kind_name(kind);
-    else
-      EXPECT_TRUE(of_kind(v, kind).empty()) << violation_kind_name(kind);
+    if (g > 0) EXPECT_EQ(largest(v, kind), g) << violation_kind_name(kind);
+    else EXPECT_TRUE(of_kind(v, kind).empty()) << violation_kind_name(kind);
   }
   EXPECT_EQ(t.climb.maxCoeff(), e.g1_climb);
   EXPECT_EQ(t.glide.maxCoeff(), e.g2_glide);
@@ -128,8 +126,7 @@ TEST(Violations, EachKindFromAPathBuiltToBreakIt) {
   EXPECT_EQ(of_kind(v, K::Turn).front().index, 2);
   EXPECT_NEAR(of_kind(v, K::Turn).front().measured, kPi / 2, 1e-12);
   // Turn at the start after a lead-in flown the other way.
-  EXPECT_EQ(kinds(straight(Vector3(5, 5, 10), Vector3(35, 5, 10), 5), points({{15, 5, 10}})),
-            std::vector<K>{K::Turn});
+  EXPECT_EQ(kinds(straight(Vector3(5, 5, 10), Vector3(35, 5, 10), 5), points({{15, 5, 10}})), std::vector<K>{K::Turn});
   EXPECT_EQ(violations(model, straight(Vector3(5, 5, 10), Vector3(35, 5, 10), 5), points({{15, 5, 10}})).front().index,
             0);
   // Altitude: waypoint 2 at 3 m over flat ground (H_safe 5 m), gently reached; the segments

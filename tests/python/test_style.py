@@ -1,5 +1,5 @@
-"""The repository's style, as its configuration says it (pyproject's [tool.ruff]): checked here so
-that the test command fails on a Python file that strays."""
+"""The repository's style, as its configuration says it (pyproject's [tool.ruff], .clang-format):
+checked here so that the test command fails on a file that strays."""
 
 from __future__ import annotations
 
@@ -24,3 +24,16 @@ def test_python_passes_ruff():
     r = subprocess.run([_tool("ruff"), "check", "--no-cache", "."], cwd=ROOT, capture_output=True,
                        text=True)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_cpp_follows_clang_format():
+    """Every tracked C++ file is as .clang-format lays it out (`clang-format -i` on the file fixes it)."""
+    listed = subprocess.run(["git", "ls-files", "*.cpp", "*.hpp", "*.h"], cwd=ROOT, capture_output=True,
+                            text=True)
+    if listed.returncode != 0:
+        pytest.skip("not a git checkout: the tracked C++ files are unknown")
+    files = listed.stdout.split()
+    assert files, "git lists no C++ file"
+    r = subprocess.run([_tool("clang-format"), "--style=file", "--dry-run", "--Werror", *files], cwd=ROOT,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[:4000]

@@ -19,7 +19,7 @@ BoundsHandling bounds_handling_from_string(const std::string& name);
 
 /// Bring x (dim values) back into [lower, upper] with the given rule. `v` (the velocity,
 /// may be null) is adjusted as the rule says. `rng` is only used by Random.
-void enforce_bounds(double* x, double* v, const double* lower, const double* upper, int dim,
-                    BoundsHandling handling, std::mt19937_64& rng);
+void enforce_bounds(double* x, double* v, const double* lower, const double* upper, int dim, BoundsHandling handling,
+                    std::mt19937_64& rng);
 
 }  // namespace hhpso

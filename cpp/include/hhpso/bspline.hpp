@@ -54,7 +54,7 @@ class BSpline {
   struct Kernels;  // evaluate_lanes built for each instruction set (hhpso/isa.hpp), in bspline.cpp
   Eigen::MatrixXd basis_;
   Eigen::VectorXd knots_;
-  Eigen::VectorXi first_;      // first non-zero column of each row
+  Eigen::VectorXi first_;                                              // first non-zero column of each row
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> weights_;  // its 4 weights
 };
 

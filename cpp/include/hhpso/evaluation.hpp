@@ -33,9 +33,7 @@ struct Evaluation {
 };
 
 /// Penalty factor of eq. 31 at iteration alpha of i_max: r = 10 α² / I_max².
-inline double penalty_factor(double alpha, double i_max) {
-  return 10.0 * alpha * alpha / (i_max * i_max);
-}
+inline double penalty_factor(double alpha, double i_max) { return 10.0 * alpha * alpha / (i_max * i_max); }
 
 /// The penalty factor that reported fitness uses (the schedule's final value).
 constexpr double kFinalPenalty = 10.0;

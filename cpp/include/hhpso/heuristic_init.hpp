@@ -26,9 +26,9 @@ enum class LateralBand {
 /// Parameters of the heuristic rules (section 3.2). ΔD and Δh are the paper's; Δd, the band
 /// handling and the clearance floor are not given by the paper (docs/model.md).
 struct HeuristicInitOptions {
-  double mission_margin = 5.0;        ///< Δd of eq. 24–25 (metres; the paper gives no value)
-  double lateral_spread = 1.0;        ///< ΔD / Δl (the paper sets ΔD = Δl)
-  double vertical_spread = 1.0 / 3.0; ///< Δh / Δl (the paper: Δh ≈ Δl / 3)
+  double mission_margin = 5.0;         ///< Δd of eq. 24–25 (metres; the paper gives no value)
+  double lateral_spread = 1.0;         ///< ΔD / Δl (the paper sets ΔD = Δl)
+  double vertical_spread = 1.0 / 3.0;  ///< Δh / Δl (the paper: Δh ≈ Δl / 3)
   /// Keep control points at least H_safe above the terrain (when the ceiling allows).
   bool clearance_floor = true;
   LateralBand lateral_band = LateralBand::Clamp;  ///< how y^R is kept inside the band

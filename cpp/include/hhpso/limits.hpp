@@ -77,19 +77,19 @@ struct Limits {
   /// on a non-finite quaternion.
   static constexpr double kMinVehicleScale = 1e-6;
   static constexpr double kMaxVehicleScale = 1e6;
-  static constexpr double kMaxVehicleSpeed = 1e3;           ///< limits.v_max (m/s)
-  static constexpr double kMaxVehicleAcceleration = 1e4;    ///< limits.a_max (m/s²)
-  static constexpr double kMaxVehicleYawRate = 1e3;         ///< limits.yaw_rate_max (rad/s)
-  static constexpr double kMaxVehicleJerk = 1e6;            ///< limits.j_max (m/s³)
-  static constexpr double kMaxVehicleMass = 1e4;            ///< body.mass (kg)
-  static constexpr double kMinVehicleInertia = 1e-9;        ///< body.inertia (kg m²)
+  static constexpr double kMaxVehicleSpeed = 1e3;         ///< limits.v_max (m/s)
+  static constexpr double kMaxVehicleAcceleration = 1e4;  ///< limits.a_max (m/s²)
+  static constexpr double kMaxVehicleYawRate = 1e3;       ///< limits.yaw_rate_max (rad/s)
+  static constexpr double kMaxVehicleJerk = 1e6;          ///< limits.j_max (m/s³)
+  static constexpr double kMaxVehicleMass = 1e4;          ///< body.mass (kg)
+  static constexpr double kMinVehicleInertia = 1e-9;      ///< body.inertia (kg m²)
   static constexpr double kMaxVehicleInertia = 1e5;
-  static constexpr double kMaxVehicleLength = 100.0;        ///< body.arm_length, collision_radius (m)
-  static constexpr double kMaxRotorCoefficient = 1.0;       ///< body.k_f (N/(rad/s)²), k_m (N m/(rad/s)²)
-  static constexpr double kMaxRotorSpeed = 1e5;             ///< body.max_rotor_speed (rad/s)
-  static constexpr double kMaxMotorTimeConstant = 10.0;     ///< body.motor_time_constant (s)
-  static constexpr double kMaxDragCoefficient = 1e4;        ///< body.drag_coefficient (N/(m/s))
-  static constexpr double kMaxControllerGain = 1e6;         ///< every controller gain and integral range
+  static constexpr double kMaxVehicleLength = 100.0;     ///< body.arm_length, collision_radius (m)
+  static constexpr double kMaxRotorCoefficient = 1.0;    ///< body.k_f (N/(rad/s)²), k_m (N m/(rad/s)²)
+  static constexpr double kMaxRotorSpeed = 1e5;          ///< body.max_rotor_speed (rad/s)
+  static constexpr double kMaxMotorTimeConstant = 10.0;  ///< body.motor_time_constant (s)
+  static constexpr double kMaxDragCoefficient = 1e4;     ///< body.drag_coefficient (N/(m/s))
+  static constexpr double kMaxControllerGain = 1e6;      ///< every controller gain and integral range
 
   // --- flights (the simulator's options) ----------------------------------------------------
   /// The ODE step (s): below 10 µs a flight of minutes takes millions of steps for nothing
@@ -101,10 +101,10 @@ struct Limits {
   static constexpr double kMaxFlightSteps = 1e8;
   /// States kept of one flight (its duration times the history rate), ~200 B each.
   static constexpr double kMaxHistorySamples = 1e7;
-  static constexpr double kMaxSettleTime = 600.0;           ///< s
-  static constexpr double kMaxWindSpeed = 100.0;            ///< |each component| of the wind (m/s)
-  static constexpr double kMaxGustIntensity = 50.0;         ///< σ of the gusts (m/s)
-  static constexpr double kMinGustTimeConstant = 1e-3;      ///< τ of the gusts (s)
+  static constexpr double kMaxSettleTime = 600.0;       ///< s
+  static constexpr double kMaxWindSpeed = 100.0;        ///< |each component| of the wind (m/s)
+  static constexpr double kMaxGustIntensity = 50.0;     ///< σ of the gusts (m/s)
+  static constexpr double kMinGustTimeConstant = 1e-3;  ///< τ of the gusts (s)
   static constexpr double kMaxGustTimeConstant = 1e4;
   /// A body rate (rad/s) or speed (m/s) beyond these ends a flight as diverged before ODE
   /// steps it: no vehicle gets there, and ODE's integration would soon overflow.

@@ -21,18 +21,17 @@ class NoFlyZone {
 
   /// Box footprint centred at (cx, cy), side lengths `length` (along the yaw direction) and
   /// `width`, rotated by `yaw` radians about z.
-  static NoFlyZone box(double cx, double cy, double length, double width, double yaw,
-                       double z_min = kDefaultZMin, double z_max = kDefaultZMax);
-  static NoFlyZone cylinder(double cx, double cy, double radius,
-                            double z_min = kDefaultZMin, double z_max = kDefaultZMax);
+  static NoFlyZone box(double cx, double cy, double length, double width, double yaw, double z_min = kDefaultZMin,
+                       double z_max = kDefaultZMax);
+  static NoFlyZone cylinder(double cx, double cy, double radius, double z_min = kDefaultZMin,
+                            double z_max = kDefaultZMax);
   /// Convex polygon footprint, vertices (k × 2) in either winding; stored counter-clockwise.
-  static NoFlyZone polygon(const Eigen::MatrixX2d& vertices,
-                           double z_min = kDefaultZMin, double z_max = kDefaultZMax);
+  static NoFlyZone polygon(const Eigen::MatrixX2d& vertices, double z_min = kDefaultZMin, double z_max = kDefaultZMax);
   /// Any simple polygon footprint (convex or not, either winding): one zone if it is convex,
   /// else its convex pieces (polygon_partition.hpp), whose union is exactly the polygon.
   /// InvalidInput for a self-intersecting outline, naming the crossing edges.
-  static std::vector<NoFlyZone> polygon_pieces(const Eigen::MatrixX2d& vertices,
-                                               double z_min = kDefaultZMin, double z_max = kDefaultZMax);
+  static std::vector<NoFlyZone> polygon_pieces(const Eigen::MatrixX2d& vertices, double z_min = kDefaultZMin,
+                                               double z_max = kDefaultZMax);
 
   /// Analytic point-in-prism test (boundary counts as inside).
   bool contains(const Vector3& p) const {

@@ -56,7 +56,7 @@ using OptionFields = std::vector<OptionField<S>>;
 
 /// A Choice field over the enum member `member`, its values named as in `values`.
 template <class S, class E>
-typename OptionField<S>::Choice choice_field(E S::*member, std::vector<std::pair<std::string, E>> values) {
+typename OptionField<S>::Choice choice_field(E S::* member, std::vector<std::pair<std::string, E>> values) {
   typename OptionField<S>::Choice c;
   for (const auto& v : values) c.names.push_back(v.first);
   c.get = [member, values](const S& s) {
@@ -85,8 +85,7 @@ typename OptionField<S>::Choice choice_field(E S::*member, std::vector<std::pair
 
 namespace detail {
 
-[[noreturn]] inline void bad_option(const std::string& field, const std::string& rule,
-                                    const std::string& got) {
+[[noreturn]] inline void bad_option(const std::string& field, const std::string& rule, const std::string& got) {
   throw InvalidInput(field + " must be " + rule + ", got " + got);
 }
 
@@ -101,8 +100,7 @@ inline void check_real(const std::string& field, double v, const FieldRange& r) 
 /// An integer option checked against its range.
 inline void check_integer(const std::string& field, long v, const FieldRange& r) {
   if (std::isfinite(r.min) && (r.min_open ? !(v > r.min) : !(v >= r.min)))
-    bad_option(field, (r.min_open ? "> " : ">= ") + std::to_string(static_cast<long>(r.min)),
-               std::to_string(v));
+    bad_option(field, (r.min_open ? "> " : ">= ") + std::to_string(static_cast<long>(r.min)), std::to_string(v));
   if (std::isfinite(r.max) && v > r.max)
     bad_option(field, "<= " + std::to_string(static_cast<long>(r.max)), std::to_string(v));
 }

@@ -34,7 +34,6 @@ std::uint64_t restart_seed(std::uint64_t seed, int restart);
 /// return the best by better_result. A run may decline (return nothing: its share of a time
 /// budget is gone before it starts); at least one must not. Exceptions in a run are
 /// rethrown.
-Result run_restarts(int restarts, int threads,
-                    const std::function<std::optional<Result>(int)>& run);
+Result run_restarts(int restarts, int threads, const std::function<std::optional<Result>(int)>& run);
 
 }  // namespace hhpso

@@ -8,8 +8,8 @@
 #include "hhpso/bounds.hpp"
 #include "hhpso/cancel.hpp"
 #include "hhpso/limits.hpp"
-#include "hhpso/option_fields.hpp"
 #include "hhpso/optimizers/algorithms.hpp"
+#include "hhpso/option_fields.hpp"
 #include "hhpso/problem.hpp"
 #include "hhpso/scenario.hpp"
 
@@ -23,7 +23,8 @@ struct ConstraintMargins {
   double altitude = 0.0;  ///< metres added to H_safe
   double slope = 0.0;     ///< subtracted from the max climb slope, added to the min glide slope
   double turn = 0.0;      ///< radians subtracted from θ_max
-  double nfz = 0.0;       ///< metres every no-fly zone is inflated by (footprint and z range), for the waypoints and, with segment_checks, the segments between them
+  double nfz = 0.0;  ///< metres every no-fly zone is inflated by (footprint and z range), for the waypoints and, with
+                     ///< segment_checks, the segments between them
 
   bool any() const { return altitude != 0.0 || slope != 0.0 || turn != 0.0 || nfz != 0.0; }
 
@@ -108,8 +109,8 @@ struct ResolutionOptions {
 struct PlannerOptions {
   /// The algorithm's name, one of algorithm_names() (the registry, optimizers/registry.hpp).
   std::string algorithm = "hhpso";
-  int particles = 30;   ///< population size N (every algorithm)
-  int iterations = 25;  ///< I_max (without a time budget)
+  int particles = 30;      ///< population size N (every algorithm)
+  int iterations = 25;     ///< I_max (without a time budget)
   ProblemOptions problem;  ///< waypoints n and decision control points
   std::uint64_t seed = 0;
   /// Wall-clock budget for the whole plan in milliseconds; 0 = off (run `iterations`).
@@ -128,7 +129,7 @@ struct PlannerOptions {
   /// seeds, each refined) even with refinement off. With refine.enabled (the default) every
   /// budgeted plan does so; this is kept for the paper configuration and older callers.
   bool until_strict = false;
-  int threads = 1;   ///< threads the restarts run on (never changes the result)
+  int threads = 1;  ///< threads the restarts run on (never changes the result)
   /// Raise it from another thread to stop the plan: plan() then throws Cancelled.
   std::shared_ptr<const CancelToken> cancel;
   BoundsHandling bounds = BoundsHandling::Clamp;
@@ -157,7 +158,7 @@ struct PlannerOptions {
   /// If the final plan is not strictly successful, try a short local repair of it.
   bool repair = true;
 
-  RefineOptions refine;  ///< the local refinement of every algorithm's runs
+  RefineOptions refine;          ///< the local refinement of every algorithm's runs
   ResolutionOptions resolution;  ///< the refinement's finer resolutions
 
   PsoOptions pso;  ///< hhpso, heuristic-pso, hybrid-pso

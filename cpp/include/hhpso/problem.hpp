@@ -12,7 +12,7 @@ namespace hhpso {
 
 /// Sizes of the decision problem.
 struct ProblemOptions {
-  int waypoints = 35;       ///< n, sampled along the spline (4 ..= Limits::kMaxPlanWaypoints)
+  int waypoints = 35;  ///< n, sampled along the spline (4 ..= Limits::kMaxPlanWaypoints)
   /// Decision control points m − 1 (>= 2: a cubic needs 4 with S and T). 4 is the planner's
   /// measured default (docs/results-planner.md).
   int control_points = 4;

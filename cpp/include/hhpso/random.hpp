@@ -16,14 +16,10 @@
 namespace hhpso {
 
 /// Uniform double in [0, 1) from the top 53 bits of one engine output.
-inline double uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 /// Uniform double in [lo, hi): lo + (hi − lo)·uniform01 (one engine output).
-inline double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * uniform01(rng);
-}
+inline double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
 
 /// Uniform integer in [0, n) for n >= 1: floor(n·uniform01) (one engine output).
 inline int uniform_index(std::mt19937_64& rng, int n) {

@@ -41,8 +41,8 @@ class Refiner {
   /// few generations and when the refinement converges; at a cut only if `check_at_cut`:
   /// without it the checks do not depend on where a budget cuts, so a larger budget finds
   /// every point a smaller one found.
-  Outcome run(Search& search, Eigen::VectorXd& x, bool strict, long max_evaluations,
-              Search::Clock::time_point deadline, bool check_at_cut);
+  Outcome run(Search& search, Eigen::VectorXd& x, bool strict, long max_evaluations, Search::Clock::time_point deadline,
+              bool check_at_cut);
 
  private:
   void decompose();  // B, D from C

@@ -29,10 +29,10 @@ struct Result {
   /// (on the scenario as given).
   std::vector<double> history_fitness;
   std::vector<double> history_constraint_value;
-  long evaluations = 0;   ///< fitness evaluations, all restarts together
-  int iterations = 0;     ///< iterations of the winning run
-  int restart = 0;        ///< index of the winning restart
-  double time_s = 0.0;    ///< wall time of the whole plan
+  long evaluations = 0;  ///< fitness evaluations, all restarts together
+  int iterations = 0;    ///< iterations of the winning run
+  int restart = 0;       ///< index of the winning restart
+  double time_s = 0.0;   ///< wall time of the whole plan
 
   /// Fitness at the final penalty r = 10 (eq. 28–29).
   double fitness() const { return evaluation.fitness(kFinalPenalty); }
@@ -56,7 +56,6 @@ bool better_result(const Result& a, const Result& b);
 
 /// The Result of decision vector ξ on `problem` (control polygon, waypoints, full
 /// evaluation); the caller fills the run's bookkeeping (history, evaluations, time).
-Result make_result(const Problem& problem, const double* xi, const std::string& algorithm,
-                   std::uint64_t seed);
+Result make_result(const Problem& problem, const double* xi, const std::string& algorithm, std::uint64_t seed);
 
 }  // namespace hhpso

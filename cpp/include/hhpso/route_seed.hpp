@@ -66,8 +66,7 @@ class RouteSeed {
   /// Each route fitted to the decision control points of `problem` (one row each,
   /// dimension() columns), clamped to its bounds. For a Slope route the lateral offset is
   /// scaled so that the fitted waypoints' horizontal length is what the slope needs.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> fit(
-      const Problem& problem) const;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> fit(const Problem& problem) const;
 
   /// A route's polyline sampled at n points evenly spaced in arc length.
   static Points resample(const Points& route, int n);

@@ -47,11 +47,11 @@ struct WorldBox {
 /// H_safe = 5 m is the safe height of the paper's indoor test (section 4.3), θ_max = 45° is
 /// hhpso's choice.
 struct VehicleLimits {
-  double h_safe = 5.0;                          ///< minimum clearance above terrain (m)
+  double h_safe = 5.0;  ///< minimum clearance above terrain (m)
   /// The vehicle's collision radius (m): the plan keeps this clearance from every zone and
   /// H_safe plus it from the terrain (docs/model.md). 0, the default, is a point vehicle.
   double collision_radius = 0.0;
-  double theta_max = 0.7853981633974483;        ///< maximum horizontal turn (rad), 45°
+  double theta_max = 0.7853981633974483;  ///< maximum horizontal turn (rad), 45°
   /// Max climb slope α(z) = c[0] z² + c[1] z + c[2] (eq. 15), z absolute altitude.
   std::array<double, 3> climb = {-1.5377e-10, -2.6997e-5, 0.4211};
   /// Min glide slope β(z) = c[0] z² + c[1] z + c[2] (eq. 16).

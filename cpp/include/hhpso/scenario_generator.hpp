@@ -12,9 +12,9 @@ struct GeneratorOptions {
   int radars = 4;
   int missiles = 4;
   int no_fly_zones = 4;
-  bool rugged = false;          ///< Perlin hills instead of flat ground
+  bool rugged = false;  ///< Perlin hills instead of flat ground
   std::uint64_t seed = 0;
-  double threat_range = 10.0;   ///< radar and missile range (m)
+  double threat_range = 10.0;          ///< radar and missile range (m)
   double start_goal_clearance = 10.0;  ///< start/goal height above terrain (m)
   std::string name = "generated";
 };

@@ -90,15 +90,13 @@ class Search {
   /// that budget is spent, else options().iterations iterations.
   Result run(Optimizer& optimizer, std::uint64_t seed);
   /// The same with an explicit deadline (Clock::time_point::max() = iteration count).
-  Result run(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
-             Clock::time_point deadline);
+  Result run(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start, Clock::time_point deadline);
   /// options().iterations iterations with their schedules, cut short at the deadline or when
   /// `max_evaluations` (> 0) would be passed: what a budget's portfolio runs are, so that a
   /// larger budget replays a smaller one's runs and goes on. A budget that the
   /// initialization shows too short for the iterations gets the schedules stretched over it
   /// (as run() with a deadline) and iterations until it ends.
-  Result run_iterations(Optimizer& optimizer, std::uint64_t seed, Clock::time_point deadline,
-                        long max_evaluations);
+  Result run_iterations(Optimizer& optimizer, std::uint64_t seed, Clock::time_point deadline, long max_evaluations);
 
   long evaluations() const { return evaluations_; }
   /// The feasible archive: the best point met whose waypoints satisfy all five conditions
@@ -121,8 +119,8 @@ class Search {
   /// The loop of both runs: `by_clock`, the schedules follow the elapsed share of
   /// [start, deadline]; else the iteration count, and the deadline and the evaluation cap
   /// only end the run early.
-  Result run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start,
-                  Clock::time_point deadline, bool by_clock, long max_evaluations);
+  Result run_loop(Optimizer& optimizer, std::uint64_t seed, Clock::time_point start, Clock::time_point deadline,
+                  bool by_clock, long max_evaluations);
   /// The segment checks of `count` paths (a structure of arrays of the given stride, as
   /// Problem::BatchWorkspace::waypoints; one row-major n × 3 path is stride 1): cuts[p], the
   /// segments of path p that cut a zone, and g4[p] (which comes in as its g4_altitude) raised

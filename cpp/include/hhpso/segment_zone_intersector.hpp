@@ -35,8 +35,8 @@ class SegmentZoneIntersector {
   struct Zone {
     double x0, y0, x1, y1;  // footprint bounding box
     double z0, z1;
-    double cx, cy, r2;      // cylinder
-    int first, count;       // vertices (counter-clockwise) in vertices_; count 0: cylinder
+    double cx, cy, r2;  // cylinder
+    int first, count;   // vertices (counter-clockwise) in vertices_; count 0: cylinder
   };
   bool hits(const Zone& z, const double* a, const double* b) const;
   /// Does the segment from ab[0..2] to ab[3..5] touch any zone (broad phase, then the exact

@@ -150,7 +150,14 @@ class Terrain {
     }
   };
   Lookup lookup() const {
-    return {x0_, y0_, inv_spacing_, spacing_, umax_, vmax_, grid_.data(), static_cast<int>(grid_.rows()),
+    return {x0_,
+            y0_,
+            inv_spacing_,
+            spacing_,
+            umax_,
+            vmax_,
+            grid_.data(),
+            static_cast<int>(grid_.rows()),
             static_cast<int>(grid_.cols())};
   }
 
@@ -164,7 +171,7 @@ class Terrain {
   bool flat_ = true;
   double umax_ = 1.0, vmax_ = 1.0;  // the last node in grid units
   double inv_spacing_ = 1.0;
-  bool exact_inverse_ = true;       // spacing is a power of two: * inv_spacing_ == / spacing_
+  bool exact_inverse_ = true;  // spacing is a power of two: * inv_spacing_ == / spacing_
   std::shared_ptr<detail::SharedOnce> shared_once_ = std::make_shared<detail::SharedOnce>();
 };
 

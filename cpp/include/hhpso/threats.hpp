@@ -46,8 +46,6 @@ inline double missile_probability_sq(double d2, double range) {
 inline double radar_probability(double d, double range, const RadarModel& m) {
   return radar_probability_sq(d * d, range, m);
 }
-inline double missile_probability(double d, double range) {
-  return missile_probability_sq(d * d, range);
-}
+inline double missile_probability(double d, double range) { return missile_probability_sq(d * d, range); }
 
 }  // namespace hhpso

@@ -29,7 +29,7 @@ struct TrajectorySamples {
   Eigen::VectorXd yaw, yaw_rate;
 
   TrajectorySamples() = default;
-  explicit TrajectorySamples(Eigen::Index n);  ///< n rows of each series, to be set()
+  explicit TrajectorySamples(Eigen::Index n);           ///< n rows of each series, to be set()
   void set(Eigen::Index k, const TrajectorySample& s);  ///< row k from one sample
 };
 
@@ -140,7 +140,7 @@ class Trajectory {
   Local locate_smooth(double t) const;
   Target target(double t) const;
   double parameter_at_arc(int node, double s) const;  // u for arc length s in the node's interval
-  double arc_length(int node, double u) const;  // s(u) for u in the node's interval
+  double arc_length(int node, double u) const;        // s(u) for u in the node's interval
   LimitFactors limit_factors() const;
   void time_smooth();  // trajectory_smooth.cpp
   void set_times();    // node times from the node speeds
@@ -151,7 +151,7 @@ class Trajectory {
   Points control_;
   BSpline spline_;
   Eigen::VectorXd params_, arc_, speed_sq_, times_, node_yaw_;
-  Eigen::VectorXd node_rate_;  // |dr/du| at the nodes: where parameter_at_arc starts Newton
+  Eigen::VectorXd node_rate_;             // |dr/du| at the nodes: where parameter_at_arc starts Newton
   Eigen::VectorXd integral_, integral2_;  // smooth: ∫ s*(t) dt and ∫∫ s*(t) dt² at the node times
   double window_ = 0.0, duration_ = 0.0;
 };

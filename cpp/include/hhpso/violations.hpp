@@ -80,8 +80,7 @@ struct ConstraintTerms {
 
 /// The terms of `waypoints` (2..Limits::kMaxWaypoints finite points in the world box) flown
 /// after `lead_in` (as CostModel::evaluate(waypoints, lead_in)); InvalidInput otherwise.
-ConstraintTerms constraint_terms(const CostModel& model, const Points& waypoints,
-                                 const Points& lead_in = Points(0, 3));
+ConstraintTerms constraint_terms(const CostModel& model, const Points& waypoints, const Points& lead_in = Points(0, 3));
 
 /// Every violation of the path, in the order of ViolationKind, each kind by index (then by
 /// zone): empty exactly when CostModel::evaluate(waypoints, lead_in) is strictly successful.

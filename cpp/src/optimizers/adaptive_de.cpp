@@ -53,8 +53,7 @@ void AdaptiveDe::step(Search& search, double /*progress*/, double r) {
   const int n = size(), dim = dimension();
   std::mt19937_64& rng = search.rng();
   for (int k = 0; k < n; ++k) order_[k] = k;
-  std::sort(order_.begin(), order_.end(),
-            [&](int a, int b) { return search.better(f_[a], cv_[a], f_[b], cv_[b], r); });
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return search.better(f_[a], cv_[a], f_[b], cv_[b], r); });
   prepare(search);
   const int pool = n + archive_count_;  // P ∪ A for x̃_r2
   for (int i = 0; i < n; ++i) {

@@ -14,8 +14,8 @@ const OptionFields<CipdeOptions>& CipdeOptions::fields() {
       {"c", &O::c, "adaptation rate of mu_CR and mu_F", FieldRange::between(0, 1)},
       {"collective", &O::collective, "m: the best m individuals form the collective vector (at most N)",
        FieldRange::at_least(1)},
-      {"archive_factor", &O::archive_factor,
-       "archive size as a multiple of the population (0 = no archive)", FieldRange::between(0, 100)},
+      {"archive_factor", &O::archive_factor, "archive size as a multiple of the population (0 = no archive)",
+       FieldRange::between(0, 100)},
   };
   return table;
 }
@@ -37,8 +37,7 @@ Cipde::Cipde(const Problem& problem, const CipdeOptions& options, const Optimize
 void Cipde::prepare(Search& /*search*/) {
   const double total = 0.5 * m_ * (m_ + 1);
   collective_.setZero();
-  for (int k = 0; k < m_; ++k)
-    collective_ += ((m_ - k) / total) * population().row(ranking()[k]).transpose();
+  for (int k = 0; k < m_; ++k) collective_ += ((m_ - k) / total) * population().row(ranking()[k]).transpose();
 }
 
 }  // namespace hhpso

@@ -19,16 +19,14 @@ const OptionFields<CipsoOptions>& CipsoOptions::fields() {
        FieldRange::between(0, 1)},
       {"mutation_scale", &O::mutation_scale, "chaotic mutation amplitude, fraction of each range",
        FieldRange::at_least(0)},
-      {"velocity_clamp", &O::velocity_clamp, "|v_d| <= velocity_clamp x the coordinate's range",
-       FieldRange::above(0)},
+      {"velocity_clamp", &O::velocity_clamp, "|v_d| <= velocity_clamp x the coordinate's range", FieldRange::above(0)},
   };
   return table;
 }
 
 void CipsoOptions::validate() const { validate_fields(*this, fields(), "cipso"); }
 
-Cipso::Cipso(const Problem& problem, const CipsoOptions& options, const OptimizerContext& context)
-    : options_(options) {
+Cipso::Cipso(const Problem& problem, const CipsoOptions& options, const OptimizerContext& context) : options_(options) {
   context.validate();
   options_.validate();
   const int n = context.particles, dimension = problem.dimension();
@@ -57,8 +55,7 @@ double Cipso::next_chaos(Search& search, double& z) {
   return z;
 }
 
-void Cipso::consider_global(const Search& search, const double* x, double f, double cv,
-                            double r) {
+void Cipso::consider_global(const Search& search, const double* x, double f, double cv, double r) {
   if (!search.better(f, cv, global_f_, global_cv_, r)) return;
   global_x_ = Eigen::Map<const Eigen::VectorXd>(x, global_x_.size());
   global_f_ = f;
@@ -109,8 +106,7 @@ void Cipso::step(Search& search, double progress, double r) {
       x[d] += vd;
     }
     if (amplitude > 0 && uniform01(rng) < o.mutation_rate)
-      for (int d = 0; d < dim; ++d)
-        x[d] += (2.0 * next_chaos(search, chaos_(k, d)) - 1.0) * amplitude * range_[d];
+      for (int d = 0; d < dim; ++d) x[d] += (2.0 * next_chaos(search, chaos_(k, d)) - 1.0) * amplitude * range_[d];
     search.enforce_bounds(x, v);
   }
   // The moves read only the fixed leader: all of them, then one batch evaluation.
@@ -126,8 +122,7 @@ void Cipso::step(Search& search, double progress, double r) {
 }
 
 void Cipso::finish(Search& search, double r) {
-  for (int k = 0; k < x_.rows(); ++k)
-    consider_global(search, best_x_.row(k).data(), best_f_[k], best_cv_[k], r);
+  for (int k = 0; k < x_.rows(); ++k) consider_global(search, best_x_.row(k).data(), best_f_[k], best_cv_[k], r);
 }
 
 }  // namespace hhpso

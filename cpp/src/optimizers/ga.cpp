@@ -15,16 +15,15 @@ const OptionFields<GaOptions>& GaOptions::fields() {
       {"mutation", &O::mutation, "beta: probability that a child is mutated", FieldRange::between(0, 1)},
       {"elite_percent", &O::elite_percent, "fr: share of the population kept as elites (percent)",
        FieldRange::between(0, 100)},
-      {"mutation_scale", &O::mutation_scale,
-       "Gaussian mutation sigma as a fraction of each coordinate's range", FieldRange::at_least(0)},
+      {"mutation_scale", &O::mutation_scale, "Gaussian mutation sigma as a fraction of each coordinate's range",
+       FieldRange::at_least(0)},
   };
   return table;
 }
 
 void GaOptions::validate() const { validate_fields(*this, fields(), "ga"); }
 
-Ga::Ga(const Problem& problem, const GaOptions& options, const OptimizerContext& context)
-    : options_(options) {
+Ga::Ga(const Problem& problem, const GaOptions& options, const OptimizerContext& context) : options_(options) {
   context.validate();
   options_.validate();
   const int n = context.particles, dimension = problem.dimension();
@@ -65,8 +64,7 @@ void Ga::step(Search& search, double /*progress*/, double r) {
   const int n = static_cast<int>(x_.rows()), dim = static_cast<int>(x_.cols());
   std::mt19937_64& rng = search.rng();
   for (int k = 0; k < n; ++k) order_[k] = k;
-  std::sort(order_.begin(), order_.end(),
-            [&](int a, int b) { return search.better(f_[a], cv_[a], f_[b], cv_[b], r); });
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return search.better(f_[a], cv_[a], f_[b], cv_[b], r); });
   for (int e = 0; e < elites_; ++e) {
     next_x_.row(e) = x_.row(order_[e]);
     next_f_[e] = f_[order_[e]];

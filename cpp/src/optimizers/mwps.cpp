@@ -19,16 +19,15 @@ const OptionFields<MwpsOptions>& MwpsOptions::fields() {
        FieldRange::at_least(0)},
       {"scouts", &O::scouts, "safari (scout) wolves (at most N - 1)", FieldRange::at_least(0)},
       {"directions", &O::directions, "h: directions a scout tries", FieldRange::at_least(1)},
-      {"step_fraction", &O::step_fraction,
-       "scouting step as a fraction of each range (raid 2x, siege 1/2x)", FieldRange::above(0)},
+      {"step_fraction", &O::step_fraction, "scouting step as a fraction of each range (raid 2x, siege 1/2x)",
+       FieldRange::above(0)},
   };
   return table;
 }
 
 void MwpsOptions::validate() const { validate_fields(*this, fields(), "mwps"); }
 
-Mwps::Mwps(const Problem& problem, const MwpsOptions& options, const OptimizerContext& context)
-    : options_(options) {
+Mwps::Mwps(const Problem& problem, const MwpsOptions& options, const OptimizerContext& context) : options_(options) {
   context.validate();
   options_.validate();
   const int n = context.particles, dimension = problem.dimension();
@@ -62,8 +61,7 @@ void Mwps::consider_lead(const Search& search, int k, double r) {
 
 void Mwps::rank(const Search& search, double r) {
   for (int k = 0; k < static_cast<int>(order_.size()); ++k) order_[k] = k;
-  std::sort(order_.begin(), order_.end(),
-            [&](int a, int b) { return search.better(f_[a], cv_[a], f_[b], cv_[b], r); });
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return search.better(f_[a], cv_[a], f_[b], cv_[b], r); });
   lead_ = order_[0];
 }
 
@@ -87,14 +85,14 @@ void Mwps::advance() {
 void Mwps::skip_finished_phases() {
   const int n = static_cast<int>(x_.rows());
   for (;;) {
-    const int length = phase_ == Phase::Scout  ? scouts_
-                       : phase_ == Phase::Raid ? n - 1 - scouts_
+    const int length = phase_ == Phase::Scout   ? scouts_
+                       : phase_ == Phase::Raid  ? n - 1 - scouts_
                        : phase_ == Phase::Siege ? n
                                                 : eliminated_;
     if (index_ < length) return;
     index_ = 0;
-    phase_ = phase_ == Phase::Scout  ? Phase::Raid
-             : phase_ == Phase::Raid ? Phase::Siege
+    phase_ = phase_ == Phase::Scout   ? Phase::Raid
+             : phase_ == Phase::Raid  ? Phase::Siege
              : phase_ == Phase::Siege ? Phase::Renew
                                       : Phase::Scout;
   }
@@ -117,8 +115,7 @@ void Mwps::move(Search& search, double r) {
       // The h directions, then one batch evaluation of them.
       for (int p = 1; p <= h; ++p) {
         double* trial = scout_trials_.row(p - 1).data();
-        for (int d = 0; d < dim; ++d)
-          trial[d] = x_(k, d) + std::sin(kTwoPi * p / h + phase_offsets_[d]) * step_a_[d];
+        for (int d = 0; d < dim; ++d) trial[d] = x_(k, d) + std::sin(kTwoPi * p / h + phase_offsets_[d]) * step_a_[d];
         search.enforce_bounds(trial, nullptr);
       }
       search.evaluate_batch(scout_trials_.data(), h, scout_f_.data(), scout_cv_.data());
@@ -153,8 +150,7 @@ void Mwps::move(Search& search, double r) {
     case Phase::Siege: {
       const int k = index_;
       if (k == lead_) break;
-      for (int d = 0; d < dim; ++d)
-        trial_[d] = x_(k, d) + uniform(rng, -1.0, 1.0) * 0.5 * step_a_[d];
+      for (int d = 0; d < dim; ++d) trial_[d] = x_(k, d) + uniform(rng, -1.0, 1.0) * 0.5 * step_a_[d];
       search.enforce_bounds(trial_.data(), nullptr);
       double f, cv;
       search.evaluate(trial_.data(), f, cv);

@@ -28,24 +28,20 @@ const OptionFields<PsoOptions>& PsoOptions::fields() {
       {"c1", &O::c1, "cognitive factor (Table 1)", FieldRange::at_least(0)},
       {"c2", &O::c2, "social factor (Table 1)", FieldRange::at_least(0)},
       {"velocity_clamp", &O::velocity_clamp,
-       "|v_d| <= velocity_clamp x the coordinate's range a step; 0 = no clamp (the paper's)",
+       "|v_d| <= velocity_clamp x the coordinate's range a step; 0 = no clamp (the paper's)", FieldRange::at_least(0)},
+      {"cauchy_scale", &O::cauchy_scale, "gamma of the Cauchy mutation, eq. 32 (metres)", FieldRange::above(0)},
+      {"injection_decay", &O::injection_decay, "zeta of the injection count, eq. 33", FieldRange::between(0, 1)},
+      {"first_injection", &O::first_injection, "lambda_1, the first injection in particles (None: half the swarm)",
        FieldRange::at_least(0)},
-      {"cauchy_scale", &O::cauchy_scale, "gamma of the Cauchy mutation, eq. 32 (metres)",
-       FieldRange::above(0)},
-      {"injection_decay", &O::injection_decay, "zeta of the injection count, eq. 33",
-       FieldRange::between(0, 1)},
-      {"first_injection", &O::first_injection,
-       "lambda_1, the first injection in particles (None: half the swarm)", FieldRange::at_least(0)},
-      {"mission_margin", &O::mission_margin,
-       "Delta d of the mission band, eq. 24-25 (metres)", FieldRange::at_least(0)},
+      {"mission_margin", &O::mission_margin, "Delta d of the mission band, eq. 24-25 (metres)",
+       FieldRange::at_least(0)},
       {"init_clearance_floor", &O::init_clearance_floor,
        "keep initial control points at least H_safe above the terrain"},
       {"init_lateral_band",
        choice_field<O, LateralBand>(&O::init_lateral_band,
                                     {{"clamp", LateralBand::Clamp}, {"truncate", LateralBand::Truncate}}),
        "how y^R is kept in the mission band: 'clamp' onto its edges or 'truncate' the window"},
-      {"route_seed", &O::route_seed,
-       "seed part of the swarm with RouteSeed routes where the world needs them"},
+      {"route_seed", &O::route_seed, "seed part of the swarm with RouteSeed routes where the world needs them"},
       {"route_share", &O::route_share, "fraction of the initial swarm drawn from the route seeds",
        FieldRange::between(0, 1)},
       {"heuristic_init", &O::heuristic_init,
@@ -75,14 +71,13 @@ PsoOptions::Pieces PsoOptions::pieces() const {
 }
 
 Pso::Pso(const Problem& problem, const PsoOptions& options, const OptimizerContext& context)
-    : options_(options), pieces_(options.pieces()), context_(context),
-      init_(problem, init_options(options)) {
+    : options_(options), pieces_(options.pieces()), context_(context), init_(problem, init_options(options)) {
   context_.validate();
   options_.validate();
   const int n = context_.particles, dim = problem.dimension();
   const DecisionMatrix* route_seeds = context_.route_seeds;
-  if (route_seeds && route_seeds->rows() > 0 && route_seeds->cols() == dim &&
-      pieces_.heuristic_init && options_.route_seed) {
+  if (route_seeds && route_seeds->rows() > 0 && route_seeds->cols() == dim && pieces_.heuristic_init &&
+      options_.route_seed) {
     route_seeds_ = route_seeds;
     routed_ = std::min(n, static_cast<int>(std::lround(options_.route_share * n)));
   }
@@ -106,8 +101,7 @@ Pso::Pso(const Problem& problem, const PsoOptions& options, const OptimizerConte
   vmax_.resize(dim);
   for (int d = 0; d < dim; ++d) {
     const double range = problem.upper()[d] - problem.lower()[d];
-    vmax_[d] = options_.velocity_clamp > 0 ? options_.velocity_clamp * range
-                                               : std::numeric_limits<double>::infinity();
+    vmax_[d] = options_.velocity_clamp > 0 ? options_.velocity_clamp * range : std::numeric_limits<double>::infinity();
   }
 }
 
@@ -119,10 +113,8 @@ double Pso::injection_count(double progress) const {
 }
 
 void Pso::draw(Search& search, double* xi) {
-  if (pieces_.heuristic_init)
-    init_.sample(search.rng(), xi);
-  else
-    search.sample_uniform(xi);
+  if (pieces_.heuristic_init) init_.sample(search.rng(), xi);
+  else search.sample_uniform(xi);
 }
 
 void Pso::draw_routed(Search& search, int k, double* xi) {
@@ -131,10 +123,8 @@ void Pso::draw_routed(Search& search, int k, double* xi) {
   const double* seed = route_seeds_->row(k % count).data();
   // Jitter of up to kRouteJitter metres: enough to spread the copies, small against a gap.
   constexpr double kRouteJitter = 1.0;
-  const double sigma = kRouteJitter * static_cast<double>(k / count) /
-                       std::max(1, (routed_ - 1) / count);
-  for (int d = 0; d < dim; ++d)
-    xi[d] = seed[d] + (k < count ? 0.0 : sigma * standard_normal(search.rng()));
+  const double sigma = kRouteJitter * static_cast<double>(k / count) / std::max(1, (routed_ - 1) / count);
+  for (int d = 0; d < dim; ++d) xi[d] = seed[d] + (k < count ? 0.0 : sigma * standard_normal(search.rng()));
   search.enforce_bounds(xi, nullptr);
 }
 
@@ -142,10 +132,8 @@ void Pso::initialize(Search& search, double r) {
   const int n = swarm_.size();
   swarm_.v.setZero();
   for (int k = 0; k < n; ++k) {
-    if (k < routed_)
-      draw_routed(search, k, swarm_.x.row(k).data());
-    else
-      draw(search, swarm_.x.row(k).data());
+    if (k < routed_) draw_routed(search, k, swarm_.x.row(k).data());
+    else draw(search, swarm_.x.row(k).data());
   }
   search.evaluate_batch(swarm_.x.data(), n, swarm_.f.data(), swarm_.cv.data());
   swarm_.best_x = swarm_.x;
@@ -214,9 +202,8 @@ void Pso::move(Search& search, double r) {
 int Pso::mutate(Search& search, double r) {
   const int n = swarm_.size(), dim = swarm_.dimension();
   for (int k = 0; k < n; ++k) order_[k] = k;
-  std::sort(order_.begin(), order_.end(), [&](int a, int b) {
-    return search.better(swarm_.f[a], swarm_.cv[a], swarm_.f[b], swarm_.cv[b], r);
-  });
+  std::sort(order_.begin(), order_.end(),
+            [&](int a, int b) { return search.better(swarm_.f[a], swarm_.cv[a], swarm_.f[b], swarm_.cv[b], r); });
   const double scale = options_.cauchy_scale;
   // Trials of the worse half, drawn in order, evaluated as one batch (a trial reads only
   // its own particle, which no earlier acceptance changes).
@@ -257,13 +244,11 @@ int Pso::inject(Search& search, int count, double r) {
     inject_order_[j] = j;
   }
   search.evaluate_batch(new_x_.data(), count, new_f_.data(), new_cv_.data());
-  std::sort(inject_order_.begin(), inject_order_.begin() + count, [&](int a, int b) {
-    return search.better(new_f_[a], new_cv_[a], new_f_[b], new_cv_[b], r);
-  });
+  std::sort(inject_order_.begin(), inject_order_.begin() + count,
+            [&](int a, int b) { return search.better(new_f_[a], new_cv_[a], new_f_[b], new_cv_[b], r); });
   for (int k = 0; k < n; ++k) order_[k] = k;
-  std::sort(order_.begin(), order_.end(), [&](int a, int b) {
-    return search.better(swarm_.f[a], swarm_.cv[a], swarm_.f[b], swarm_.cv[b], r);
-  });
+  std::sort(order_.begin(), order_.end(),
+            [&](int a, int b) { return search.better(swarm_.f[a], swarm_.cv[a], swarm_.f[b], swarm_.cv[b], r); });
   // Keep the best N of the swarm and the newcomers: the j-th best newcomer replaces the
   // j-th worst particle while it is better.
   int entered = 0;

@@ -26,8 +26,7 @@ OptimizerInfo family(std::string name, std::string family_name, std::string desc
 /// A variant of the PSO loop: the pieces it has where pso.* leaves them unset. With the
 /// heuristic initialization it starts partly from route seeds where the world needs them
 /// (pso.route_seed); a variant without it never does, even with heuristic_init switched on.
-OptimizerInfo pso_variant(std::string name, PsoOptions::Pieces pieces, bool route_seeds,
-                          std::string description) {
+OptimizerInfo pso_variant(std::string name, PsoOptions::Pieces pieces, bool route_seeds, std::string description) {
   OptimizerInfo info = family<Pso, &PlannerOptions::pso>(std::move(name), "pso", std::move(description));
   info.decide = [pieces](PlannerOptions& o) { o.pso = o.pso.with_pieces(pieces); };
   if (route_seeds)
@@ -46,8 +45,7 @@ const std::vector<OptimizerInfo>& optimizers() {
       pso_variant("hybrid-pso", PsoOptions::kHybridPso, false,
                   "uniform initialization, the hybrid operators (ablation)"),
   // The paper's baselines and any algorithm added since: one line each in algorithms.hpp.
-#define HHPSO_REGISTRY_LINE(Class, name, description) \
-  family<Class, &PlannerOptions::name>(#name, #name, description),
+#define HHPSO_REGISTRY_LINE(Class, name, description) family<Class, &PlannerOptions::name>(#name, #name, description),
       HHPSO_OPTIMIZERS(HHPSO_REGISTRY_LINE)
 #undef HHPSO_REGISTRY_LINE
   };

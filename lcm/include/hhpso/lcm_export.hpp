@@ -35,8 +35,8 @@ lcmt_trajectory_setpoint make_lcm_setpoint(const TrajectorySample& sample, std::
 
 /// Publishes the summary, the B-spline and the sampled trajectory (in that order) on `lcm`.
 /// Throws InvalidInput when `lcm` is not good or a publish fails.
-void publish_plan(lcm::LCM& lcm, const LcmChannels& channels, const Result& result,
-                  const Trajectory& trajectory, double rate_hz);
+void publish_plan(lcm::LCM& lcm, const LcmChannels& channels, const Result& result, const Trajectory& trajectory,
+                  double rate_hz);
 
 /// Opens an LCM for `url` (e.g. "udpm://239.255.76.67:7667?ttl=0", "memq://",
 /// "file:///tmp/x.lcmlog?mode=w"), publishes the plan on it and closes it. A malformed URL

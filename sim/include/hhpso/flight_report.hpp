@@ -44,27 +44,27 @@ struct FlightReport {
   enum class Outcome { Completed, Crashed, Diverged, EnteredZone, LeftMap };
   Outcome outcome = Outcome::Completed;
   std::string vehicle;
-  std::string controller;                ///< "se3" or "mellinger"
-  double gust_intensity = 0.0;           ///< σ of the gusts (m/s), 0 without
+  std::string controller;       ///< "se3" or "mellinger"
+  double gust_intensity = 0.0;  ///< σ of the gusts (m/s), 0 without
   double scale = 1.0;
   double step = 0.0;
   double trajectory_duration = 0.0;
-  double flight_time = 0.0;              ///< simulated time until the end or the event (s)
+  double flight_time = 0.0;  ///< simulated time until the end or the event (s)
   bool reached_goal = false;
-  double final_distance = 0.0;           ///< to the goal at the end (m)
-  double rms_tracking_error = 0.0;       ///< over every step (m)
+  double final_distance = 0.0;      ///< to the goal at the end (m)
+  double rms_tracking_error = 0.0;  ///< over every step (m)
   double max_tracking_error = 0.0;
-  double min_clearance_scenario = 0.0;   ///< lowest z − terrain height, scenario metres
-  int zone_intrusions = 0;               ///< flown segments (at the history rate) touching a zone
+  double min_clearance_scenario = 0.0;  ///< lowest z − terrain height, scenario metres
+  int zone_intrusions = 0;              ///< flown segments (at the history rate) touching a zone
   double first_intrusion_time = -1.0;
   int first_intrusion_zone = -1;
-  double saturation_time = 0.0;          ///< time with a rotor clamped to [0, ω_max] (s)
+  double saturation_time = 0.0;  ///< time with a rotor clamped to [0, ω_max] (s)
   // The crash or divergence: when, where (vehicle metres), with what / why.
   double event_time = -1.0;
   Vector3 event_position = Vector3::Zero();
-  std::string event;                     ///< "terrain", "no-fly zone 2", "left the map", …
+  std::string event;  ///< "terrain", "no-fly zone 2", "left the map", …
   int steps = 0;
-  bool stopped = false;                  ///< ended early by Simulator::stop() (a hook)
+  bool stopped = false;  ///< ended early by Simulator::stop() (a hook)
   FlightHistory history;
 
   static std::string outcome_name(Outcome o);

@@ -13,8 +13,8 @@ namespace hhpso {
 /// up: f = (−k_x e_x − k_v e_v + m g e₃ + m ẍ_d)·R e₃, the desired attitude from that force
 /// and the heading, and M = −k_R e_R − k_Ω e_Ω + Ω × JΩ. The desired body rates take the
 /// reference jerk into account (as in Mellinger and Kumar 2011), their derivative is left
-/// out; the air drag of the reference velocity is fed forward. Gains are the profile's, per unit mass and per unit inertia.
-/// It keeps no state. The tilt and heading guards of Controller apply.
+/// out; the air drag of the reference velocity is fed forward. Gains are the profile's, per unit mass and per unit
+/// inertia. It keeps no state. The tilt and heading guards of Controller apply.
 class Se3Controller : public Controller {
  public:
   /// `vehicle` must have a body (InvalidInput otherwise).

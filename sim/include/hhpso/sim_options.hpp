@@ -12,8 +12,8 @@ namespace hhpso {
 /// How a flight is simulated. Lengths in the vehicle's metres (the scenario scaled by the
 /// vehicle's scale), times in seconds.
 struct SimOptions {
-  double step = 0.001;           ///< fixed ODE step (s), > 0
-  double history_rate = 100.0;   ///< states kept per second (Hz), > 0
+  double step = 0.001;             ///< fixed ODE step (s), > 0
+  double history_rate = 100.0;     ///< states kept per second (Hz), > 0
   Vector3 wind = Vector3::Zero();  ///< constant wind (m/s, world frame): drag acts on v − wind
   /// Gusts on top of the constant wind: each component a first-order Gauss–Markov process
   /// (an exponentially correlated random wind, the Dryden model's first-order form):
@@ -27,7 +27,7 @@ struct SimOptions {
   std::uint64_t gust_seed = 0;
   /// Which controller flies: "se3", "mellinger", or empty for the profile's controller.type.
   std::string controller;
-  double settle_time = 1.0;      ///< flown on after the trajectory ends, holding its end (s)
+  double settle_time = 1.0;  ///< flown on after the trajectory ends, holding its end (s)
   /// Final distance to the goal that counts as reached (m); 0: half a scenario metre.
   double goal_tolerance = 0.0;
   /// Tracking error beyond which the flight has diverged (m); 0: 20 scenario metres.

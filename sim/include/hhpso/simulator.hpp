@@ -20,8 +20,8 @@
 #include "hhpso/rotor_mixer.hpp"
 #include "hhpso/scenario.hpp"
 #include "hhpso/se3_controller.hpp"
-#include "hhpso/sim_options.hpp"
 #include "hhpso/segment_zone_intersector.hpp"
+#include "hhpso/sim_options.hpp"
 #include "hhpso/trajectory.hpp"
 #include "hhpso/types.hpp"
 #include "hhpso/vehicle_profile.hpp"
@@ -108,8 +108,8 @@ class Simulator {
   void reset(const Vector3& position, double yaw);
   FlightReport run(const Reference& reference, double duration, const Vector3& goal, const StepHook& hook);
   void apply_forces(const std::array<double, 4>& commanded);
-  void reset_gusts();    // the gust process from its seed, at its stationary start
-  void advance_gusts();  // one step of the gust process
+  void reset_gusts();                            // the gust process from its seed, at its stationary start
+  void advance_gusts();                          // one step of the gust process
   std::string contact(const Vector3& at) const;  // what the body's sphere at `at` touches, empty if nothing
   /// What ends a flight whose centre moved from `from` to `to` (vehicle metres) over a step
   /// (the body's sphere at `to`):
@@ -127,10 +127,10 @@ class Simulator {
   std::array<double, 4> motor_speeds_{};
   std::unique_ptr<World> world_;
   std::unique_ptr<SegmentZoneIntersector> zones_;  // the exact zone test, scenario metres
-  class Flying;  // holds flying_in_ for one flight
-  std::atomic<std::thread::id> flying_in_{};  // the thread flying now; none: std::thread::id()
-  bool placed_ = false;          // a flight or set_state has placed the vehicle
-  bool stop_requested_ = false;  // stop() called during the current flight
+  class Flying;                                    // holds flying_in_ for one flight
+  std::atomic<std::thread::id> flying_in_{};       // the thread flying now; none: std::thread::id()
+  bool placed_ = false;                            // a flight or set_state has placed the vehicle
+  bool stop_requested_ = false;                    // stop() called during the current flight
 };
 
 }  // namespace hhpso

@@ -72,7 +72,8 @@ TEST_P(EachVehicle, IntegralActionRemovesTheSteadyWindOffset) {
   const FlightReport r = with_integral.fly([&](double) { return hold(p); }, 20.0, p, 0.0, p);
   ASSERT_EQ(r.outcome, FlightReport::Outcome::Completed) << r.event;
   // Without the integral the drag c|w| would hold it off by c|w| / (m k_p).
-  const double proportional_offset = v.body.drag_coefficient * o.wind.norm() / (v.body.mass * v.controller.mellinger.kp_xy);
+  const double proportional_offset =
+      v.body.drag_coefficient * o.wind.norm() / (v.body.mass * v.controller.mellinger.kp_xy);
   EXPECT_GT(r.max_tracking_error, 0.5 * proportional_offset);  // the wind did push it
   EXPECT_LT(r.final_distance, 0.2 * proportional_offset);
 }

@@ -22,10 +22,10 @@ TEST(PathDeviation, DistancesToThePolylineAreTheLargestAndTheRms) {
   Points path(3, 3);
   path << 0, 0, 0, 10, 0, 0, 10, 10, 0;
   Points points(4, 3);
-  points << 5, 1, 0,   // 1 from the first segment
-      11, 5, 0,        // 1 from the second
-      -3, 4, 0,        // 5 from the first vertex
-      10, 0, 2;        // 2 above the corner
+  points << 5, 1, 0,  // 1 from the first segment
+      11, 5, 0,       // 1 from the second
+      -3, 4, 0,       // 5 from the first vertex
+      10, 0, 2;       // 2 above the corner
   const PathDeviation d = path_deviation(points, path);
   EXPECT_DOUBLE_EQ(d.max, 5.0);
   EXPECT_DOUBLE_EQ(d.rms, std::sqrt((1.0 + 1.0 + 25.0 + 4.0) / 4.0));
@@ -44,8 +44,8 @@ TEST(PathDeviation, TheChunkedSearchIsTheExhaustiveOne) {
   for (Eigen::Index k = 1; k < path.rows(); ++k)
     path.row(k) = path.row(k - 1) + Eigen::RowVector3d(n(rng), n(rng), 0.3 * n(rng));
   for (Eigen::Index i = 0; i < points.rows(); ++i)
-    points.row(i) = path.row((i * 7) % path.rows()) + (i % 5 == 0 ? 30.0 : 2.0) *
-                                                          Eigen::RowVector3d(n(rng), n(rng), n(rng));
+    points.row(i) =
+        path.row((i * 7) % path.rows()) + (i % 5 == 0 ? 30.0 : 2.0) * Eigen::RowVector3d(n(rng), n(rng), n(rng));
   double max = 0.0, sum_sq = 0.0;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     double best = std::numeric_limits<double>::infinity();

@@ -204,8 +204,8 @@ Simulator::StepHook teleport(const Vector3& to) {
 
 TEST(Simulator, BeingInsideAnyZoneEndsTheFlightEvenWhereNoWallIsTouched) {
   const VehicleProfile v = VehicleProfile::builtin("generic");
-  for (NoFlyZone zone : {NoFlyZone::box(50, 50, 20, 20, 0.3), NoFlyZone::cylinder(50, 50, 10),
-                         NoFlyZone::polygon(quadrilateral())}) {
+  for (NoFlyZone zone :
+       {NoFlyZone::box(50, 50, 20, 20, 0.3), NoFlyZone::cylinder(50, 50, 10), NoFlyZone::polygon(quadrilateral())}) {
     Scenario s = open_field();
     s.no_fly_zones = {zone};
     Simulator sim(s, v);
@@ -379,13 +379,14 @@ TEST(Simulator, AbsurdRatesAndExtremeVehiclesDivergeInsteadOfAbortingInOde) {
   const Vector3 p(50, 50, 20);
   {
     Simulator sim(open_field(), VehicleProfile::builtin("generic"));
-    const FlightReport r = sim.fly([&](double) { return hold(p); }, 3.0, p, 0.0, p, [](Simulator& s, double t) {
-      if (std::abs(t - 1.0) < 1e-9) {
-        BodyState b = s.state();
-        b.body_rates = Vector3(1e200, -1e200, 1e200);
-        s.set_state(b);
-      }
-    });
+    const FlightReport r = sim.fly([&](double) { return hold(p); }, 3.0, p, 0.0, p,
+                                   [](Simulator& s, double t) {
+                                     if (std::abs(t - 1.0) < 1e-9) {
+                                       BodyState b = s.state();
+                                       b.body_rates = Vector3(1e200, -1e200, 1e200);
+                                       s.set_state(b);
+                                     }
+                                   });
     ASSERT_EQ(r.outcome, FlightReport::Outcome::Diverged) << r.event;
     EXPECT_NE(r.event.find("body rate"), std::string::npos) << r.event;
   }
@@ -412,13 +413,14 @@ TEST(Simulator, InjectedNanIsDivergence) {
   const VehicleProfile v = VehicleProfile::builtin("generic");
   Simulator sim(open_field(), v);
   const Vector3 p(2.0, 3.0, 1.5);
-  const FlightReport r = sim.fly([&](double) { return hold(p); }, 5.0, p, 0.0, p, [](Simulator& s, double t) {
-    if (std::abs(t - 1.0) < 1e-9) {
-      BodyState b = s.state();
-      b.velocity.x() = std::nan("");
-      s.set_state(b);
-    }
-  });
+  const FlightReport r = sim.fly([&](double) { return hold(p); }, 5.0, p, 0.0, p,
+                                 [](Simulator& s, double t) {
+                                   if (std::abs(t - 1.0) < 1e-9) {
+                                     BodyState b = s.state();
+                                     b.velocity.x() = std::nan("");
+                                     s.set_state(b);
+                                   }
+                                 });
   ASSERT_EQ(r.outcome, FlightReport::Outcome::Diverged);
   EXPECT_EQ(r.event, "non-finite state");
   EXPECT_NEAR(r.event_time, 1.0, 1e-9);
@@ -430,8 +432,8 @@ TEST(Simulator, RunawayTrackingErrorIsDivergence) {
   Simulator sim(open_field(), v);
   const Vector3 p(50.0, 50.0, 30.0);
   // The reference jumps 100 m away: beyond the 20 m divergence distance at once.
-  const FlightReport r = sim.fly([&](double t) { return hold(t < 0.5 ? p : Vector3(p + Vector3(100, 0, 0))); },
-                                 3.0, p, 0.0, p);
+  const FlightReport r =
+      sim.fly([&](double t) { return hold(t < 0.5 ? p : Vector3(p + Vector3(100, 0, 0))); }, 3.0, p, 0.0, p);
   ASSERT_EQ(r.outcome, FlightReport::Outcome::Diverged);
   EXPECT_NE(r.event.find("tracking error"), std::string::npos) << r.event;
   EXPECT_NEAR(r.event_time, 0.5, 2e-3);

@@ -25,8 +25,8 @@ double bulge_length(const Scenario& s, double h, double side);
 /// A loop route: along S→T to its middle, `turns` times round a circle tangent to S→T there
 /// on `side`, of total length `extra` (its radius extra / (2π turns), at most `max_radius`),
 /// then on to T; one smooth curve sampled about every `step` metres.
-std::vector<Eigen::Vector2d> loop(const Scenario& s, double extra, double side, int turns,
-                                  double max_radius, double step);
+std::vector<Eigen::Vector2d> loop(const Scenario& s, double extra, double side, int turns, double max_radius,
+                                  double step);
 
 /// The largest radius of that circle on `side` that keeps it `margin` inside the bounds.
 double loop_room(const Scenario& s, double side, double margin);

@@ -16,9 +16,9 @@
 /// constructor shape (problem, options, context) and Class::Options::fields()), the name
 /// the CLI, Python and PlannerOptions::algorithm use (also the PlannerOptions member and the
 /// prefix of its fields in messages, "ga.mutation"), and one line for --help and the docs.
-#define HHPSO_OPTIMIZERS(X)                                                 \
-  X(Ga, ga, "genetic algorithm [10]")                                       \
-  X(Cipso, cipso, "comprehensively improved PSO [18]")                      \
-  X(Jade, jade, "adaptive DE with optional external archive [12]")          \
-  X(Cipde, cipde, "DE powered by collective information [13]")              \
+#define HHPSO_OPTIMIZERS(X)                                        \
+  X(Ga, ga, "genetic algorithm [10]")                              \
+  X(Cipso, cipso, "comprehensively improved PSO [18]")             \
+  X(Jade, jade, "adaptive DE with optional external archive [12]") \
+  X(Cipde, cipde, "DE powered by collective information [13]")     \
   X(Mwps, mwps, "modified wolf pack search [17]")

@@ -13,7 +13,7 @@ struct CipdeOptions {
   double mu_f = 0.7;            ///< initial μ_F
   double mu_cr = 0.5;           ///< initial μ_CR
   double c = 0.1;               ///< adaptation rate of μ_CR and μ_F
-  int collective = 3;  ///< m: the best m individuals form the collective vector (at most N)
+  int collective = 3;           ///< m: the best m individuals form the collective vector (at most N)
   double archive_factor = 1.0;  ///< archive size = archive_factor × population (0 = no archive)
 
   /// The field table: names, docs and ranges (validation and the bindings read it).

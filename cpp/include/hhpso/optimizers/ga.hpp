@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
-#include "hhpso/option_fields.hpp"
 #include "hhpso/optimizers/optimizer.hpp"
+#include "hhpso/option_fields.hpp"
 #include "hhpso/problem.hpp"
 
 namespace hhpso {
@@ -15,10 +15,10 @@ class Search;
 /// GA [10] (Table 1: α = 0.5, β = 0.5, fr = 10): real-coded, generational, elitist. How each
 /// Table 1 value is read is documented with Ga below.
 struct GaOptions {
-  double crossover = 0.5;       ///< α of the BLX-α blend crossover
-  double mutation = 0.5;        ///< β: probability that a child is mutated
-  double elite_percent = 10.0;  ///< fr: share of the population kept as elites (percent)
-  double mutation_scale = 0.05; ///< Gaussian mutation σ as a fraction of each bound's range
+  double crossover = 0.5;        ///< α of the BLX-α blend crossover
+  double mutation = 0.5;         ///< β: probability that a child is mutated
+  double elite_percent = 10.0;   ///< fr: share of the population kept as elites (percent)
+  double mutation_scale = 0.05;  ///< Gaussian mutation σ as a fraction of each bound's range
 
   /// The field table: names, docs and ranges (validation and the bindings read it).
   static const OptionFields<GaOptions>& fields();

@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
-#include "hhpso/option_fields.hpp"
 #include "hhpso/optimizers/optimizer.hpp"
+#include "hhpso/option_fields.hpp"
 #include "hhpso/problem.hpp"
 
 namespace hhpso {

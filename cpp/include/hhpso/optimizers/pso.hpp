@@ -7,8 +7,8 @@
 #include <optional>
 
 #include "hhpso/heuristic_init.hpp"
-#include "hhpso/option_fields.hpp"
 #include "hhpso/optimizers/optimizer.hpp"
+#include "hhpso/option_fields.hpp"
 #include "hhpso/problem.hpp"
 
 namespace hhpso {
@@ -19,9 +19,9 @@ class Search;
 /// The four pieces are separate switches; when a switch is unset the algorithm decides it
 /// (the registry's variants hhpso, heuristic-pso, hybrid-pso: PsoOptions::with_pieces).
 struct PsoOptions {
-  double w = 1.0;    ///< inertia (Table 1)
-  double c1 = 1.5;   ///< cognitive factor (Table 1)
-  double c2 = 1.5;   ///< social factor (Table 1)
+  double w = 1.0;   ///< inertia (Table 1)
+  double c1 = 1.5;  ///< cognitive factor (Table 1)
+  double c2 = 1.5;  ///< social factor (Table 1)
   /// |v_d| <= velocity_clamp × (upper_d − lower_d) a step; 0 = no clamp (the paper has
   /// none; with w = 1 an unclamped swarm never settles, so the default clamps).
   double velocity_clamp = 0.03;
@@ -29,7 +29,7 @@ struct PsoOptions {
   double injection_decay = 0.9;  ///< ζ of eq. 33
   /// λ_1 in particles (λ is rounded each iteration); unset = half the swarm.
   std::optional<double> first_injection;
-  double mission_margin = 5.0;   ///< Δd of eq. 24–25 (metres; the paper gives no value)
+  double mission_margin = 5.0;  ///< Δd of eq. 24–25 (metres; the paper gives no value)
   /// Keep initial control points at least H_safe above the terrain (the paper's z rule is a
   /// random walk in clearance that can start below ground).
   bool init_clearance_floor = true;
@@ -64,9 +64,7 @@ struct PsoOptions {
   /// The switches, those unset on (HHPSO's).
   Pieces pieces() const;
   /// λ_1 for a swarm of `particles`: first_injection, or particles / 2 when unset.
-  double first_injection_count(int particles) const {
-    return first_injection ? *first_injection : 0.5 * particles;
-  }
+  double first_injection_count(int particles) const { return first_injection ? *first_injection : 0.5 * particles; }
 
   /// The field table: names, docs and ranges (validation and the bindings read it).
   static const OptionFields<PsoOptions>& fields();
@@ -79,7 +77,7 @@ struct PsoOptions {
 /// fitness F + r·CV under any penalty factor r is known without re-evaluating.
 struct Swarm {
   using Matrix = DecisionMatrix;
-  Matrix x, v, best_x;                 // N × dim
+  Matrix x, v, best_x;  // N × dim
   Eigen::VectorXd f, cv, best_f, best_cv;
   Eigen::VectorXd global_x;
   double global_f = 0, global_cv = 0;
@@ -106,9 +104,7 @@ class Pso final : public Optimizer {
   /// select_global, move, then mutation and injection as the pieces say.
   void step(Search& search, double progress, double r) override;
   void finish(Search& search, double r) override { select_global(search, r); }
-  BestPoint best() const override {
-    return {swarm_.global_x.data(), swarm_.global_f, swarm_.global_cv};
-  }
+  BestPoint best() const override { return {swarm_.global_x.data(), swarm_.global_f, swarm_.global_cv}; }
   bool penalty_schedule() const override { return pieces_.penalty_schedule; }
 
   // The pieces, public so that tests can drive them one by one.

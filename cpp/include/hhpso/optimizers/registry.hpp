@@ -15,8 +15,8 @@ struct PlannerOptions;
 /// Builds an algorithm's optimizer for one run on the searched problem: it takes the
 /// algorithm's options family out of the PlannerOptions and calls the family's one
 /// constructor shape, (problem, its options, context).
-using OptimizerFactory = std::function<std::unique_ptr<Optimizer>(
-    const Problem& problem, const PlannerOptions& options, const OptimizerContext& context)>;
+using OptimizerFactory = std::function<std::unique_ptr<Optimizer>(const Problem& problem, const PlannerOptions& options,
+                                                                  const OptimizerContext& context)>;
 
 /// One algorithm hhpso::plan knows: a line of the registry (optimizers(), registry.cpp).
 /// Adding an algorithm is its header (options struct with its field table, and the class),
