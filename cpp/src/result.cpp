@@ -1,12 +1,16 @@
 #include "hhpso/result.hpp"
 
 #include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "hhpso/error.hpp"
 #include "hhpso/limits.hpp"
 #include "hhpso/problem.hpp"
+#include "hhpso/types.hpp"
 #include "json_document.hpp"
 
 namespace hhpso {
@@ -15,35 +19,55 @@ namespace {
 
 using json = nlohmann::json;
 
-json points_json(const Points& p) {
+// How each C++ type a Result holds is written, and read back with an error naming the key
+// (`name`, as "result.objectives.f1_length").
+
+json value_json(const std::string& v) { return v; }
+json value_json(std::uint64_t v) { return v; }
+json value_json(bool v) { return v; }
+json value_json(int v) { return v; }
+json value_json(long v) { return v; }
+json value_json(double v) { return v; }
+json value_json(const std::vector<double>& v) { return v; }
+json value_json(const Points& p) {
   json a = json::array();
   for (Eigen::Index i = 0; i < p.rows(); ++i) a.push_back({p(i, 0), p(i, 1), p(i, 2)});
   return a;
 }
 
-const json& field(const json& j, const char* key, const std::string& where) {
-  auto it = j.find(key);
-  if (it == j.end()) throw InvalidInput(where + ": missing key '" + key + "'");
-  return *it;
-}
-
-double number(const json& j, const char* key, const std::string& where) {
-  const json& v = field(j, key, where);
-  if (!v.is_number()) throw InvalidInput(where + "." + key + " must be a number");
+double number(const json& v, const std::string& name) {
+  if (!v.is_number()) throw InvalidInput(name + " must be a number");
   return v.get<double>();
 }
 
-bool boolean(const json& j, const char* key, const std::string& where) {
-  const json& v = field(j, key, where);
-  if (!v.is_boolean()) throw InvalidInput(where + "." + key + " must be true or false");
-  return v.get<bool>();
+void read_value(const json& v, const std::string& name, std::string& out) {
+  if (!v.is_string()) throw InvalidInput(name + " must be a string");
+  out = v.get<std::string>();
 }
-
-Points points_from(const json& j, const char* key, const std::string& where) {
-  const json& a = field(j, key, where);
-  const std::string name = where + "." + key;
+void read_value(const json& v, const std::string& name, std::uint64_t& out) {
+  if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<long long>() < 0))
+    throw InvalidInput(name + " must be an integer >= 0");
+  out = v.get<std::uint64_t>();
+}
+void read_value(const json& v, const std::string& name, bool& out) {
+  if (!v.is_boolean()) throw InvalidInput(name + " must be true or false");
+  out = v.get<bool>();
+}
+void read_value(const json& v, const std::string& name, double& out) { out = number(v, name); }
+void read_value(const json& v, const std::string& name, int& out) { out = static_cast<int>(number(v, name)); }
+void read_value(const json& v, const std::string& name, long& out) { out = static_cast<long>(number(v, name)); }
+void read_value(const json& a, const std::string& name, std::vector<double>& out) {
+  if (!a.is_array()) throw InvalidInput(name + " must be a list of numbers");
+  out.clear();
+  out.reserve(a.size());
+  for (const json& v : a) {
+    if (!v.is_number()) throw InvalidInput(name + " must be a list of numbers");
+    out.push_back(v.get<double>());
+  }
+}
+void read_value(const json& a, const std::string& name, Points& p) {
   if (!a.is_array()) throw InvalidInput(name + " must be a list of [x, y, z]");
-  Points p(static_cast<Eigen::Index>(a.size()), 3);
+  p.resize(static_cast<Eigen::Index>(a.size()), 3);
   for (std::size_t i = 0; i < a.size(); ++i) {
     const json& row = a[i];
     if (!row.is_array() || row.size() != 3) throw InvalidInput(name + "[" + std::to_string(i) + "] must be [x, y, z]");
@@ -52,55 +76,120 @@ Points points_from(const json& j, const char* key, const std::string& where) {
       p(static_cast<Eigen::Index>(i), c) = row[c].get<double>();
     }
   }
-  return p;
 }
 
-std::vector<double> numbers_from(const json& j, const char* key, const std::string& where) {
-  const json& a = field(j, key, where);
-  if (!a.is_array()) throw InvalidInput(where + "." + key + " must be a list of numbers");
-  std::vector<double> out;
-  out.reserve(a.size());
-  for (const json& v : a) {
-    if (!v.is_number()) throw InvalidInput(where + "." + key + " must be a list of numbers");
-    out.push_back(v.get<double>());
+/// One key of Result's JSON: the object it sits in (a group, or the top level) and how it
+/// is written and read back. to_json and from_json both walk kResultKeys, so a key is
+/// declared once.
+struct ResultKey {
+  const char* group;  ///< "" for a top-level key
+  const char* name;
+  /// false: a result written before the key existed lacks it, and reads with the default.
+  bool required;
+  std::function<json(const Result&)> write;
+  /// Sets the key's member from its value; empty for a key only written (derived).
+  std::function<void(const json& value, const std::string& name, Result&)> read;
+};
+
+/// The groups, the objects keys sit in: a missing optional one reads as all its defaults.
+struct ResultGroup {
+  const char* name;
+  bool required;
+};
+const ResultGroup kResultGroups[] = {
+    {"objectives", true}, {"constraints", true}, {"certification", false}, {"history", true}};
+
+/// A key for the member `access(result)` returns (a generic lambda, so that one accessor
+/// serves the writer, on a const Result, and the reader).
+template <class Access>
+ResultKey member_key(const char* group, const char* name, Access access, bool required = true) {
+  return {group, name, required, [access](const Result& r) { return value_json(access(r)); },
+          [access](const json& v, const std::string& n, Result& r) { read_value(v, n, access(r)); }};
+}
+
+/// A clearance written as null when infinite or not measured, and read back as `if_null`
+/// (of the result read so far: certified is read before the certification group).
+template <class Access, class IfNull>
+ResultKey clearance_key(const char* name, Access access, IfNull if_null) {
+  return {"certification", name, true,
+          [access](const Result& r) {
+            const double v = access(r);
+            return std::isfinite(v) ? json(v) : json(nullptr);
+          },
+          [access, if_null](const json& v, const std::string& n, Result& r) {
+            access(r) = v.is_null() ? if_null(r) : number(v, n);
+          }};
+}
+
+/// Every key of Result's JSON, in the order from_json reads (and reports errors in).
+const std::vector<ResultKey>& result_keys() {
+  static const std::vector<ResultKey> keys = {
+      member_key("", "algorithm", [](auto& r) -> auto& { return r.algorithm; }),
+      member_key("", "seed", [](auto& r) -> auto& { return r.seed; }),
+      member_key("", "scenario", [](auto& r) -> auto& { return r.scenario; }),
+      member_key("", "success", [](auto& r) -> auto& { return r.evaluation.success; }),
+      member_key("", "strict_success", [](auto& r) -> auto& { return r.evaluation.strict_success; }),
+      {"", "fitness", true, [](const Result& r) { return json(r.fitness()); }, nullptr},
+      member_key("", "constraint_value", [](auto& r) -> auto& { return r.evaluation.constraint_value; }),
+      member_key("objectives", "f1_length", [](auto& r) -> auto& { return r.evaluation.f1_length; }),
+      member_key("objectives", "f2_altitude", [](auto& r) -> auto& { return r.evaluation.f2_altitude; }),
+      member_key("objectives", "f3_radar", [](auto& r) -> auto& { return r.evaluation.f3_radar; }),
+      member_key("objectives", "f4_missile", [](auto& r) -> auto& { return r.evaluation.f4_missile; }),
+      member_key("objectives", "f5_smoothness", [](auto& r) -> auto& { return r.evaluation.f5_smoothness; }),
+      member_key("objectives", "objective", [](auto& r) -> auto& { return r.evaluation.objective; }),
+      member_key("constraints", "g1_climb", [](auto& r) -> auto& { return r.evaluation.g1_climb; }),
+      member_key("constraints", "g2_glide", [](auto& r) -> auto& { return r.evaluation.g2_glide; }),
+      member_key("constraints", "g3_turn", [](auto& r) -> auto& { return r.evaluation.g3_turn; }),
+      member_key("constraints", "g4_altitude", [](auto& r) -> auto& { return r.evaluation.g4_altitude; }),
+      member_key("constraints", "h1_nfz", [](auto& r) -> auto& { return r.evaluation.h1_nfz; }),
+      member_key("constraints", "first_segment_in_nfz",
+                 [](auto& r) -> auto& { return r.evaluation.first_segment_in_nfz; }),
+      member_key("constraints", "min_polyline_clearance",
+                 [](auto& r) -> auto& { return r.evaluation.min_polyline_clearance; }),
+      // A result written before certification existed reads as not certified.
+      member_key(
+          "", "certified", [](auto& r) -> auto& { return r.certification.certified; }, false),
+      // null: no zone (+inf) for the zones' clearance; not measured for the terrain's.
+      clearance_key(
+          "zone_clearance", [](auto& r) -> auto& { return r.certification.zone_clearance; },
+          [](const Result& r) { return r.certification.certified ? INFINITY : NAN; }),
+      clearance_key(
+          "terrain_clearance", [](auto& r) -> auto& { return r.certification.terrain_clearance; },
+          [](const Result&) { return NAN; }),
+      member_key("certification", "nearest_zone", [](auto& r) -> auto& { return r.certification.nearest_zone; }),
+      member_key("", "waypoints", [](auto& r) -> auto& { return r.waypoints; }),
+      member_key("", "control_points", [](auto& r) -> auto& { return r.control_points; }),
+      member_key("", "evaluations", [](auto& r) -> auto& { return r.evaluations; }),
+      member_key("", "time_s", [](auto& r) -> auto& { return r.time_s; }),
+      member_key("history", "fitness", [](auto& r) -> auto& { return r.history_fitness; }),
+      member_key("history", "constraint_value", [](auto& r) -> auto& { return r.history_constraint_value; }),
+      member_key(
+          "history", "iterations", [](auto& r) -> auto& { return r.iterations; }, false),
+      member_key(
+          "history", "restart", [](auto& r) -> auto& { return r.restart; }, false),
+  };
+  return keys;
+}
+
+/// The object `group` of the document (the document itself for ""), or nullptr when an
+/// optional group is missing.
+const json* group_of(const json& doc, const std::string& group) {
+  if (group.empty()) return &doc;
+  const auto it = doc.find(group);
+  if (it == doc.end()) {
+    for (const ResultGroup& g : kResultGroups)
+      if (group == g.name && !g.required) return nullptr;
+    throw InvalidInput("result: missing key '" + group + "'");
   }
-  return out;
+  if (!it->is_object()) throw InvalidInput("result." + group + " must be an object");
+  return &*it;
 }
 
 }  // namespace
 
 std::string Result::to_json(int indent) const {
-  const Evaluation& e = evaluation;
   json j;
-  j["algorithm"] = algorithm;
-  j["seed"] = seed;
-  j["scenario"] = scenario;
-  j["success"] = e.success;
-  j["strict_success"] = e.strict_success;
-  j["certified"] = certification.certified;
-  j["fitness"] = fitness();
-  j["constraint_value"] = e.constraint_value;
-  j["objectives"] = {{"f1_length", e.f1_length},   {"f2_altitude", e.f2_altitude},     {"f3_radar", e.f3_radar},
-                     {"f4_missile", e.f4_missile}, {"f5_smoothness", e.f5_smoothness}, {"objective", e.objective}};
-  j["constraints"] = {{"g1_climb", e.g1_climb},
-                      {"g2_glide", e.g2_glide},
-                      {"g3_turn", e.g3_turn},
-                      {"g4_altitude", e.g4_altitude},
-                      {"h1_nfz", e.h1_nfz},
-                      {"first_segment_in_nfz", e.first_segment_in_nfz},
-                      {"min_polyline_clearance", e.min_polyline_clearance}};
-  const auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  j["certification"] = {{"zone_clearance", finite_or_null(certification.zone_clearance)},
-                        {"nearest_zone", certification.nearest_zone},
-                        {"terrain_clearance", finite_or_null(certification.terrain_clearance)}};
-  j["waypoints"] = points_json(waypoints);
-  j["control_points"] = points_json(control_points);
-  j["evaluations"] = evaluations;
-  j["time_s"] = time_s;
-  j["history"] = {{"fitness", history_fitness},
-                  {"constraint_value", history_constraint_value},
-                  {"iterations", iterations},
-                  {"restart", restart}};
+  for (const ResultKey& k : result_keys()) (*k.group ? j[k.group][k.name] : j[k.name]) = k.write(*this);
   return j.dump(indent);
 }
 
@@ -113,71 +202,21 @@ Result Result::from_json(const std::string& text) {
     throw InvalidInput(detail::printable(std::string("result: ") + e.what()));
   }
   if (!j.is_object()) throw InvalidInput("result: the document must be a JSON object");
-  const std::string w = "result";
   Result r;
-  const json& alg = field(j, "algorithm", w);
-  if (!alg.is_string()) throw InvalidInput("result.algorithm must be a string");
-  r.algorithm = alg.get<std::string>();
-  const json& seed = field(j, "seed", w);
-  if (!seed.is_number_integer() ||
-      (seed.is_number_integer() && !seed.is_number_unsigned() && seed.get<long long>() < 0))
-    throw InvalidInput("result.seed must be an integer >= 0");
-  r.seed = seed.get<std::uint64_t>();
-  const json& sc = field(j, "scenario", w);
-  if (!sc.is_string()) throw InvalidInput("result.scenario must be a string");
-  r.scenario = sc.get<std::string>();
-
-  Evaluation& e = r.evaluation;
-  e.success = boolean(j, "success", w);
-  e.strict_success = boolean(j, "strict_success", w);
-  e.constraint_value = number(j, "constraint_value", w);
-  const json& o = field(j, "objectives", w);
-  if (!o.is_object()) throw InvalidInput("result.objectives must be an object");
-  const std::string wo = "result.objectives";
-  e.f1_length = number(o, "f1_length", wo);
-  e.f2_altitude = number(o, "f2_altitude", wo);
-  e.f3_radar = number(o, "f3_radar", wo);
-  e.f4_missile = number(o, "f4_missile", wo);
-  e.f5_smoothness = number(o, "f5_smoothness", wo);
-  e.objective = number(o, "objective", wo);
-  const json& c = field(j, "constraints", w);
-  if (!c.is_object()) throw InvalidInput("result.constraints must be an object");
-  const std::string wc = "result.constraints";
-  e.g1_climb = number(c, "g1_climb", wc);
-  e.g2_glide = number(c, "g2_glide", wc);
-  e.g3_turn = number(c, "g3_turn", wc);
-  e.g4_altitude = number(c, "g4_altitude", wc);
-  e.h1_nfz = static_cast<int>(number(c, "h1_nfz", wc));
-  e.first_segment_in_nfz = static_cast<int>(number(c, "first_segment_in_nfz", wc));
-  e.min_polyline_clearance = number(c, "min_polyline_clearance", wc);
-
-  // A result written before certification existed reads as not certified.
-  if (j.contains("certified")) r.certification.certified = boolean(j, "certified", w);
-  if (j.contains("certification")) {
-    const json& cj = j["certification"];
-    const std::string wz = "result.certification";
-    if (!cj.is_object()) throw InvalidInput(wz + " must be an object");
-    // null: no zone (+inf) for the zones' clearance; not measured for the terrain's.
-    const auto clearance = [&](const char* key, double if_null) {
-      return cj.contains(key) && cj[key].is_null() ? if_null : number(cj, key, wz);
-    };
-    r.certification.zone_clearance = clearance("zone_clearance", r.certification.certified ? INFINITY : NAN);
-    r.certification.terrain_clearance = clearance("terrain_clearance", NAN);
-    r.certification.nearest_zone = static_cast<int>(number(cj, "nearest_zone", wz));
+  for (const ResultKey& k : result_keys()) {
+    if (!k.read) continue;
+    const json* group = group_of(j, k.group);
+    if (!group) continue;
+    const std::string where = *k.group ? std::string("result.") + k.group : std::string("result");
+    const auto it = group->find(k.name);
+    if (it == group->end()) {
+      if (k.required) throw InvalidInput(where + ": missing key '" + k.name + "'");
+      continue;
+    }
+    k.read(*it, where + "." + k.name, r);
   }
-  r.waypoints = points_from(j, "waypoints", w);
-  r.control_points = points_from(j, "control_points", w);
-  r.evaluations = static_cast<long>(number(j, "evaluations", w));
-  r.time_s = number(j, "time_s", w);
-  const json& h = field(j, "history", w);
-  if (!h.is_object()) throw InvalidInput("result.history must be an object");
-  const std::string wh = "result.history";
-  r.history_fitness = numbers_from(h, "fitness", wh);
-  r.history_constraint_value = numbers_from(h, "constraint_value", wh);
   if (r.history_fitness.size() != r.history_constraint_value.size())
     throw InvalidInput("result.history.fitness and constraint_value must have equal length");
-  if (h.contains("iterations")) r.iterations = static_cast<int>(number(h, "iterations", wh));
-  if (h.contains("restart")) r.restart = static_cast<int>(number(h, "restart", wh));
   return r;
 }
 

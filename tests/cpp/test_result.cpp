@@ -1,4 +1,5 @@
 // Result: construction from a decision vector and the JSON round trip.
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -109,6 +110,18 @@ TEST(Result, JsonRoundTripIsExact) {
   const Result r = sample_result();
   expect_same(Result::from_json(r.to_json()), r);
   expect_same(Result::from_json(r.to_json(-1)), r);  // compact form too
+  // Every key the writer writes, the reader reads back (the certification included).
+  EXPECT_EQ(Result::from_json(r.to_json()).to_json(), r.to_json());
+  Result certified = r;
+  certified.certification.certified = true;
+  certified.certification.zone_clearance = INFINITY;  // no zone: written as null
+  certified.certification.nearest_zone = -1;
+  certified.certification.terrain_clearance = 2.5;
+  const Result back = Result::from_json(certified.to_json());
+  EXPECT_TRUE(back.certified());
+  EXPECT_EQ(back.certification.zone_clearance, INFINITY);
+  EXPECT_EQ(back.certification.terrain_clearance, 2.5);
+  EXPECT_EQ(back.to_json(), certified.to_json());
   // A large seed survives as an unsigned 64-bit integer.
   Result big = r;
   big.seed = 18446744073709551615ull;
