@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -76,13 +78,19 @@ std::string fields_doc(const std::string& summary) {
   return doc;
 }
 
+/// How a bound field's setter takes its value: Typed by pybind11's conversion (the range is
+/// checked by validate()), or Checked at once (kind and range, ValueError naming the field),
+/// for a class whose every assignment must be checked on the spot.
+enum class FieldSetter { Typed, Checked };
+
 /// Binds every field of S's table on `cls` as a typed read-write property. A choice is read
 /// and written by name; its setter's error names the field as `prefix.name`.
 template <class S>
-void bind_fields(py::class_<S>& cls, const std::string& prefix) {
+void bind_fields(py::class_<S>& cls, const std::string& prefix, FieldSetter setter = FieldSetter::Typed) {
   for (const hhpso::OptionField<S>& f : S::fields()) {
     const std::string field = prefix.empty() ? f.name : prefix + "." + f.name;
     const std::string doc = f.doc;
+    const hhpso::FieldRange range = f.range;
     std::visit(
         [&](const auto& member) {
           using M = std::decay_t<decltype(member)>;
@@ -92,6 +100,22 @@ void bind_fields(py::class_<S>& cls, const std::string& prefix) {
                 [member, field](S& s, const std::string& name) { member.set(s, name, field); }, doc.c_str());
           } else {
             using V = std::remove_reference_t<decltype(std::declval<S&>().*member)>;
+            if constexpr (std::is_same_v<V, int> || std::is_same_v<V, long>) {
+              if (setter == FieldSetter::Checked) {
+                const long long lo = std::isfinite(range.min)
+                                         ? static_cast<long long>(range.min) + (range.min_open ? 1 : 0)
+                                         : std::numeric_limits<V>::min();
+                const long long hi =
+                    std::isfinite(range.max) ? static_cast<long long>(range.max) : std::numeric_limits<V>::max();
+                cls.def_property(
+                    f.name.c_str(), [member](const S& s) { return s.*member; },
+                    [member, field, lo, hi](S& s, const py::handle& v) {
+                      s.*member = static_cast<V>(to_integer(v, field.c_str(), lo, hi));
+                    },
+                    doc.c_str());
+                return;
+              }
+            }
             cls.def_property(
                 f.name.c_str(), [member](const S& s) { return s.*member; },
                 [member](S& s, const V& v) { s.*member = v; }, doc.c_str());
@@ -103,12 +127,17 @@ void bind_fields(py::class_<S>& cls, const std::string& prefix) {
 
 /// `S(**fields)`: the defaults with the given fields set (unknown names are an error naming
 /// the class and the valid ones), and a repr listing every field.
+/// `extra` names members bound apart from the table that the constructor takes too, and
+/// `repr_extra` what the repr shows of them (after the fields, e.g. ", lead_in=<3 points>").
 template <class S>
-void bind_keyword_init_and_repr(py::class_<S>& cls, const std::string& class_name) {
-  cls.def(py::init([class_name](const py::kwargs& kwargs) {
+void bind_keyword_init_and_repr(py::class_<S>& cls, const std::string& class_name,
+                                const std::vector<std::string>& extra = {},
+                                std::function<std::string(const S&)> repr_extra = nullptr) {
+  cls.def(py::init([class_name, extra](const py::kwargs& kwargs) {
             py::object self = py::cast(S{});
             std::vector<std::string> names;
             for (const hhpso::OptionField<S>& f : S::fields()) names.push_back(f.name);
+            names.insert(names.end(), extra.begin(), extra.end());
             for (const auto& item : kwargs) {
               const std::string key = py::str(item.first);
               if (std::find(names.begin(), names.end(), key) == names.end()) {
@@ -122,13 +151,14 @@ void bind_keyword_init_and_repr(py::class_<S>& cls, const std::string& class_nam
             return self.cast<S>();
           }),
           ("The defaults, with the fields given as keywords set (" + class_name + ".fields lists them).").c_str());
-  cls.def("__repr__", [class_name](const py::object& self) {
+  cls.def("__repr__", [class_name, repr_extra](const py::object& self) {
     std::string text = class_name + "(";
     bool first = true;
     for (const hhpso::OptionField<S>& f : S::fields()) {
       text += (first ? "" : ", ") + f.name + "=" + py::repr(self.attr(f.name.c_str())).template cast<std::string>();
       first = false;
     }
+    if (repr_extra) text += repr_extra(self.cast<const S&>());
     return text + ")";
   });
   cls.def_property_readonly_static(

@@ -151,9 +151,11 @@ excluded when minimum_open).
       .def("__repr__", [](const FieldDescription& d) { return "<OptionField " + d.name + ": " + d.kind + ">"; });
 
   // Every options family's fields, keyed as the PlannerOptions member (and pyhhpso.plan's
-  // keyword) that holds them; "planner" is the shared settings of PlannerOptions itself.
+  // keyword) that holds them; "planner" is the shared settings of PlannerOptions itself,
+  // "problem" the sizes (plain keywords of pyhhpso.plan, like the planner's and the PSO's).
   py::dict families;
   families["planner"] = describe_fields<PlannerOptions>();
+  families["problem"] = describe_fields<hhpso::ProblemOptions>();
   families["margins"] = describe_fields<ConstraintMargins>();
   families["refine"] = describe_fields<RefineOptions>();
   families["resolution"] = describe_fields<ResolutionOptions>();

@@ -2,18 +2,13 @@
 
 #include "hhpso/problem.hpp"
 #include "common.hpp"
+#include "option_fields.hpp"
 
 namespace hhpso_py {
 
 using hhpso::Problem;
 using hhpso::ProblemOptions;
 
-static int waypoints_option(const py::handle& v) {
-  return static_cast<int>(to_integer(v, "waypoints", 4, hhpso::Limits::kMaxPlanWaypoints));
-}
-static int control_points_option(const py::handle& v) {
-  return static_cast<int>(to_integer(v, "control_points", 2, hhpso::Limits::kMaxControlPoints));
-}
 // None or an empty list: no lead-in; else a (k, 3) array of finite points, k <= the limit.
 static hhpso::Points lead_in_option(const py::handle& v) {
   if (v.is_none() || (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v) && py::len(v) == 0))
@@ -26,34 +21,18 @@ static hhpso::Points lead_in_option(const py::handle& v) {
 }
 
 void bind_problem(py::module_& m) {
-  py::class_<ProblemOptions>(m, "ProblemOptions", "Sizes of the decision problem and its lead-in.")
-      .def(py::init([](const py::handle& waypoints, const py::handle& control_points, const py::handle& lead_in) {
-             ProblemOptions o;
-             o.waypoints = waypoints_option(waypoints);
-             o.control_points = control_points_option(control_points);
-             o.lead_in = lead_in_option(lead_in);
-             return o;
-           }),
-           py::arg("waypoints") = ProblemOptions{}.waypoints,
-           py::arg("control_points") = ProblemOptions{}.control_points, py::arg("lead_in") = py::none())
-      .def_property(
-          "waypoints", [](const ProblemOptions& o) { return o.waypoints; },
-          [](ProblemOptions& o, const py::handle& v) { o.waypoints = waypoints_option(v); },
-          "n, sampled along the spline")
-      .def_property(
-          "control_points", [](const ProblemOptions& o) { return o.control_points; },
-          [](ProblemOptions& o, const py::handle& v) { o.control_points = control_points_option(v); },
-          "decision control points m - 1 (S and T are added)")
-      .def_property(
-          "lead_in", [](const ProblemOptions& o) { return hhpso::Points(o.lead_in); },
-          [](ProblemOptions& o, const py::handle& v) { o.lead_in = lead_in_option(v); },
-          "(k, 3) fixed points flown before the start (k <= LIMITS['max_lead_in']; None or [] for "
-          "none): the turn at the start after them joins f5 and g3")
-      .def("__repr__", [](const ProblemOptions& o) {
-        return "ProblemOptions(waypoints=" + std::to_string(o.waypoints) +
-               ", control_points=" + std::to_string(o.control_points) +
-               (o.lead_in.rows() > 0 ? ", lead_in=<" + std::to_string(o.lead_in.rows()) + " points>" : "") + ")";
-      });
+  // The sizes from their table (checked as they are set), the lead-in, a matrix, apart.
+  py::class_<ProblemOptions> options(
+      m, "ProblemOptions", fields_doc<ProblemOptions>("Sizes of the decision problem and its lead-in.").c_str());
+  bind_keyword_init_and_repr<ProblemOptions>(options, "ProblemOptions", {"lead_in"}, [](const ProblemOptions& o) {
+    return o.lead_in.rows() > 0 ? ", lead_in=<" + std::to_string(o.lead_in.rows()) + " points>" : std::string();
+  });
+  bind_fields(options, "", FieldSetter::Checked);
+  options.def_property(
+      "lead_in", [](const ProblemOptions& o) { return hhpso::Points(o.lead_in); },
+      [](ProblemOptions& o, const py::handle& v) { o.lead_in = lead_in_option(v); },
+      "(k, 3) fixed points flown before the start (k <= LIMITS['max_lead_in']; None or [] for "
+      "none): the turn at the start after them joins f5 and g3");
 
   py::class_<Problem>(m, "Problem", R"doc(
 The optimization problem of the paper: the decision vector xi = (p_1 .. p_{m-1}) flattened

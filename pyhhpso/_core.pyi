@@ -1136,9 +1136,16 @@ class ConstraintTerms:
 class ProblemOptions:
     """
     Sizes of the decision problem and its lead-in.
+    
+    Fields:
+      waypoints: n, sampled along the spline (in [4, 10000])
+      control_points: decision control points m - 1 (S and T are added) (in [2, 100])
     """
-    def __init__(self, waypoints: typing.Any = 35, control_points: typing.Any = 4, lead_in: typing.Any = None) -> None:
-        ...
+    fields: typing.ClassVar[list]
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, with the fields given as keywords set (ProblemOptions.fields lists them).
+        """
     def __repr__(self) -> str:
         ...
     @property

@@ -40,14 +40,15 @@ ALGORITHMS = tuple(algorithm_names())
 
 #: Every options family's fields as the C++ field tables describe them (OptionField: name,
 #: kind, doc, range), keyed as the PlannerOptions member that holds them: "planner" for the
-#: shared settings, "pso" for the PSO loop's (both given as plain keywords), and one dict
-#: keyword per other family (``margins``, ``refine``, ``resolution`` and each baseline's).
+#: shared settings, "pso" for the PSO loop's and "problem" for the sizes (all three given as
+#: plain keywords), and one dict keyword per other family (``margins``, ``refine``,
+#: ``resolution`` and each baseline's).
 OPTION_FIELDS = {family: {f.name: f for f in fields} for family, fields in _TABLES.items()}
-#: The keywords read apart from the tables: the problem sizes (set on PlannerOptions.problem),
-#: the bounds handling and the lead-in.
-_SIZE_OPTIONS = ("waypoints", "control_points")
+#: The problem sizes (waypoints, control_points), set on PlannerOptions.problem; the bounds
+#: handling and the lead-in are the keywords read apart from the tables.
+_SIZE_OPTIONS = tuple(OPTION_FIELDS["problem"])
 #: The families given as one dict each (e.g. ``jade={"c": 0.1}``), set on PlannerOptions.<name>.
-_DICT_FAMILIES = tuple(f for f in OPTION_FIELDS if f not in ("planner", "pso"))
+_DICT_FAMILIES = tuple(f for f in OPTION_FIELDS if f not in ("planner", "pso", "problem"))
 
 OPTION_NAMES = tuple(sorted((set(OPTION_FIELDS["planner"]) - {"time_budget_ms"}) |
                             set(OPTION_FIELDS["pso"]) | set(_SIZE_OPTIONS) | {"bounds", "lead_in"} |
@@ -136,7 +137,7 @@ def planner_options(algorithm: str = "hhpso", seed: int = 0, *, paper: bool = Fa
         if name in _SIZE_OPTIONS:  # a size given is used as given: no auto-sizing of it
             if value is None:  # not given: the default (waypoints fitted to the world)
                 continue
-            setattr(o.problem, name, _integer(name, value))
+            _set_field(o.problem, OPTION_FIELDS["problem"][name], name, value)
             if name == "waypoints":
                 o.auto_size = False
         elif name == "auto_size":

@@ -29,15 +29,18 @@ void Problem::BatchWorkspace::copy_waypoints(int p, double* out) const {
   for (int k = 0; k < 3 * waypoint_count; ++k) out[k] = waypoints[static_cast<std::size_t>(k) * stride + p];
 }
 
+const OptionFields<ProblemOptions>& ProblemOptions::fields() {
+  using O = ProblemOptions;
+  static const OptionFields<O> table = {
+      {"waypoints", &O::waypoints, "n, sampled along the spline", FieldRange::between(4, Limits::kMaxPlanWaypoints)},
+      {"control_points", &O::control_points, "decision control points m - 1 (S and T are added)",
+       FieldRange::between(2, Limits::kMaxControlPoints)},
+  };
+  return table;
+}
+
 void ProblemOptions::validate() const {
-  if (waypoints < 4) throw InvalidInput("waypoints must be >= 4, got " + std::to_string(waypoints));
-  if (waypoints > Limits::kMaxPlanWaypoints)
-    throw InvalidInput("waypoints must be <= " + std::to_string(Limits::kMaxPlanWaypoints) + ", got " +
-                       std::to_string(waypoints));
-  if (control_points < 2) throw InvalidInput("control_points must be >= 2, got " + std::to_string(control_points));
-  if (control_points > Limits::kMaxControlPoints)
-    throw InvalidInput("control_points must be <= " + std::to_string(Limits::kMaxControlPoints) + ", got " +
-                       std::to_string(control_points));
+  validate_fields(*this, fields(), "");
   if (lead_in.rows() > Limits::kMaxLeadIn)
     throw InvalidInput("lead_in must hold at most " + std::to_string(Limits::kMaxLeadIn) + " points, got " +
                        std::to_string(lead_in.rows()));

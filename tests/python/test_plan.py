@@ -329,13 +329,13 @@ def test_keyword_options_are_the_cpp_field_tables():
             if family != "planner" and field.kind.endswith("flag"):
                 value = not value
             values[name] = value
-        if family in ("planner", "pso"):
+        if family in ("planner", "pso", "problem"):
             flat.update(values)
         else:
             families[family] = values
     flat.pop("time_budget_ms")  # its own argument, > 0 when given
     o = pyhhpso.planner_options(**flat, **families)
-    for family, values in [("pso", {k: flat[k] for k in pyhhpso.OPTION_FIELDS["pso"]}),
+    for family, values in [*((f, {k: flat[k] for k in pyhhpso.OPTION_FIELDS[f]}) for f in ("pso", "problem")),
                            *families.items()]:
         for name, value in values.items():
             assert getattr(getattr(o, family), name) == value, (family, name)

@@ -7,6 +7,7 @@
 #include "hhpso/bspline.hpp"
 #include "hhpso/cost.hpp"
 #include "hhpso/limits.hpp"
+#include "hhpso/option_fields.hpp"
 
 namespace hhpso {
 
@@ -21,6 +22,10 @@ struct ProblemOptions {
   /// terms (f5, g3) see the turn at the new start (CostModel::add_lead_in_turn). They must be
   /// finite and inside the world box.
   Points lead_in = Points(0, 3);
+
+  /// The sizes' table (waypoints, control_points): validation, the Python bindings and
+  /// pyhhpso.plan's keywords read it. The lead-in, a matrix, is checked apart.
+  static const OptionFields<ProblemOptions>& fields();
 
   /// Throws InvalidInput naming the first bad size and its value (and a lead-in too long or
   /// not finite). The one place the sizes are checked: Problem's constructor and
