@@ -1,6 +1,6 @@
-"""Reading and writing: :mod:`.files` (waypoint files, atomic writes, the outputs of a
-command), :mod:`.crazyflie` (the Crazyflie firmware's polynomials) and :mod:`.lcm` (plans
-and trajectories on LCM).
+"""Reading and writing: :mod:`.files` (waypoint files and reading text), :mod:`.atomic`
+(atomic writes, the outputs of a command), :mod:`.crazyflie` (the Crazyflie firmware's
+polynomials) and :mod:`.lcm` (plans and trajectories on LCM).
 
 The names of :mod:`.files` are this package's too (``pyhhpso.io.Outputs``,
 ``pyhhpso.io.read_waypoints``): they were the module ``pyhhpso.io`` before it became a

@@ -15,50 +15,48 @@ B-spline and control polygon, the flown path coloured by tracking error, and a m
 legs, checkpoints and capture spheres. Every coordinate is in scenario metres: a flight's
 positions (the vehicle's metres) are divided by its scale, which the title states.
 
-Worlds of any size stay responsive because what the browser draws is bounded:
-:data:`TERRAIN_MAX_TRIANGLES` for the terrain, :data:`ZONE_MAX_SIDES` and
-:data:`DOME_BANDS` x :data:`DOME_SECTORS` for each prism and dome, and
-:data:`PATH_MAX_POINTS` for each flown path.
+Worlds of any size stay responsive because what the browser draws is bounded (the meshes:
+:mod:`pyhhpso.viz.view_meshes`); the plan, flight and mission given are read and checked by
+:mod:`pyhhpso.viz.view_inputs`.
 """
 
 from __future__ import annotations
 
-import csv
-import math
 import os
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .._core import BSpline, Result, Scenario
-from ..io.files import PathLike, atomic_path, check_output, read_text_file
+from ..io.files import PathLike, atomic_path, check_output
 from ..scenarios import ScenarioLike, load_scenario
+from .view_inputs import (
+    FLIGHT_COLUMNS,
+    FlownPath,
+    MissionView,
+    _xyz,
+    flown_path_of,
+    mission_view_of,
+    plan_of,
+    read_flight_csv,
+)
+from .view_meshes import (
+    PATH_MAX_POINTS,
+    TERRAIN_MAX_TRIANGLES,
+    ZONE_MAX_SIDES,
+    decimate_path,
+    decimated_terrain,
+    decimation_stride,
+    sphere_mesh,
+    zone_prism,
+)
 
-#: Most terrain triangles drawn. 2 x 100 x 100: the paper's 100 m worlds keep their whole
-#: 1 m grid (101 x 101 nodes), and a larger world is drawn on a grid of at most as many
-#: nodes (a 2 km world at 5 m spacing: every 4th node, 20 m), which WebGL turns smoothly on
-#: a laptop and which cost about 70 kB of the file (float32 heights).
-TERRAIN_MAX_TRIANGLES = 20_000
-#: Most sides of a no-fly-zone prism (a cylinder's 64-gon outline is drawn with 32).
-ZONE_MAX_SIDES = 32
-#: Latitude bands and longitude sectors of a threat dome (2 x 6 x 24 = 288 triangles); a
-#: capture sphere has twice the bands.
-DOME_BANDS = 6
-DOME_SECTORS = 24
-#: Most points of a flown path (a 100 Hz history of a 40 s flight has 4000); each kept
-#: point is the one with the largest tracking error of its stretch, so peaks stay visible.
-PATH_MAX_POINTS = 2000
 #: Samples of the plan's B-spline drawn between two waypoints.
 SPLINE_SAMPLES_PER_WAYPOINT = 8
 #: Headroom above the highest thing drawn, where zones without a ceiling end (m).
 CEILING_HEADROOM_M = 10.0
 #: Vertical exaggeration is applied when the world is flatter than this (height / width).
 MIN_VERTICAL_ASPECT = 0.25
-
-#: The columns a flight CSV (``hhpso simulate -o``) must have for the view; a mission CSV
-#: (``hhpso mission -o``) has ``leg`` too.
-FLIGHT_COLUMNS = ("t", "x", "y", "z", "x_ref", "y_ref", "z_ref", "error")
 
 # The colours of the 2D figures (pyhhpso.viz.plots), as plotly takes them.
 _RADAR, _MISSILE, _ZONE, _PATH = "#ff7f0e", "#d62728", "#9467bd", "#1f77b4"
@@ -72,250 +70,6 @@ def _plotly():
     except ImportError:
         raise ValueError("the 3D view needs plotly: pip install 'hhpso[view]'") from None
     return go
-
-
-# --- what is drawn ------------------------------------------------------------------------
-
-@dataclass
-class FlownPath:
-    """A flown path in scenario metres: ``position`` and ``reference`` (n, 3), the tracking
-    error (n,) in the vehicle's metres, ``leg`` (n,) for a mission (else None), and the
-    ``scale`` the flight was flown at (vehicle metres = scenario metres x scale)."""
-
-    position: np.ndarray
-    reference: np.ndarray
-    error: np.ndarray
-    scale: float
-    leg: np.ndarray | None = None
-
-
-@dataclass
-class MissionView:
-    """What the view draws of a mission: the flown path, each leg's plan (None when only
-    the CSV is known), the checkpoints (scenario m, may be empty), their labels and the
-    capture radius (scenario m)."""
-
-    flown: FlownPath
-    plans: list
-    checkpoints: np.ndarray
-    labels: list
-    capture_radius: float
-
-
-def decimation_stride(rows: int, cols: int, max_triangles: int = TERRAIN_MAX_TRIANGLES) -> int:
-    """The smallest stride s such that a rows x cols grid taken at every s-th node (the last
-    row and column always kept) has at most ``max_triangles`` triangles."""
-    s = 1
-    while 2 * (_kept(rows, s) - 1) * (_kept(cols, s) - 1) > max_triangles:
-        s += 1
-    return s
-
-
-def _kept(n: int, stride: int) -> int:
-    return len(_kept_indices(n, stride))
-
-
-def _kept_indices(n: int, stride: int) -> np.ndarray:
-    idx = np.arange(0, n, stride)
-    return idx if idx[-1] == n - 1 else np.append(idx, n - 1)
-
-
-def decimated_terrain(scenario: Scenario, max_triangles: int = TERRAIN_MAX_TRIANGLES):
-    """The terrain as drawn: (xs, ys, heights, stride). Every kept node carries the highest
-    height of the grid cells around it, so the drawn surface is never below the terrain:
-    a path that looks clear of it is clear (the hover gives the exact clearance)."""
-    t = scenario.terrain
-    if t.is_flat:
-        b = scenario.bounds
-        h = float(t.height(b.x_min, b.y_min))
-        return (np.array([b.x_min, b.x_max]), np.array([b.y_min, b.y_max]),
-                np.full((2, 2), h), 0)
-    grid = np.asarray(t.grid)
-    xs, ys = np.asarray(t.xs).ravel(), np.asarray(t.ys).ravel()
-    stride = decimation_stride(grid.shape[0], grid.shape[1], max_triangles)
-    if stride == 1:
-        return xs, ys, grid, 1
-    rows, cols = _kept_indices(grid.shape[0], stride), _kept_indices(grid.shape[1], stride)
-    return xs[cols], ys[rows], _window_max(_window_max(grid, rows).T, cols).T, stride
-
-
-def _window_max(grid: np.ndarray, kept: np.ndarray) -> np.ndarray:
-    # Row k of the result: the maximum of the rows between the kept neighbours of kept[k],
-    # which are all the rows of the coarse cells that touch it.
-    lo = np.concatenate([[kept[0]], kept[:-1]])
-    hi = np.concatenate([kept[1:], [kept[-1]]])
-    return np.stack([grid[a:b + 1].max(axis=0) for a, b in zip(lo, hi)])
-
-
-def zone_prism(zone, floor: float, ceiling: float, max_sides: int = ZONE_MAX_SIDES,
-               pieces=()):
-    """A zone's prism as a triangle mesh: (vertices, triangles (k, 3)), the first 2m
-    vertices its outline's bottom and top rings, the outline cut to at most ``max_sides``
-    sides and its band clipped to [floor, ceiling]; a cap is drawn only where the band ends
-    inside that range (an open side: the zone goes on). A piece of a non-convex polygon
-    draws the whole polygon: its outline's walls, and caps of ``pieces`` (all the polygon's
-    convex pieces), one fan each."""
-    if zone.is_piece:
-        outline = np.asarray(zone.whole_vertices, dtype=float)
-        caps = [np.asarray(p.vertices, dtype=float) for p in pieces] or [outline]
-    else:
-        outline = np.asarray(zone.outline(), dtype=float)
-        if len(outline) > max_sides:
-            outline = outline[np.linspace(0, len(outline), max_sides, endpoint=False).astype(int)]
-        caps = [outline]
-    m = len(outline)
-    z_lo, z_hi = max(zone.z_min, floor), min(zone.z_max, ceiling)
-    vertices = [np.column_stack([outline, np.full(m, z_lo)]),
-                np.column_stack([outline, np.full(m, z_hi)])]
-    k = np.arange(m)
-    nxt = (k + 1) % m
-    triangles = [np.column_stack([k, nxt, m + nxt]), np.column_stack([k, m + nxt, m + k])]
-    count = 2 * m
-    for cap in caps:  # convex (the core checks it): a fan covers each
-        c = len(cap)
-        fan = np.column_stack([np.zeros(c - 2, int), np.arange(1, c - 1), np.arange(2, c)])
-        for ends_inside, z, up in ((zone.z_min > floor, z_lo, False), (zone.z_max < ceiling, z_hi, True)):
-            if not ends_inside:
-                continue
-            if cap is outline:  # the ring itself
-                first = m if up else 0
-            else:
-                first = count
-                vertices.append(np.column_stack([cap, np.full(c, z)]))
-                count += c
-            triangles.append(fan + first if up else fan[:, ::-1] + first)
-    return np.vstack(vertices), np.vstack(triangles)
-
-
-def sphere_mesh(center, radius: float, dome: bool = True, bands: int = DOME_BANDS,
-                sectors: int = DOME_SECTORS):
-    """A dome (the upper half, for a threat's range above its site) or a whole sphere as a
-    triangle mesh: (vertices, triangles), 2 x bands x sectors triangles (twice the bands
-    for a sphere)."""
-    n_bands = bands if dome else 2 * bands
-    lat = np.linspace(0.0 if dome else -np.pi / 2, np.pi / 2, n_bands + 1)
-    lon = np.linspace(0.0, 2 * np.pi, sectors, endpoint=False)
-    la, lo = np.meshgrid(lat, lon, indexing="ij")
-    vertices = np.asarray(center, float) + radius * np.column_stack(
-        [(np.cos(la) * np.cos(lo)).ravel(), (np.cos(la) * np.sin(lo)).ravel(), np.sin(la).ravel()])
-    i, j = np.meshgrid(np.arange(n_bands), np.arange(sectors), indexing="ij")
-    a = (i * sectors + j).ravel()
-    b = (i * sectors + (j + 1) % sectors).ravel()
-    triangles = np.vstack([np.column_stack([a, b, b + sectors]),
-                           np.column_stack([a, b + sectors, a + sectors])])
-    return vertices, triangles
-
-
-def decimate_path(values: np.ndarray, error: np.ndarray, max_points: int = PATH_MAX_POINTS):
-    """The indices of a path's samples kept for drawing: all of them when there are at most
-    ``max_points``, else the first, the last and of each stretch between them the one with
-    the largest ``error``."""
-    n = len(values)
-    if n <= max_points:
-        return np.arange(n)
-    stretch = math.ceil((n - 2) / (max_points - 2))
-    inner = np.arange(1, n - 1)
-    picks = [chunk[np.argmax(error[chunk])] for chunk in np.array_split(
-        inner, math.ceil(len(inner) / stretch))]
-    return np.concatenate([[0], picks, [n - 1]]).astype(int)
-
-
-# --- inputs -------------------------------------------------------------------------------
-
-def plan_of(plan, scenario: Scenario, source: str = "plan") -> Result:
-    """A plan (a :class:`Result` or a plan JSON file of ``hhpso plan -o``) checked against
-    the scenario: ValueError naming the file when it was planned for another one."""
-    if not isinstance(plan, Result):
-        from ..trajectory import read_plan
-
-        source = os.fspath(plan)
-        plan = read_plan(plan)
-    if plan.scenario and plan.scenario != scenario.name:
-        raise ValueError(f"{source}: a plan for {plan.scenario!r}, not for {scenario.name!r}")
-    w = np.asarray(plan.waypoints)
-    for end, point, where in (("start", scenario.start, w[0]), ("goal", scenario.goal, w[-1])):
-        if not np.allclose(where, point, rtol=0, atol=1e-6):
-            raise ValueError(f"{source}: the plan's {end} {_xyz(where)} is not "
-                             f"{scenario.name}'s {end} {_xyz(point)}")
-    return plan
-
-
-def _xyz(p) -> str:
-    return "(" + ", ".join(f"{float(v):.3g}" for v in p) + ")"
-
-
-def read_flight_csv(path: PathLike, scenario: Scenario, scale: float | None = None,
-                    mission: bool = False) -> FlownPath:
-    """A flight CSV (``hhpso simulate -o``) or, with ``mission``, a mission CSV (``hhpso
-    mission -o``, with its ``leg`` column) as a :class:`FlownPath` in scenario metres.
-
-    Without ``scale`` it is the one that puts the first reference point on the scenario's
-    start (every flight starts there): a CSV whose reference starts elsewhere is refused,
-    as a flight of another scenario. ValueError naming the file, row and column otherwise.
-    """
-    name = os.fspath(path)
-    rows = list(csv.reader(read_text_file(name).splitlines()))
-    if not rows:
-        raise ValueError(f"{name}: empty, expected a header {','.join(FLIGHT_COLUMNS)}")
-    header = [h.strip() for h in rows[0]]
-    need = FLIGHT_COLUMNS + (("leg",) if mission else ())
-    missing = [c for c in need if c not in header]
-    if missing:
-        what = "mission CSV (hhpso mission -o)" if mission else "flight CSV (hhpso simulate -o)"
-        raise ValueError(f"{name}: missing column(s) {', '.join(missing)} of a {what}")
-    cols = [header.index(c) for c in need]
-    data = np.empty((len(rows) - 1, len(need)))
-    for r, row in enumerate(rows[1:]):
-        for k, c in enumerate(cols):
-            try:
-                data[r, k] = float(row[c])
-            except (IndexError, ValueError):
-                got = repr(row[c]) if c < len(row) else "nothing"
-                raise ValueError(f"{name} row {r + 2}, column {need[k]}: expected a number, "
-                                 f"got {got}") from None
-    if len(data) < 2:
-        raise ValueError(f"{name}: needs at least 2 rows of states, got {len(data)}")
-    if not np.isfinite(data).all():
-        r, k = np.argwhere(~np.isfinite(data))[0]
-        raise ValueError(f"{name} row {r + 2}, column {need[k]}: not a finite number")
-    reference = data[:, 4:7]
-    if scale is None:
-        start = np.asarray(scenario.start, float)
-        scale = float(reference[0] @ start / (start @ start)) if start @ start > 0 else 1.0
-        if not (scale > 0 and np.allclose(reference[0], scale * start, rtol=1e-6, atol=1e-6)):
-            raise ValueError(f"{name}: the flight starts at {_xyz(reference[0])}, which is not "
-                             f"{scenario.name}'s start {_xyz(start)} at any scale: a flight "
-                             "of another scenario?")
-    return FlownPath(data[:, 1:4] / scale, reference / scale, data[:, 7], float(scale),
-                     data[:, 8].astype(int) if mission else None)
-
-
-def flown_path_of(flight) -> FlownPath:
-    """A :class:`pyhhpso.flight.sim.Flight` or :class:`pyhhpso.flight.mission.Mission` as a
-    :class:`FlownPath`."""
-    h = flight.history
-    scale = float(flight.vehicle.scale if hasattr(flight, "vehicle") else flight.trajectory.scale)
-    leg = np.asarray(h["leg"]).astype(int) if "leg" in h else None
-    return FlownPath(np.asarray(h["position"]) / scale, np.asarray(h["reference"]) / scale,
-                     np.asarray(h["tracking_error"]), scale, leg)
-
-
-def mission_view_of(mission, scenario: Scenario, checkpoints=None,
-                    capture_radius: float = 3.0) -> MissionView:
-    """A :class:`pyhhpso.flight.mission.Mission`, or a mission CSV with the ``checkpoints``
-    it flew to (scenario m) and its capture radius, as a :class:`MissionView`."""
-    from ..flight.mission import checkpoint_label
-
-    if isinstance(mission, (str, os.PathLike)):
-        flown = read_flight_csv(mission, scenario, mission=True)
-        points = np.zeros((0, 3)) if checkpoints is None else np.asarray(checkpoints, float)
-        plans, radius = [], capture_radius
-    else:
-        flown, points = flown_path_of(mission), np.asarray(mission.checkpoints)
-        plans, radius = [leg.result.waypoints for leg in mission.legs], mission.capture_radius
-    points = points.reshape(-1, 3)
-    return MissionView(flown, plans, points, [checkpoint_label(k) for k in range(len(points))],
-                       float(radius))
 
 
 # --- the figure ---------------------------------------------------------------------------

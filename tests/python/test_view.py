@@ -15,7 +15,7 @@ import pyhhpso
 
 plotly = pytest.importorskip("plotly", reason="the [view] extra (plotly) is not installed")
 
-from pyhhpso.viz import view3d  # noqa: E402
+from pyhhpso.viz import view3d, view_meshes  # noqa: E402
 from pyhhpso.viz.explain import explain_waypoints  # noqa: E402
 from pyhhpso.viz.view3d import view  # noqa: E402
 
@@ -71,10 +71,10 @@ def test_every_layer_is_drawn_with_its_count(world, plan, flight):
     assert by["radars"].meta["count"] == len(world.radars) == 20
     assert by["missiles"].meta["count"] == len(world.missiles) == 20
     # One dome a site, each of the same bounded facets; one prism a zone.
-    dome = 2 * view3d.DOME_BANDS * view3d.DOME_SECTORS
+    dome = 2 * view_meshes.DOME_BANDS * view_meshes.DOME_SECTORS
     assert len(by["radars"].i) == dome * len(world.radars)
     assert len(by["missiles"].i) == dome * len(world.missiles)
-    sides = [min(len(z.outline()), view3d.ZONE_MAX_SIDES) for z in world.no_fly_zones]
+    sides = [min(len(z.outline()), view_meshes.ZONE_MAX_SIDES) for z in world.no_fly_zones]
     assert len(by["zones"].x) == 2 * sum(sides)
     assert by["plan waypoints"].meta["count"] == len(plan.waypoints)
     # Each layer can be toggled: a legend entry for each legend group.
@@ -88,16 +88,16 @@ def test_every_layer_is_drawn_with_its_count(world, plan, flight):
 def test_prisms_are_cut_to_their_bands_and_capped_where_they_end(world):
     floor, ceiling = float(world.terrain.min_height), 60.0
     cylinder, pentagon = world.no_fly_zones[-2:]
-    v, t = view3d.zone_prism(cylinder, floor, ceiling)
-    assert len(v) == 2 * view3d.ZONE_MAX_SIDES  # the core's 64-gon, cut to 32 sides
+    v, t = view_meshes.zone_prism(cylinder, floor, ceiling)
+    assert len(v) == 2 * view_meshes.ZONE_MAX_SIDES  # the core's 64-gon, cut to 32 sides
     assert v[:, 2].min() == floor and v[:, 2].max() == 40.0
     assert len(t) == 2 * 32 + 30  # walls and the ceiling's cap; no floor (the zone goes on)
-    v, t = view3d.zone_prism(pentagon, floor, ceiling)
+    v, t = view_meshes.zone_prism(pentagon, floor, ceiling)
     assert (v[:, 2].min(), v[:, 2].max()) == (pentagon.z_min, pentagon.z_max)
     assert len(t) == 2 * 5 + 2 * 3
     # The cap of a box sits inside its outline (a fan of a convex outline).
     box = world.no_fly_zones[0]
-    v, t = view3d.zone_prism(box, floor, ceiling)
+    v, t = view_meshes.zone_prism(box, floor, ceiling)
     assert len(t) == 2 * 4  # neither end inside [floor, ceiling]: walls only
     np.testing.assert_allclose(v[:4, :2], np.asarray(box.outline()))
 
@@ -170,7 +170,7 @@ def test_a_mission_draws_its_legs_checkpoints_and_capture_spheres():
     assert list(by["checkpoints"][0].text) == ["A", "B"]
     spheres = by["capture spheres"][0]
     assert spheres.meta["count"] == 2
-    assert len(spheres.i) == 2 * 2 * (2 * view3d.DOME_BANDS) * view3d.DOME_SECTORS
+    assert len(spheres.i) == 2 * 2 * (2 * view_meshes.DOME_BANDS) * view_meshes.DOME_SECTORS
     # The spheres have the capture radius about each checkpoint.
     v = np.column_stack([spheres.x, spheres.y, spheres.z])[: len(spheres.x) // 2]
     radius = np.linalg.norm(v - m.checkpoints[0], axis=1)
@@ -194,14 +194,14 @@ def test_a_2km_world_is_drawn_within_the_bound_and_never_below_its_terrain():
     s = generate_world("large", 1.0, seed=0).scenario
     t = s.terrain
     full = 2 * (t.rows - 1) * (t.cols - 1)
-    assert full > 10 * view3d.TERRAIN_MAX_TRIANGLES  # 2 km at 5 m: the bound must bite
-    xs, ys, heights, stride = view3d.decimated_terrain(s)
+    assert full > 10 * view_meshes.TERRAIN_MAX_TRIANGLES  # 2 km at 5 m: the bound must bite
+    xs, ys, heights, stride = view_meshes.decimated_terrain(s)
     drawn = 2 * (len(xs) - 1) * (len(ys) - 1)
-    assert drawn <= view3d.TERRAIN_MAX_TRIANGLES
-    assert stride > 1 and view3d.decimation_stride(t.rows, t.cols) == stride
+    assert drawn <= view_meshes.TERRAIN_MAX_TRIANGLES
+    assert stride > 1 and view_meshes.decimation_stride(t.rows, t.cols) == stride
     # The smallest stride within the bound: one less exceeds it.
-    coarser = view3d._kept(t.rows, stride - 1), view3d._kept(t.cols, stride - 1)
-    assert 2 * (coarser[0] - 1) * (coarser[1] - 1) > view3d.TERRAIN_MAX_TRIANGLES
+    coarser = view_meshes._kept(t.rows, stride - 1), view_meshes._kept(t.cols, stride - 1)
+    assert 2 * (coarser[0] - 1) * (coarser[1] - 1) > view_meshes.TERRAIN_MAX_TRIANGLES
     assert (xs[0], xs[-1], ys[0], ys[-1]) == (t.xs[0], t.xs[-1], t.ys[0], t.ys[-1])
     rng = np.random.default_rng(1)
     pts = np.column_stack([rng.uniform(xs[0], xs[-1], 5000), rng.uniform(ys[0], ys[-1], 5000),
@@ -215,22 +215,22 @@ def test_a_2km_world_is_drawn_within_the_bound_and_never_below_its_terrain():
 
 
 def test_flown_paths_keep_at_most_the_bound_and_their_error_peaks():
-    n = 3 * view3d.PATH_MAX_POINTS + 17
+    n = 3 * view_meshes.PATH_MAX_POINTS + 17
     error = np.zeros(n)
     error[1234] = 5.0
-    keep = view3d.decimate_path(np.zeros((n, 3)), error)
-    assert len(keep) <= view3d.PATH_MAX_POINTS
+    keep = view_meshes.decimate_path(np.zeros((n, 3)), error)
+    assert len(keep) <= view_meshes.PATH_MAX_POINTS
     assert keep[0] == 0 and keep[-1] == n - 1 and 1234 in keep
     assert (np.diff(keep) > 0).all()
-    assert len(view3d.decimate_path(np.zeros((10, 3)), np.zeros(10))) == 10
+    assert len(view_meshes.decimate_path(np.zeros((10, 3)), np.zeros(10))) == 10
 
 
 def test_decimation_stride_is_one_for_the_paper_worlds(world):
     t = world.terrain
-    xs, ys, heights, stride = view3d.decimated_terrain(world)
+    xs, ys, heights, stride = view_meshes.decimated_terrain(world)
     assert stride == 1 and heights.shape == (t.rows, t.cols)
     np.testing.assert_array_equal(heights, t.grid)
-    assert view3d.decimated_terrain(pyhhpso.load_scenario(1))[3] == 0  # flat: 2 triangles
+    assert view_meshes.decimated_terrain(pyhhpso.load_scenario(1))[3] == 0  # flat: 2 triangles
 
 
 # --- files and the CLI --------------------------------------------------------------------
