@@ -12,7 +12,8 @@
 //          --budget-ms B (the budget row; 0 = skip it), --why (count why plans are not
 //          strictly successful), --cpu-time (plan times as the process's CPU time, steadier
 //          on a shared machine; budgets stay wall-clock), --plans (one line a plan: its F, CV,
-//          evaluations and the sum of its waypoints in full precision, to diff two builds).
+//          evaluations and the sum of its waypoints in full precision, to diff two builds),
+//          --markdown (the tables as Markdown, for benchmarks/results_page.py).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -101,6 +102,8 @@ void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   else if (key == "feasibility_first") o.feasibility_first = as_bool(v);
   else if (key == "segment_checks") o.segment_checks = as_bool(v);
   else if (key == "repair") o.repair = as_bool(v);
+  else if (key == "refine") o.refine.enabled = as_bool(v);
+  else if (key == "auto_size") o.auto_size = as_bool(v);
   else if (key == "strict_archive") o.strict_archive = as_bool(v);
   else if (key == "feasible_archive") o.feasible_archive = as_bool(v);
   else {
@@ -132,7 +135,7 @@ int main(int argc, char** argv) {
   std::vector<int> scenarios = {1, 2, 3, 4};
   std::vector<std::string> algorithms = algorithm_names();  // HHPSO, its ablations, the baselines
   int seeds = 100, first_seed = 0;
-  bool paper = false, quiet = false, why = false, cpu_time = false, plans = false;
+  bool paper = false, quiet = false, why = false, cpu_time = false, plans = false, markdown = false;
   double budget_ms = 50.0;
   std::vector<std::pair<std::string, std::string>> sets;
   for (int i = 1; i < argc; ++i) {
@@ -163,6 +166,8 @@ int main(int argc, char** argv) {
       cpu_time = true;
     } else if (a == "--plans") {
       plans = true;
+    } else if (a == "--markdown") {
+      markdown = true;
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "--set") {
@@ -178,12 +183,21 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // The columns' header (a Markdown table's header and rule with --markdown).
+  const auto header = [&] {
+    if (markdown)
+      std::printf(
+          "| scenario | algorithm | SR %% | strict %% | fitness | CV | median ms | p90 ms | evals |\n"
+          "|---|---|---|---|---|---|---|---|---|\n");
+    else
+      std::printf("%-4s %-14s %6s %7s %16s %16s %9s %9s %7s\n", "scn", "algorithm", "SR%", "strict%", "fitness", "CV",
+                  "med ms", "p90 ms", "evals");
+  };
   if (!quiet) {
     std::printf("config: %s", paper ? "paper-exact" : "defaults");
     for (auto& [k, v] : sets) std::printf(" %s=%s", k.c_str(), v.c_str());
-    std::printf(", seeds %d..%d\n", first_seed, first_seed + seeds - 1);
-    std::printf("%-4s %-14s %6s %7s %16s %16s %9s %9s %7s\n", "scn", "algorithm", "SR%", "strict%", "fitness", "CV",
-                "med ms", "p90 ms", "evals");
+    std::printf(", seeds %d..%d%s\n", first_seed, first_seed + seeds - 1, markdown ? "\n" : "");
+    header();
   }
   auto run = [&](int sc, const std::string& alg, double budget) {
     const Scenario scenario = generate_scenario(paper_scenario_options(sc));
@@ -222,9 +236,10 @@ int main(int argc, char** argv) {
         evals += r.evaluations;
       }
       const Stats f = stats(fit), c = stats(cv);
-      std::printf("%-4d %-14s %6.1f %7.1f %7.3f ± %-6.3f %7.3f ± %-6.3f %9.2f %9.2f %7ld", sc, alg.c_str(),
-                  100.0 * ok / seeds, 100.0 * strict / seeds, f.mean, f.sd, c.mean, c.sd, quantile(ms, 0.5),
-                  quantile(ms, 0.9), evals / seeds);
+      std::printf(markdown ? "| %d | %s | %.1f | %.1f | %.3f ± %.3f | %.3f ± %.3f | %.2f | %.2f | %ld |"
+                           : "%-4d %-14s %6.1f %7.1f %7.3f ± %-6.3f %7.3f ± %-6.3f %9.2f %9.2f %7ld",
+                  sc, alg.c_str(), 100.0 * ok / seeds, 100.0 * strict / seeds, f.mean, f.sd, c.mean, c.sd,
+                  quantile(ms, 0.5), quantile(ms, 0.9), evals / seeds);
       if (why)
         std::printf(
             "   not strict: cv>0 %d (g1 %d g2 %d g3 %d g4 %d h1 %d), segment in nfz %d, "
@@ -237,7 +252,10 @@ int main(int argc, char** argv) {
   for (int sc : scenarios)
     for (const std::string& alg : algorithms) run(sc, alg, 0.0);
   if (budget_ms > 0 && sets.empty() && !paper) {
-    if (!quiet) std::printf("with a time budget of %g ms:\n", budget_ms);
+    if (!quiet) {
+      std::printf(markdown ? "\nWith a time budget of %g ms:\n\n" : "with a time budget of %g ms:\n", budget_ms);
+      if (markdown) header();
+    }
     run(4, "hhpso", budget_ms);
   }
   return 0;
