@@ -84,6 +84,10 @@ nav:
       # Written by benchmarks/results_page.py from what a benchmark prints, never by hand.
       - "Generated: the paper's comparison": results/paper-comparison.md
       - "Generated: optimality": results/optimality.md
+      - "Generated: the planner at its defaults": results/planner-defaults.md
+      - "Generated: the defaults without the refinement": results/planner-unrefined.md
+      - "Generated: the paper-exact configuration": results/planner-paper.md
+      - "Generated: paper-exact with the velocity clamp": results/planner-paper-clamped.md
   - Reliability:
       - The planning side: reliability-planning.md
       - The flight side: reliability.md
