@@ -1,6 +1,8 @@
 #include "ode_world.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -86,7 +88,16 @@ std::shared_ptr<Mesh> shared_terrain(std::unique_ptr<Mesh> mesh) {
 using sim_detail::collision_lock;
 using sim_detail::Mesh;
 
-Simulator::World::World(const Scenario& scenario, const VehicleBody& body_params, double scale) {
+namespace {
+
+// How much nearer than the sphere's radius (a fraction of it) a geom counts as near: room
+// for the colliders' own tolerances, so that a contact test skipped is one that finds nothing.
+constexpr double kNearMargin = 0.01;
+
+}  // namespace
+
+Simulator::World::World(const Scenario& scenario, const VehicleBody& body_params, double scale)
+    : terrain_(scenario.terrain), scale_(scale), radius_(body_params.collision_radius) {
   World& w = *this;
   const auto lock = collision_lock();  // the trimeshes are built below
   w.world = dWorldCreate();
@@ -95,31 +106,8 @@ Simulator::World::World(const Scenario& scenario, const VehicleBody& body_params
   dWorldSetGravity(w.world, 0, 0, -Controller::kGravity);
   w.space = dSimpleSpaceCreate(nullptr);
 
-  // The terrain: the height grid as triangles split along the same diagonal as
-  // Terrain::height, or a plane when flat.
-  const Terrain& terrain = scenario.terrain;
-  if (terrain.is_flat()) {
-    w.name(dCreatePlane(w.space, 0, 0, 1, 0), "terrain");
-  } else {
-    auto mesh = std::make_unique<Mesh>();
-    const Eigen::MatrixXd& g = terrain.grid();
-    for (Eigen::Index k = 0; k < g.rows(); ++k)
-      for (Eigen::Index l = 0; l < g.cols(); ++l)
-        mesh->add(scale * (terrain.x0() + l * terrain.spacing()), scale * (terrain.y0() + k * terrain.spacing()),
-                  scale * g(k, l));
-    const int cols = static_cast<int>(g.cols());
-    for (int k = 0; k + 1 < g.rows(); ++k)
-      for (int l = 0; l + 1 < cols; ++l) {
-        const int a = k * cols + l, b = a + 1, c = a + cols + 1, d = a + cols;
-        mesh->triangle(a, b, c);
-        mesh->triangle(a, c, d);
-      }
-    std::shared_ptr<Mesh> shared = shared_terrain(std::move(mesh));
-    w.name(shared->geom(w.space), "terrain");
-    w.meshes.push_back(std::move(shared));
-  }
-
   // The zones, their (often "unbounded") height range cut to just around the world.
+  const Terrain& terrain = scenario.terrain;
   const double world_low = terrain.min_height() - 10.0;
   const double world_high = std::max(scenario.bounds.z_max, terrain.max_height()) + 100.0;
   for (std::size_t i = 0; i < scenario.no_fly_zones.size(); ++i) {
@@ -155,7 +143,12 @@ Simulator::World::World(const Scenario& scenario, const VehicleBody& body_params
       w.meshes.push_back(std::move(mesh));
     }
     w.name(g, "no-fly zone " + std::to_string(i));
+    std::array<double, 6> box;
+    dGeomGetAABB(g, box.data());
+    zone_boxes_.push_back(box);
   }
+  // The flat terrain's plane (the grid's trimesh waits for terrain_geom()).
+  if (terrain.is_flat()) terrain_geom_ = dCreatePlane(nullptr, 0, 0, 1, 0);
 
   // The body: mass and diagonal inertia at its centre, a sphere that collides.
   w.body = dBodyCreate(w.world);
@@ -174,8 +167,10 @@ Simulator::World::~World() {
   const auto lock = collision_lock();
   if (body_geom) dGeomDestroy(body_geom);
   if (probe) dGeomDestroy(probe);
+  if (terrain_geom_) dGeomDestroy(terrain_geom_);
   if (space) dSpaceDestroy(space);  // destroys its geoms (cleanup mode on)
   meshes.clear();
+  terrain_mesh_.reset();
   if (world) dWorldDestroy(world);
   if (threading) dThreadingFreeImplementation(threading);
 }
@@ -185,23 +180,82 @@ void Simulator::World::name(dGeomID g, const std::string& what) {
   dGeomSetData(g, reinterpret_cast<void*>(static_cast<std::intptr_t>(names.size() - 1)));
 }
 
+dGeomID Simulator::World::terrain_geom() const {
+  // Called with the collision lock held (from contact()). The height grid as triangles split
+  // along the same diagonal as Terrain::height.
+  if (terrain_geom_) return terrain_geom_;
+  const double scale = scale_;
+  auto mesh = std::make_unique<Mesh>();
+  const Eigen::MatrixXd& g = terrain_.grid();
+  for (Eigen::Index k = 0; k < g.rows(); ++k)
+    for (Eigen::Index l = 0; l < g.cols(); ++l)
+      mesh->add(scale * (terrain_.x0() + l * terrain_.spacing()), scale * (terrain_.y0() + k * terrain_.spacing()),
+                scale * g(k, l));
+  const int cols = static_cast<int>(g.cols());
+  for (int k = 0; k + 1 < g.rows(); ++k)
+    for (int l = 0; l + 1 < cols; ++l) {
+      const int a = k * cols + l, b = a + 1, c = a + cols + 1, d = a + cols;
+      mesh->triangle(a, b, c);
+      mesh->triangle(a, c, d);
+    }
+  terrain_mesh_ = sim_detail::shared_terrain(std::move(mesh));
+  terrain_geom_ = terrain_mesh_->geom(nullptr);
+  return terrain_geom_;
+}
+
+bool Simulator::World::terrain_near(const Vector3& at) const {
+  // Scenario metres. The grid's surface is linear on each triangle, so no point of it under
+  // the sphere's footprint (its square, widened by the margin) is above the highest grid
+  // height over the cells that square touches; off the grid there is no mesh to touch.
+  const double reach = (1.0 + kNearMargin) * radius_ / scale_;
+  const double x = at.x() / scale_, y = at.y() / scale_, z = at.z() / scale_;
+  if (terrain_.is_flat()) return z - reach <= 0.0;
+  const Eigen::MatrixXd& g = terrain_.grid();
+  const double h = terrain_.spacing();
+  const double l0 = std::floor((x - reach - terrain_.x0()) / h), l1 = std::ceil((x + reach - terrain_.x0()) / h);
+  const double k0 = std::floor((y - reach - terrain_.y0()) / h), k1 = std::ceil((y + reach - terrain_.y0()) / h);
+  const double last_col = static_cast<double>(g.cols() - 1), last_row = static_cast<double>(g.rows() - 1);
+  if (!(l1 >= 0 && k1 >= 0 && l0 <= last_col && k0 <= last_row)) return false;  // also NaN: nothing near
+  const auto c0 = static_cast<Eigen::Index>(std::max(l0, 0.0)), c1 = static_cast<Eigen::Index>(std::min(l1, last_col));
+  const auto r0 = static_cast<Eigen::Index>(std::max(k0, 0.0)), r1 = static_cast<Eigen::Index>(std::min(k1, last_row));
+  const double highest = g.block(r0, c0, r1 - r0 + 1, c1 - c0 + 1).maxCoeff();
+  return z - reach <= highest;
+}
+
+bool Simulator::World::zone_near(const Vector3& at) const {
+  const double reach = (1.0 + kNearMargin) * radius_;
+  for (const auto& b : zone_boxes_)
+    if (at.x() + reach >= b[0] && at.x() - reach <= b[1] && at.y() + reach >= b[2] && at.y() - reach <= b[3] &&
+        at.z() + reach >= b[4] && at.z() - reach <= b[5])
+      return true;
+  return false;
+}
+
 std::string Simulator::World::contact(const Vector3& at) const {
+  // The zones first, then the terrain: the order of the one space that held them all
+  // (ODE's simple space tries its geoms newest first, and the terrain was the first added).
+  const bool zones = zone_near(at), ground = terrain_near(at);
+  if (!zones && !ground) return {};
   struct Probe {
     const World* world;
     std::string hit;
   } found{this, {}};
   const auto lock = collision_lock();
   dGeomSetPosition(probe, at.x(), at.y(), at.z());
-  dSpaceCollide2(probe, reinterpret_cast<dGeomID>(space), &found, [](void* data, dGeomID a, dGeomID b) {
-    auto* p = static_cast<Probe*>(data);
-    if (!p->hit.empty()) return;
-    dContactGeom c;
-    if (dCollide(a, b, 1, &c, sizeof(dContactGeom)) > 0) {
-      dGeomID other = a == p->world->probe ? b : a;
-      p->hit = p->world->names[static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(dGeomGetData(other)))];
-    }
-  });
-  return found.hit;
+  if (zones)
+    dSpaceCollide2(probe, reinterpret_cast<dGeomID>(space), &found, [](void* data, dGeomID a, dGeomID b) {
+      auto* p = static_cast<Probe*>(data);
+      if (!p->hit.empty()) return;
+      dContactGeom c;
+      if (dCollide(a, b, 1, &c, sizeof(dContactGeom)) > 0) {
+        dGeomID other = a == p->world->probe ? b : a;
+        p->hit = p->world->names[static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(dGeomGetData(other)))];
+      }
+    });
+  if (!found.hit.empty() || !ground) return found.hit;
+  dContactGeom c;
+  if (dCollide(probe, terrain_geom(), 1, &c, sizeof(dContactGeom)) > 0) return "terrain";
+  return {};
 }
 
 }  // namespace hhpso

@@ -302,9 +302,8 @@ FlightReport Simulator::run(const Reference& reference, double duration, const V
   };
   double t = 0.0;
   BodyState s = state();
-  for (long k = 0;; ++k) {
+  for (long k = 0;; ++k) {  // s: the state at t (after the previous step and its hook)
     t = k * dt;
-    s = state();
     if (options_.cancel && options_.cancel->cancelled()) throw Cancelled();
     if (!s.position.allFinite() || !s.velocity.allFinite() || !s.rotation.allFinite() || !s.body_rates.allFinite()) {
       end_with(FlightReport::Outcome::Diverged, t, s.position, "non-finite state");
