@@ -219,4 +219,41 @@ void BSpline::derivatives(const double* control, double u, int order, double* ou
     }
 }
 
+Points BSpline::tangent_control(const Points& control) const {
+  if (control.rows() != control_points())
+    throw InvalidInput("control points must have " + std::to_string(control_points()) + " rows, got " +
+                       std::to_string(control.rows()));
+  constexpr int p = kDegree;
+  const int m = control_points() - 1;
+  Points q(m, 3);
+  for (int i = 0; i < m; ++i)
+    q.row(i) = p / (knots_[i + p + 1] - knots_[i + 1]) * (control.row(i + 1) - control.row(i));
+  return q;
+}
+
+void BSpline::tangent(const double* tangent_control, double u, double* out) const {
+  constexpr int p = kDegree;
+  const int m = control_points() - 1;
+  u = std::clamp(u, 0.0, 1.0);
+  const double* const knots = knots_.data();
+  const int span = static_cast<int>(std::upper_bound(knots + p + 1, knots + m + 1, u) - knots) - 1;
+  // The degree-2 basis functions N_{span−2..span, 2} on the span (The NURBS Book, A2.2),
+  // which weigh Q_{span−3..span−1}.
+  double n[3], left[3], right[3];
+  n[0] = 1.0;
+  for (int j = 1; j <= 2; ++j) {
+    left[j] = u - knots[span + 1 - j];
+    right[j] = knots[span + j] - u;
+    double saved = 0.0;
+    for (int r = 0; r < j; ++r) {
+      const double temp = n[r] / (right[r + 1] + left[j - r]);
+      n[r] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
+    }
+    n[j] = saved;
+  }
+  const double* q = tangent_control + 3 * (span - p);
+  for (int d = 0; d < 3; ++d) out[d] = n[0] * q[d] + n[1] * q[3 + d] + n[2] * q[6 + d];
+}
+
 }  // namespace hhpso

@@ -85,6 +85,7 @@ Trajectory::Trajectory(const Points& control_points, const VehicleProfile& vehic
   if (timing.total_acceleration_cap && !smooth)
     throw InvalidInput("the total acceleration cap needs the smooth profile");
 
+  tangent_ = spline_.tangent_control(control_);
   const int n = grid_intervals;
   const double du = 1.0 / n;
   params_.resize(n + 1);
@@ -208,8 +209,14 @@ Trajectory::LimitFactors Trajectory::limit_factors() const {
 double Trajectory::arc_length(int node, double u) const {
   const double a = params_[node], half = 0.5 * (u - a), mid = a + half;
   double sum = 0.0;
-  for (int i = 0; i < 5; ++i) sum += kGaussW[i] * derivs(spline_, control_, mid + half * kGaussX[i], 1).r1.norm();
+  for (int i = 0; i < 5; ++i) sum += kGaussW[i] * rate(mid + half * kGaussX[i]);
   return sum * half;
+}
+
+double Trajectory::rate(double u) const {
+  double r1[3];
+  spline_.tangent(tangent_.data(), u, r1);
+  return std::sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]);
 }
 
 Trajectory::Interval Trajectory::interval_at(double t) const {
@@ -252,7 +259,7 @@ double Trajectory::parameter_at_arc(int k, double s) const {
   double u = std::clamp(u0 + 2.0 * x / (g0 + root), u0, u1);
   for (int iter = 0; iter < 6; ++iter) {
     const double f = arc_[k] + arc_length(k, u) - s;
-    const double g = derivs(spline_, control_, u, 1).r1.norm();
+    const double g = rate(u);
     const double next = std::clamp(u - f / g, u0, u1);
     const bool done = std::abs(next - u) < 1e-10;
     u = next;

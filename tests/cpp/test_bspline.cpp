@@ -227,6 +227,31 @@ TEST(BSpline, DerivativesAtAnyParameter) {
   EXPECT_THROW(sp.derivatives(Points::Zero(5, 3), 0.5, 1), InvalidInput);
 }
 
+TEST(BSpline, TangentIsTheFirstDerivative) {
+  // The degree-2 curve of the differenced control points is r'(u) (to rounding), at every
+  // parameter, the knots and both ends included.
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> coord(-50, 50);
+  for (int count : {4, 6, 9, 40}) {
+    const BSpline sp(count, 2);
+    Points P(count, 3);
+    for (int j = 0; j < count; ++j) P.row(j) = Eigen::RowVector3d(coord(gen), coord(gen), coord(gen));
+    const Points q = sp.tangent_control(P);
+    ASSERT_EQ(q.rows(), count - 1);
+    const auto u = clamped_knots(count);
+    std::vector<double> ts = {0.0, 0.013, 0.21, 0.5, 0.61803, 0.9, 0.999, 1.0};
+    for (double knot : u) ts.push_back(knot);
+    for (double t : ts) {
+      double r1[3];
+      sp.tangent(q.data(), t, r1);
+      const Eigen::RowVector3d want = sp.derivatives(P, t, 1).row(1);
+      EXPECT_LT((Eigen::RowVector3d(r1[0], r1[1], r1[2]) - want).norm(), 1e-12 * (1 + want.norm()))
+          << "count " << count << " t " << t;
+    }
+  }
+  EXPECT_THROW(BSpline(6, 2).tangent_control(Points::Zero(5, 3)), InvalidInput);
+}
+
 TEST(BSpline, SampledAtIOverNMinusOneWithSAndTIncluded) {
   // hhpso samples t_i = i / (n − 1), i = 0..n−1, so w_0 = S and w_{n−1} = T are waypoints
   // (docs/model.md, eq. 4). The paper prints t = i / (n + 1), i = 1..n, which leaves both

@@ -39,6 +39,15 @@ class BSpline {
   /// Allocation-free form: writes (order + 1) × 3 row-major values to `out`.
   void derivatives(const double* control, double u, int order, double* out) const;
 
+  /// The control points of the curve's first derivative, a degree-2 B-spline on the same
+  /// knots (The NURBS Book, eq. 3.8): Q_i = p (P_{i+1} − P_i) / (t_{i+p+1} − t_{i+1}), m rows.
+  Points tangent_control(const Points& control) const;
+  /// The first derivative alone at u (clamped to [0, 1]) from tangent_control(): the value
+  /// of derivatives(…, 1)'s second row to rounding, at a fraction of its cost (three basis
+  /// functions of degree 2 instead of the cubic's with their derivatives): what arc-length
+  /// quadratures evaluate. Writes 3 values to `out`.
+  void tangent(const double* tangent_control, double u, double* out) const;
+
   /// The same curve with twice the spans: Boehm's knot insertion of the middle of every
   /// knot span. A clamped uniform polygon of m + 1 control points becomes the clamped
   /// uniform polygon of 2m − 1 (the spans m − 2 → 2(m − 2)), whose curve is this one exactly

@@ -141,6 +141,7 @@ class Trajectory {
   Target target(double t) const;
   double parameter_at_arc(int node, double s) const;  // u for arc length s in the node's interval
   double arc_length(int node, double u) const;        // s(u) for u in the node's interval
+  double rate(double u) const;                        // |dr/du| at u, from the tangent's control points
   LimitFactors limit_factors() const;
   void time_smooth();  // trajectory_smooth.cpp
   void set_times();    // node times from the node speeds
@@ -149,6 +150,7 @@ class Trajectory {
   double scale_;
   TrajectoryTiming timing_;
   Points control_;
+  Points tangent_;  // the control points of dr/du (BSpline::tangent_control)
   BSpline spline_;
   Eigen::VectorXd params_, arc_, speed_sq_, times_, node_yaw_;
   Eigen::VectorXd node_rate_;             // |dr/du| at the nodes: where parameter_at_arc starts Newton
