@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
 """Plan and fly: over seeds on each built-in scenario, plan with HHPSO for each vehicle
-profile (as `hhpso fly` does: the no-fly zones inflated by the vehicle's collision radius,
-unless --zone-margin says otherwise), fly the plan on the ODE-simulated quadrotor with the
-profile's controller, and print crashes, no-fly-zone intrusions of the flown path,
-tracking error (RMS and max, vehicle metres), the radar and missile exposure of the flown
-path against the plan's, and the simulation speed (simulated time / wall time, and / CPU
-time of this process, one core, 1 ms step).
+profile (as `hhpso fly` does: for a vehicle of its body's collision radius over its scale,
+or the scenario's own radius where that is larger, kept exactly from every no-fly zone and
+the terrain), fly the plan on the ODE-simulated quadrotor with the profile's controller,
+and print crashes, no-fly-zone intrusions of the flown path, tracking error (RMS and max,
+vehicle metres), the radar and missile exposure of the flown path against the plan's, the
+duration of the smooth (jerk-limited) profile over the time-optimal one flown
+(`smooth/opt`, the mean ratio), and the simulation speed (simulated time / wall time of the
+whole `simulate` call, and / CPU time of this process, one core, 1 ms step).
 
     .venv/bin/python benchmarks/fly_plans.py                 # seeds 0-99
     .venv/bin/python benchmarks/fly_plans.py --seeds 10 --json
-    .venv/bin/python benchmarks/fly_plans.py --zone-margin 0 --controller se3
+    .venv/bin/python benchmarks/fly_plans.py --collision-radius 0 --controller se3
     .venv/bin/python benchmarks/fly_plans.py --seeds 10 --poly   # and the exported CSVs
 
 With --poly each plan is also exported as `hhpso export --format crazyflie` would (the
@@ -61,9 +63,11 @@ def main() -> None:
     ap.add_argument("--scenarios", default="1,2,3,4", help="built-in scenarios [1,2,3,4]")
     ap.add_argument("--vehicles", default="generic,crazyflie")
     ap.add_argument("--step", type=float, default=0.001)
-    ap.add_argument("--zone-margin", default="vehicle",
-                    help="no-fly-zone margin of the plans: 'vehicle' (collision radius / "
-                         "scale) or scenario metres [vehicle]")
+    ap.add_argument("--collision-radius", default="vehicle",
+                    help="the radius the plans keep from zones and terrain, as `hhpso fly "
+                         "--collision-radius`: 'vehicle' (the body's collision radius / scale) "
+                         "or scenario metres (0: the scenario's own, to see what a plan for a "
+                         "point costs) [vehicle]")
     ap.add_argument("--controller", default=None, choices=sim.CONTROLLERS,
                     help="controller [the profile's]")
     ap.add_argument("--poly", action="store_true",
@@ -73,23 +77,29 @@ def main() -> None:
     if args.seeds < 1:
         ap.error("--seeds must be >= 1")
     vehicles = args.vehicles.split(",")
-    margins = {v: (sim.nfz_margin(v) if args.zone_margin == "vehicle" else float(args.zone_margin))
-               for v in vehicles}
+    try:
+        margins = {v: (sim.nfz_margin(v) if args.collision_radius == "vehicle"
+                       else float(args.collision_radius)) for v in vehicles}
+    except ValueError:
+        ap.error(f"--collision-radius must be 'vehicle' or metres >= 0, got {args.collision_radius!r}")
+    if not all(0 <= m < float("inf") for m in margins.values()):
+        ap.error(f"--collision-radius must be 'vehicle' or metres >= 0, got {args.collision_radius!r}")
     rows = []
     for name in args.scenarios.split(","):
         scenario = pyhhpso.load_scenario(name)
         for seed in range(args.seeds):
             for vehicle in vehicles:
-                plan_options = {}
-                if margins[vehicle] > 0:
-                    plan_options["margins"] = sim.flight_margins(margins[vehicle])
-                result = pyhhpso.plan(scenario, "hhpso", seed, **plan_options)
+                world = pyhhpso.load_scenario(name)  # the plan's radius, as `hhpso fly` sets it
+                radius = max(margins[vehicle], world.limits.collision_radius)
+                world.limits.collision_radius = radius
+                result = pyhhpso.plan(world, "hhpso", seed)
                 start, start_cpu = time.perf_counter(), time.process_time()
                 flight = sim.simulate(result, scenario, vehicle, step=args.step,
                                       history_rate=100.0, controller=args.controller)
                 wall = time.perf_counter() - start
                 cpu = time.process_time() - start_cpu
                 r = flight.report
+                smooth = pyhhpso.make_trajectory(result, vehicle, profile="smooth")
                 rows.append({"scenario": scenario.name, "seed": seed, "vehicle": vehicle,
                              "plan_success": bool(result.success),
                              "plan_strict_success": bool(result.strict_success),
@@ -99,7 +109,8 @@ def main() -> None:
                              "reached": r["reached_goal"], "flight_time": r["flight_time_s"],
                              "min_clearance": r["min_clearance_scenario_m"],
                              "saturation": r["saturation_time_s"], "wall": wall, "cpu": cpu,
-                             "controller": r["controller"], "zone_margin": margins[vehicle],
+                             "controller": r["controller"], "collision_radius": radius,
+                             "smooth_ratio": smooth.duration / flight.trajectory.duration,
                              "plan_f3": r["plan_f3_radar"], "plan_f4": r["plan_f4_missile"],
                              "flown_f3": r["flown_f3_radar"], "flown_f4": r["flown_f4_missile"]})
                 if args.poly:
@@ -114,7 +125,7 @@ def main() -> None:
             done = [r for r in sel if r["flown_f3"] is not None]
             summary.append({
                 "scenario": scenario_name, "vehicle": vehicle, "flights": len(sel),
-                "controller": sel[0]["controller"], "zone_margin": margins[vehicle],
+                "controller": sel[0]["controller"], "collision_radius": margins[vehicle],
                 "plans_strict": sum(r["plan_strict_success"] for r in sel),
                 "plan_f3_mean": float(np.mean([r["plan_f3"] for r in sel])),
                 "flown_f3_mean": float(np.mean([r["flown_f3"] for r in done])) if done else None,
@@ -131,6 +142,8 @@ def main() -> None:
                 "over_rms_target": int((rms > rms_t).sum()),
                 "over_max_target": int((worst > max_t).sum()),
                 "min_clearance": float(min(r["min_clearance"] for r in sel)),
+                "smooth_ratio_mean": float(np.mean([r["smooth_ratio"] for r in sel])),
+                "smooth_ratio_max": float(max(r["smooth_ratio"] for r in sel)),
                 **(poly_summary(sel) if args.poly else {}),
                 "speedup": float(sum(r["flight_time"] for r in sel) / sum(r["wall"] for r in sel)),
                 # CPU time: the speed on one free core, whatever else the machine runs.
@@ -140,12 +153,12 @@ def main() -> None:
     if args.json:
         print(json.dumps({"summary": summary, "flights": rows}, indent=2))
         return
-    print(f"seeds 0..{args.seeds - 1}, step {args.step * 1e3:g} ms, zone margins "
+    print(f"seeds 0..{args.seeds - 1}, step {args.step * 1e3:g} ms, collision radii "
           + ", ".join(f"{v} {m:g} m" for v, m in margins.items()))
     print(f"{'scenario':10} {'vehicle':10} {'ctrl':9} {'n':>4} {'strict':>6} {'crash':>5} "
           f"{'div':>4} {'intr':>5} {'reach':>5} {'RMS mean':>9} {'RMS max':>9} {'max mean':>9} "
           f"{'max max':>9} {'>RMS':>5} {'>max':>5} {'clear':>6} {'f3 plan':>8} {'flown':>8} "
-          f"{'f4 plan':>8} {'flown':>8} {'speed':>7} {'cpu':>7}")
+          f"{'f4 plan':>8} {'flown':>8} {'smooth/opt':>10} {'speed':>7} {'cpu':>7}")
     fmt = lambda v: f"{v:8.4f}" if v is not None else f"{'n/a':>8}"  # noqa: E731
     for s in summary:
         print(f"{s['scenario']:10} {s['vehicle']:10} {s['controller']:9} {s['flights']:4d} "
@@ -155,7 +168,7 @@ def main() -> None:
               f"{s['max_max']:9.4f} {s['over_rms_target']:5d} {s['over_max_target']:5d} "
               f"{s['min_clearance']:6.2f} {fmt(s['plan_f3_mean'])} {fmt(s['flown_f3_mean'])} "
               f"{fmt(s['plan_f4_mean'])} {fmt(s['flown_f4_mean'])} "
-              f"{s['speedup']:6.0f}x {s['speedup_cpu']:6.0f}x")
+              f"{s['smooth_ratio_mean']:10.4f} {s['speedup']:6.0f}x {s['speedup_cpu']:6.0f}x")
     if args.poly:
         print("exported Crazyflie files flown (peaks: the file's over the vehicle's limit)")
         print(f"{'scenario':10} {'vehicle':10} {'crash':>5} {'intr':>5} {'RMS mean':>9} "
