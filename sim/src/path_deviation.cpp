@@ -24,32 +24,41 @@ double segment_distance_sq(const Vector3& p, const Vector3& a, const Vector3& b)
 
 PathDeviation path_deviation(const Points& points, const Points& path) {
   if (path.rows() == 0) throw InvalidInput("path_deviation needs a path of at least one point, got none");
-  // The path's segments in chunks, each in a bounding sphere: a chunk is searched only when
-  // its sphere comes closer than the best distance so far (each point starting from the
-  // chunk that held the previous point's nearest, as a flight moves along its path): the
-  // exact nearest distance at a fraction of the cost of every segment.
-  constexpr Eigen::Index kChunk = 32;
+  // The path's segments in chunks, each in a bounding sphere, and the chunks in groups, each
+  // in a sphere too: a group, then a chunk, is searched only when its sphere comes closer
+  // than the best distance so far (each point starting from the chunk that held the
+  // previous point's nearest, as a flight moves along its path): the exact nearest
+  // distance at a fraction of the cost of every segment (or every chunk).
+  constexpr Eigen::Index kChunk = 32, kGroup = 8;
   const Eigen::Index segments = std::max<Eigen::Index>(1, path.rows() - 1);
-  const Eigen::Index chunks = (segments + kChunk - 1) / kChunk;
-  std::vector<Vector3> centre(chunks);
-  std::vector<double> radius(chunks);
+  const Eigen::Index chunks = (segments + kChunk - 1) / kChunk, groups = (chunks + kGroup - 1) / kGroup;
   auto vertex = [&](Eigen::Index k) -> Vector3 { return path.row(std::min(k, path.rows() - 1)).transpose(); };
-  for (Eigen::Index c = 0; c < chunks; ++c) {
-    const Eigen::Index first = c * kChunk, last = std::min(segments, first + kChunk);  // vertices first..last
+  // The sphere about the box of vertices first..last.
+  auto sphere = [&](Eigen::Index first, Eigen::Index last, Vector3& centre, double& radius) {
     Vector3 lo = vertex(first), hi = lo;
     for (Eigen::Index k = first; k <= last; ++k) {
       lo = lo.cwiseMin(vertex(k));
       hi = hi.cwiseMax(vertex(k));
     }
-    centre[c] = 0.5 * (lo + hi);
-    double r = 0.0;
-    for (Eigen::Index k = first; k <= last; ++k) r = std::max(r, (vertex(k) - centre[c]).norm());
-    radius[c] = r;
-  }
+    centre = 0.5 * (lo + hi);
+    radius = 0.0;
+    for (Eigen::Index k = first; k <= last; ++k) radius = std::max(radius, (vertex(k) - centre).norm());
+  };
+  std::vector<Vector3> centre(chunks), group_centre(groups);
+  std::vector<double> radius(chunks), group_radius(groups);
+  for (Eigen::Index c = 0; c < chunks; ++c)
+    sphere(c * kChunk, std::min(segments, c * kChunk + kChunk), centre[c], radius[c]);  // vertices first..last
+  for (Eigen::Index q = 0; q < groups; ++q)
+    sphere(q * kGroup * kChunk, std::min(segments, (q + 1) * kGroup * kChunk), group_centre[q], group_radius[q]);
   auto chunk_distance_sq = [&](const Vector3& p, Eigen::Index c, double best) {
     const Eigen::Index first = c * kChunk, last = std::min(segments, first + kChunk);
     for (Eigen::Index k = first; k < last; ++k) best = std::min(best, segment_distance_sq(p, vertex(k), vertex(k + 1)));
     return best;
+  };
+  // Whether a sphere may hold a point nearer to p than sqrt(best).
+  auto may_hold = [](const Vector3& p, const Vector3& c, double r, double best) {
+    const double reach = std::max(0.0, (p - c).norm() - r);
+    return reach * reach < best;
   };
   PathDeviation out;
   double sum_sq = 0.0;
@@ -59,15 +68,19 @@ PathDeviation path_deviation(const Points& points, const Points& path) {
     const Vector3 p = points.row(i).transpose();
     if (!p.allFinite()) continue;
     double best = chunk_distance_sq(p, warm, std::numeric_limits<double>::infinity());
-    for (Eigen::Index c = 0; c < chunks; ++c) {
-      const double reach = std::max(0.0, (p - centre[c]).norm() - radius[c]);
-      if (c == warm || reach * reach >= best) continue;
-      const double d = chunk_distance_sq(p, c, best);
-      if (d < best) {
-        best = d;
-        warm = c;
+    Eigen::Index nearest = warm;
+    for (Eigen::Index q = 0; q < groups; ++q) {
+      if (!may_hold(p, group_centre[q], group_radius[q], best)) continue;
+      for (Eigen::Index c = q * kGroup; c < std::min(chunks, (q + 1) * kGroup); ++c) {
+        if (c == warm || !may_hold(p, centre[c], radius[c], best)) continue;
+        const double d = chunk_distance_sq(p, c, best);
+        if (d < best) {
+          best = d;
+          nearest = c;
+        }
       }
     }
+    warm = nearest;
     out.max = std::max(out.max, std::sqrt(best));
     sum_sq += best;
     ++counted;
