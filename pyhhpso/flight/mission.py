@@ -31,7 +31,6 @@ the mission depend on the machine; a given L keeps it a function of the seed alo
 
 from __future__ import annotations
 
-import io as _io
 import math
 import time
 from dataclasses import dataclass, field
@@ -40,10 +39,12 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from ..io.files import PathLike, parse_number, write_text_atomic
+from ..io.files import parse_number
 from ..planner import plan
 from ..scenarios import ScenarioLike, load_scenario
 from ..trajectory import VehicleLike, load_vehicle, make_trajectory, path_speed_at_start
+from .checkpoints import as_checkpoints, check_checkpoints, checkpoint_label, parse_checkpoints
+from .mission_outputs import plot_mission, save_mission_plot, write_mission_csv
 from .sim import HAVE_SIM
 from .sim import nfz_margin as vehicle_nfz_margin
 
@@ -77,97 +78,6 @@ def check_latency(latency) -> float | str:
             not (math.isfinite(latency) and latency >= 0):
         raise ValueError(f"latency must be seconds >= 0 (finite) or 'measured', got {latency!r}")
     return float(latency)
-
-
-def checkpoint_label(index: int) -> str:
-    """A, B, ..., Z, then P27, P28, ... (the paper names its checkpoints A to D)."""
-    return chr(ord("A") + index) if index < 26 else f"P{index + 1}"
-
-
-def parse_checkpoints(text: str) -> np.ndarray:
-    """``"x,y,z; x,y,z; ..."`` as a (k, 3) float array; ValueError naming the bad item."""
-    items = [item.strip() for item in str(text).split(";")]
-    items = [item for item in items if item]
-    if not items:
-        raise ValueError(f"checkpoints must be x,y,z;x,y,z;... (at least one), got {text!r}")
-    points = []
-    for k, item in enumerate(items):
-        try:
-            values = [parse_number(p) for p in item.split(",")]
-        except ValueError:
-            values = []
-        if len(values) != 3:
-            raise ValueError(f"checkpoint {checkpoint_label(k)} must be x,y,z (three finite "
-                             f"numbers), got {item!r}")
-        points.append(values)
-    return np.asarray(points, dtype=np.float64)
-
-
-def _as_checkpoints(checkpoints) -> np.ndarray:
-    if isinstance(checkpoints, str):
-        return parse_checkpoints(checkpoints)
-    try:
-        array = np.asarray(checkpoints, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError("checkpoints must be a (k, 3) array of numbers or the text "
-                         "x,y,z;x,y,z;...") from None
-    if array.ndim != 2 or array.shape[1] != 3 or array.shape[0] < 1:
-        raise ValueError(f"checkpoints must be a (k, 3) array with k >= 1, got shape "
-                         f"{array.shape}")
-    for k, p in enumerate(array):
-        if not np.all(np.isfinite(p)):
-            raise ValueError(f"checkpoint {checkpoint_label(k)} must be finite, got {list(p)}")
-    return array
-
-
-def check_checkpoints(scenario: _core.Scenario, checkpoints: np.ndarray,
-                      capture_radius: float, clearance: float = 0.0,
-                      loops: int = 1) -> None:
-    """Raise ValueError naming the first checkpoint that cannot be flown to: outside the map
-    or above its ceiling, below the terrain plus H_safe, inside a no-fly zone or within
-    ``clearance`` (scenario metres) of one, or within two capture radii of the point flown
-    from (the start, the previous checkpoint, the last one when looping), where it would be
-    captured as soon as the leg begins."""
-    b = scenario.bounds
-    zones = scenario.no_fly_zones
-    grown = zones
-    if clearance > 0 and zones:
-        grown = _core.tightened_scenario(
-            scenario, _core.ConstraintMargins(nfz=clearance)).no_fly_zones
-    h_safe = scenario.limits.h_safe
-    for k, p in enumerate(checkpoints):
-        name = f"checkpoint {checkpoint_label(k)} ({p[0]:g}, {p[1]:g}, {p[2]:g})"
-        if not (b.x_min <= p[0] <= b.x_max and b.y_min <= p[1] <= b.y_max):
-            raise ValueError(f"{name} is outside the map [{b.x_min:g}, {b.x_max:g}] x "
-                             f"[{b.y_min:g}, {b.y_max:g}]")
-        if p[2] > b.z_max:
-            raise ValueError(f"{name} is above the map's ceiling z_max {b.z_max:g}")
-        ground = scenario.terrain.height(float(p[0]), float(p[1]))
-        if p[2] < ground + h_safe:
-            raise ValueError(f"{name} is below the terrain plus H_safe ({ground:g} + "
-                             f"{h_safe:g} m there)")
-        for i, (zone, big) in enumerate(zip(zones, grown)):
-            if zone.contains(p):
-                raise ValueError(f"{name} is inside no_fly_zones[{i}]")
-            if big.contains(p):
-                raise ValueError(f"{name} is within {clearance:g} m (the vehicle's clearance) "
-                                 f"of no_fly_zones[{i}]")
-    if loops > 1 and len(checkpoints) == 1:
-        raise ValueError("one checkpoint cannot be looped through: give at least two")
-    # Each point flown to against the one flown from: the start, then the previous
-    # checkpoint; when looping, A is flown to from the last checkpoint too.
-    pairs = [(0, np.asarray(scenario.start), "the start")]
-    pairs += [(k, checkpoints[k - 1], f"checkpoint {checkpoint_label(k - 1)}")
-              for k in range(1, len(checkpoints))]
-    if loops > 1:
-        last = len(checkpoints) - 1
-        pairs.append((0, checkpoints[last], f"checkpoint {checkpoint_label(last)}"))
-    for k, q, qname in pairs:
-        d = float(np.linalg.norm(checkpoints[k] - q))
-        if d <= 2 * capture_radius:
-            raise ValueError(
-                f"checkpoint {checkpoint_label(k)} is {d:g} m from {qname}: points flown in "
-                f"a row must be more than 2 x capture radius ({2 * capture_radius:g} m) apart")
 
 
 def lead_in_from(waypoints: np.ndarray, position: np.ndarray,
@@ -323,7 +233,7 @@ def fly_mission(scenario: ScenarioLike, checkpoints, *, loops: int = 1,
         raise ValueError("pyhhpso was built without the simulator (hhpso::sim needs ODE)")
     world = load_scenario(scenario)
     profile = load_vehicle(vehicle)
-    points = _as_checkpoints(checkpoints)
+    points = as_checkpoints(checkpoints)
     if isinstance(loops, bool) or not isinstance(loops, int) or loops < 1:
         raise ValueError(f"loops must be an integer >= 1, got {loops!r}")
     if not (isinstance(capture_radius, (int, float)) and math.isfinite(capture_radius)
@@ -514,70 +424,6 @@ def _mission_report(legs, targets, labels, world, profile, capture_radius, loops
         "final_distance_m": float(last.report["final_distance_m"]),
         "legs": [leg.summary(labels) for leg in legs],
     }
-
-
-def write_mission_csv(path: PathLike, mission: Mission) -> None:
-    """The whole flight's state history as CSV (whole or not at all): t (from the mission's
-    start), leg, position, velocity, quaternion (w x y z), body rates, motor speeds, the
-    reference position and the tracking error (vehicle metres)."""
-    h = mission.history
-    buf = _io.StringIO()
-    buf.write("t,leg,x,y,z,vx,vy,vz,qw,qx,qy,qz,p,q,r,w1,w2,w3,w4,x_ref,y_ref,z_ref,error\n")
-    table = np.column_stack([h["t"], h["position"], h["velocity"], h["quaternion"],
-                             h["body_rates"], h["motor_speeds"], h["reference"],
-                             h["tracking_error"]])
-    for leg, row in zip(h["leg"], table):
-        buf.write(f"{repr(float(row[0]))},{int(leg)},"
-                  + ",".join(repr(float(v)) for v in row[1:]) + "\n")
-    write_text_atomic(path, buf.getvalue())
-
-
-def plot_mission(mission: Mission, *, title: str | None = None):
-    """The whole flight: top view with the checkpoints, their capture circles, each leg's
-    plan (dashed) and the flown path; altitude against time; the tracking error over time
-    with the replanning instants."""
-    from matplotlib.patches import Circle
-
-    from ..viz.plots import flight_figure
-
-    crash = next((leg for leg in mission.legs if leg.report["outcome"] != "completed"), None)
-    fig, top, alt, err = flight_figure(
-        mission.scenario, mission.history, mission.vehicle.scale,
-        [leg.result.waypoints for leg in mission.legs], mission.report,
-        plans_label="plans (dashed, one colour a leg)",
-        ended=crash.report if crash is not None else None, size=(12.0, 7.5))
-    for k, leg in enumerate(mission.legs):
-        if len(leg.lead_in):
-            top.plot(leg.lead_in[:, 0], leg.lead_in[:, 1], "o", color=f"C{k % 10}", ms=3)
-    for k, p in enumerate(mission.checkpoints):
-        top.add_patch(Circle((p[0], p[1]), mission.capture_radius, facecolor="none",
-                             edgecolor="tab:green", lw=1.0))
-        top.plot(p[0], p[1], "*", color="tab:green", ms=11, mec="k", mew=0.5,
-                 label="checkpoints (capture radius)" if k == 0 else None)
-        top.annotate(checkpoint_label(k), (p[0], p[1]), textcoords="offset points",
-                     xytext=(6, 6), fontsize=10, fontweight="bold")
-    for leg in mission.legs[1:]:
-        top.plot(leg.start[0], leg.start[1], "|", color="k", ms=9, mew=1.5)
-        t0 = float(leg.history["t"][0])
-        for ax in (alt, err):
-            ax.axvline(t0, color="tab:green", lw=0.8, ls=":")
-    top.legend(loc="upper left", fontsize=7)
-    top.set_title("top view (scenario m); | = replanned there, dots = lead-in")
-    err.set_xlabel("mission time (s); dotted = replanned")
-    r = mission.report
-    fig.suptitle(title or (
-        f"{r['scenario']}: {r['vehicle']} mission, {r['checkpoints_visited']}/"
-        f"{r['legs_planned']} checkpoints in order, {r['outcome']}, "
-        f"{r['total_flight_time_s']:.1f} s"))
-    return fig
-
-
-def save_mission_plot(mission: Mission, out: PathLike, *, outputs=None, **kwargs) -> None:
-    """:func:`plot_mission`, saved atomically (png, pdf, svg), or staged in ``outputs``
-    (a :class:`pyhhpso.io.files.Outputs`)."""
-    from ..viz.plots import save_figure
-
-    save_figure(plot_mission(mission, **kwargs), out, outputs=outputs)
 
 
 __all__ = ["CAPTURE_RATE_HZ", "DEFAULT_CAPTURE_RADIUS", "DEFAULT_TURN_MARGIN", "LEAD_IN_POINTS", "Leg",
