@@ -17,6 +17,16 @@ ratios old / new with their range:
     python3 benchmarks/speed.py                 # base c0a3cbd, 5 runs
     python3 benchmarks/speed.py --base main --runs 3
 
+Every run keeps its results, whole or not at all, in
+benchmarks/results/speed_<base>_<new>.json (the two commits; ``+dirty`` when the working tree
+had changes): each measurement's samples, old and new, the medians, the pairs' ratios, the
+machine and its load. It prints them as a Markdown table, and ``--from FILE`` prints that
+table again from a kept file without running anything, which is how
+``benchmarks/results_page.py`` writes docs/results/speed.md:
+
+    .venv/bin/python benchmarks/results_page.py docs/results/speed.md --title "..." \\
+        -- python benchmarks/speed.py --from benchmarks/results/speed_c0a3cbd_<new>.json
+
 Times are CPU time of the benchmark process (--cpu-time of both programs): on a shared
 machine the wall clock also counts the time other jobs hold the core. Alternating the two
 builds and taking medians keeps the ratios fair when the load changes (a busy sibling
@@ -25,6 +35,7 @@ hyperthread still slows both). Builds go to build/speed-{base,new} (ccache helps
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
 import os
 import shutil
@@ -100,17 +111,101 @@ def plan_figures(bin_dir: Path, paper: bool, seeds: int) -> dict[str, float]:
     return {"plan_ms": float(tok[-3]), "sr": float(tok[2]), "strict": float(tok[3]), "fitness": float(tok[4])}
 
 
+def commit_of(ref: str) -> str:
+    """The short commit of ``ref``; for the working tree (``None``), HEAD with ``+dirty`` when
+    tracked files have changes."""
+    if ref is not None:
+        return run(["git", "-C", str(ROOT), "rev-parse", "--short", ref + "^{commit}"]).strip()
+    head = run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"]).strip()
+    dirty = run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"]).strip()
+    return head + ("+dirty" if dirty else "")
+
+
+def write_whole(path: Path, text: str) -> None:
+    """Whole or not at all: a temporary file beside ``path``, renamed over it."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+#: The table's rows: label, the new side's key, the old side's key (the batch is compared
+#: with the old single evaluation, which had no batch), unit.
+ROWS = [(f"{label}, {'uniform ξ' if dist == 'uniform' else 'ξ about the start–goal line'}", f"{key}:{dist}",
+         f"{old}:{dist}", "µs")
+        for dist in ("uniform", "near-line")
+        for label, key, old in [("`Problem::fitness`, scenario 4", "fitness_us", "fitness_us"),
+                                ("`Problem::fitness_batch`, populations of 30 (old: `Problem::fitness`)",
+                                 "batch_us", "fitness_us"),
+                                ("full strict evaluation (`Problem::evaluate`)", "strict_us", "strict_us")]]
+ROWS += [("plan, scenario 4, hhpso `--paper` (median)", "plan_ms:paper", "plan_ms:paper", "ms"),
+         ("plan, scenario 4, hhpso defaults (median)", "plan_ms:defaults", "plan_ms:defaults", "ms")]
+
+
+def markdown(results: dict) -> str:
+    """The kept results as Markdown: the medians, the median of the pairs' ratios and their
+    range, then the plans' SR, strict SR and fitness on both sides."""
+    samples = results["samples"]
+    lines = [f"old = {results['base']} ({results['base_commit']}), new = {results['new_commit']}; "
+             f"{results['runs']} pairs, old and new back to back, CPU time (fitness: 10,000 ξ × 5 passes, "
+             f"median of 5 repeats; plans: seeds 0..{results['seeds'] - 1}); {results['machine']}.", "",
+             "| | old | new | old / new (median of the pairs) | the pairs' range |", "|---|---|---|---|---|"]
+    for label, key, old_key, unit in ROWS:
+        ratios = [o / n for o, n in zip(samples["old"][old_key], samples["new"][key])]
+        lines.append(f"| {label} | {statistics.median(samples['old'][old_key]):.2f} {unit} | "
+                     f"{statistics.median(samples['new'][key]):.2f} {unit} | **{statistics.median(ratios):.2f}×** | "
+                     f"{min(ratios):.2f}–{max(ratios):.2f} |")
+    lines += ["", "The plans (deterministic; they must not get worse):", "",
+              "| configuration | side | SR % | strict % | fitness |", "|---|---|---|---|---|"]
+    for cfg in ("paper", "defaults"):
+        for side in ("old", "new"):
+            m = {k: statistics.median(v) for k, v in samples[side].items()}
+            lines.append(f"| {'`--paper`' if cfg == 'paper' else 'defaults'} | {side} | {m[f'sr:{cfg}']:.1f} | "
+                         f"{m[f'strict:{cfg}']:.1f} | {m[f'fitness:{cfg}']:.3f} |")
+    return "\n".join(lines)
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{os.cpu_count()} cores, {cpu}, load average {os.getloadavg()[0]:.1f} at the start"
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--base", default=DEFAULT_BASE, help="git ref of the old code (default %(default)s)")
     ap.add_argument("--runs", type=int, default=5, help="pairs of old and new runs of each measurement (default %(default)s)")
     ap.add_argument("--seeds", type=int, default=30, help="plans a run, seeds 0..N-1 (default %(default)s)")
     ap.add_argument("--jobs", type=int, default=2, help="build jobs (default %(default)s)")
-    ap.add_argument("--json", action="store_true", help="one JSON object instead of the table")
+    ap.add_argument("--from", dest="from_file", type=Path, metavar="FILE",
+                    help="print the table of a kept results file and run nothing")
     args = ap.parse_args()
+    if args.from_file:
+        try:
+            results = json.loads(args.from_file.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as e:
+            print(f"speed.py: {args.from_file}: {e}", file=sys.stderr)
+            return 2
+        print(markdown(results))
+        return 0
     if args.runs < 1 or args.seeds < 1:
         ap.error("--runs and --seeds must be >= 1")
 
+    results = {"base": args.base, "base_commit": commit_of(args.base), "new_commit": commit_of(None),
+               "date": datetime.date.today().isoformat(), "machine": machine(), "runs": args.runs,
+               "seeds": args.seeds}
     work = ROOT / "build"
     try:
         old_bin = configure_and_build(base_sources(args.base, work / "speed-base"), work / "speed-base" / "build",
@@ -137,38 +232,11 @@ def main() -> int:
                     samples[side].setdefault(k, []).append(v)
         print(f"run {r + 1}/{args.runs} done", file=sys.stderr)
 
-    med = {side: {k: statistics.median(v) for k, v in d.items()} for side, d in samples.items()}
-
-    def ratios(key: str, old_key: str | None = None) -> list[float]:
-        return [o / n for o, n in zip(samples["old"][old_key or key], samples["new"][key])]
-
-    if args.json:
-        pairs = {k: statistics.median(ratios(k, k.replace("batch_us", "fitness_us"))) for k in samples["new"]
-                 if k.split(":")[0] in ("fitness_us", "batch_us", "strict_us", "plan_ms")}
-        print(json.dumps({"base": args.base, "runs": args.runs, "seeds": args.seeds, "median": med,
-                          "median_pair_ratio": pairs}))
-        return 0
-
-    def row(label: str, key: str, unit: str, old_key: str | None = None) -> None:
-        o, n = med["old"][old_key or key], med["new"][key]
-        rs = ratios(key, old_key)
-        print(f"{label:<52} {o:>10.2f} {n:>10.2f} {unit:<4} {statistics.median(rs):>7.2f}x"
-              f"  ({min(rs):.2f}-{max(rs):.2f})")
-
-    print(f"old = {args.base}, new = working tree; {args.runs} pairs, old and new back to back "
-          f"(fitness: 10,000 xi x 5 passes, median of 5 repeats; plans: seeds 0..{args.seeds - 1})")
-    print(f"{'':<52} {'old':>10} {'new':>10} {'':<4} {'old/new':>8}  (pairs' range)")
-    for dist in ("uniform", "near-line"):
-        row(f"Problem::fitness, scenario 4, {dist} xi", f"fitness_us:{dist}", "us")
-        row("  batch of 30 (new fitness_batch) vs old fitness", f"batch_us:{dist}", "us", f"fitness_us:{dist}")
-        row(f"full strict evaluation, {dist} xi", f"strict_us:{dist}", "us")
-    for cfg in ("paper", "defaults"):
-        row(f"plan, scenario 4, hhpso {'--paper' if cfg == 'paper' else 'defaults'} (median)", f"plan_ms:{cfg}", "ms")
-    print("plans (no worse):   SR %  strict %  fitness")
-    for cfg in ("paper", "defaults"):
-        for side in ("old", "new"):
-            m = med[side]
-            print(f"  {cfg:<9} {side}: {m[f'sr:{cfg}']:6.1f} {m[f'strict:{cfg}']:8.1f} {m[f'fitness:{cfg}']:8.3f}")
+    results["samples"] = samples
+    kept = ROOT / "benchmarks" / "results" / f"speed_{results['base_commit']}_{results['new_commit']}.json"
+    write_whole(kept, json.dumps(results, indent=1) + "\n")
+    print(f"speed.py: kept {kept.relative_to(ROOT)}", file=sys.stderr)
+    print(markdown(results))
     return 0
 
 
