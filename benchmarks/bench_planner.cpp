@@ -69,6 +69,32 @@ bool apply_route_seed(P& pso, const std::string& key, const std::string& v) {
   return false;
 }
 
+// The refinement's and the auto-sizing's keys, where the library has them.
+template <class O, class = void>
+struct HasRefine : std::false_type {};
+template <class O>
+struct HasRefine<O, std::void_t<decltype(std::declval<O&>().refine.enabled)>> : std::true_type {};
+template <class O, class = void>
+struct HasAutoSize : std::false_type {};
+template <class O>
+struct HasAutoSize<O, std::void_t<decltype(std::declval<O&>().auto_size)>> : std::true_type {};
+template <class O>
+bool apply_refine(O& o, const std::string& key, const std::string& v) {
+  if constexpr (HasRefine<O>::value)
+    if (key == "refine") return o.refine.enabled = as_bool(v), true;
+  if constexpr (HasAutoSize<O>::value)
+    if (key == "auto_size") return o.auto_size = as_bool(v), true;
+  return false;
+}
+
+// The algorithm as PlannerOptions holds it: its registry name, or in older versions an enum
+// (the call is dependent on S, so it is looked up only where this branch is taken).
+template <class S>
+auto to_algorithm(const S& name) {
+  if constexpr (std::is_same_v<decltype(PlannerOptions::algorithm), S>) return name;
+  else return algorithm_from_string(name);
+}
+
 void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   const double d = std::atof(v.c_str());
   if (key == "particles") o.particles = std::atoi(v.c_str());
@@ -102,9 +128,8 @@ void apply(PlannerOptions& o, const std::string& key, const std::string& v) {
   else if (key == "feasibility_first") o.feasibility_first = as_bool(v);
   else if (key == "segment_checks") o.segment_checks = as_bool(v);
   else if (key == "repair") o.repair = as_bool(v);
-  else if (key == "refine") o.refine.enabled = as_bool(v);
-  else if (key == "auto_size") o.auto_size = as_bool(v);
-  else if (key == "strict_archive") o.strict_archive = as_bool(v);
+  else if (apply_refine(o, key, v)) {
+  } else if (key == "strict_archive") o.strict_archive = as_bool(v);
   else if (key == "feasible_archive") o.feasible_archive = as_bool(v);
   else {
     std::fprintf(stderr, "unknown key %s\n", key.c_str());
@@ -202,8 +227,8 @@ int main(int argc, char** argv) {
   auto run = [&](int sc, const std::string& alg, double budget) {
     const Scenario scenario = generate_scenario(paper_scenario_options(sc));
     {
-      PlannerOptions o = paper ? PlannerOptions::paper(alg) : PlannerOptions{};
-      o.algorithm = alg;
+      PlannerOptions o = paper ? PlannerOptions::paper(to_algorithm(alg)) : PlannerOptions{};
+      o.algorithm = to_algorithm(alg);
       for (auto& [k, v] : sets) apply(o, k, v);
       if (budget > 0) o.time_budget_ms = budget;
       std::vector<double> fit, cv, ms;
