@@ -88,6 +88,14 @@ nav:
       - "Generated: the defaults without the refinement": results/planner-unrefined.md
       - "Generated: the paper-exact configuration": results/planner-paper.md
       - "Generated: paper-exact with the velocity clamp": results/planner-paper-clamped.md
+      - "Generated: the paper's open choices": results/planner-open-choices.md
+      - "Generated: the open choices, before the refinement": results/planner-open-choices-unrefined.md
+      - "Generated: what each improvement buys": results/planner-improvements.md
+      - "Generated: the improvements, before the refinement": results/planner-improvements-unrefined.md
+      - "Generated: time budgets": results/planner-budgets.md
+      - "Generated: time budgets, before the refinement": results/planner-budgets-unrefined.md
+      - "Generated: evaluation costs": results/evaluation-costs.md
+      - "Generated: raw speed, old against new": results/speed.md
   - Reliability:
       - The planning side: reliability-planning.md
       - The flight side: reliability.md

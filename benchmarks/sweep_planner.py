@@ -31,6 +31,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 #: The open choices: option key, the table's title, its first column, the values, the default.
+#: The paper-exact configuration has the same values, except where PAPER_VALUES says.
 OPEN_CHOICES = [
     ("control_points", "Number of decision control points (`control_points`)", "control points",
      ["2", "3", "4", "5", "6", "8", "10"], "4"),
@@ -41,6 +42,8 @@ OPEN_CHOICES = [
     ("first_injection", "First injection count λ₁ (`first_injection`; λ_{α+1} = 0.9 λ_α, rounded "
      "each iteration; unset = N/2 = 15)", "λ₁", ["0", "3", "6", "10", "15", "30"], "15"),
 ]
+
+PAPER_VALUES = {"velocity_clamp": "0"}  # the paper has no velocity clamp
 
 #: What each improvement buys: the defaults without one, the paper-exact configuration with one.
 WITHOUT = [
@@ -153,16 +156,29 @@ def table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
+def configured(sets: list[str], key: str, default: str) -> str:
+    """The value of ``key`` in a configuration: its last ``KEY=VALUE`` in ``sets``, or ``default``."""
+    values = [s.split("=", 1)[1] for s in sets if s.split("=", 1)[0] == key]
+    return values[-1] if values else default
+
+
+def bold_if(condition: bool, text: str) -> str:
+    return f"**{text}**" if condition else text
+
+
 def open_choices(sweep: Sweep) -> str:
     parts = []
     for key, title, column, values, default in OPEN_CHOICES:
+        # Bold: each configuration's own value (--set / --paper-set may have changed it).
+        ours = configured(sweep.defaults_set, key, default)
+        papers = configured(sweep.paper_set, key, PAPER_VALUES.get(key, default))
         rows = []
         for value in values:
             d = sweep.run(False, [f"{key}={value}"])
             p = sweep.run(True, [f"{key}={value}"])
-            bold = (lambda s: f"**{s}**") if value == default else (lambda s: s)
-            rows.append([bold(value), *(bold(cell(d[s])) for s in range(1, 5)),
-                         *(bold(cell(p[s])) for s in range(1, 5)),
+            rows.append([bold_if(value in (ours, papers), value),
+                         *(bold_if(value == ours, cell(d[s])) for s in range(1, 5)),
+                         *(bold_if(value == papers, cell(p[s])) for s in range(1, 5)),
                          str(d[4].evals), f"{d[4].median_ms:.1f}"])
         header = [column, "defaults s1", "s2", "s3", "s4", "paper-exact s1", "s2", "s3", "s4",
                   "defaults s4 evals", "defaults s4 median ms"]

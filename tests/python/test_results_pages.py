@@ -135,6 +135,9 @@ def test_the_sweep_reads_the_rows_bench_planner_prints():
     # strict and SR in brackets only where below 100
     assert sweep.cell(rows[4]) == "1.009 (5, SR 97)" and sweep.cell(rows[1]) == "0.747"
     assert sweep.strict_cell(rows[4]) == "5, 1.009, SR 97" and sweep.strict_cell(rows[1]) == "100, 0.747"
+    # a configuration's own value of an option: its last --set, else the default
+    assert sweep.configured(["refine=0", "velocity_clamp=0.03"], "velocity_clamp", "0") == "0.03"
+    assert sweep.configured(["refine=0"], "velocity_clamp", "0") == "0"
 
 
 def test_the_speed_table_is_written_from_the_kept_samples():
