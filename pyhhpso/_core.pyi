@@ -1570,6 +1570,7 @@ class RefineOptions:
       budget_population: candidates a generation under a budget (in [1, 10000])
       swarm_runs: swarm runs without a budget, the best of them refined (in [1, 100000])
       strict_swarm_runs: without a budget: more swarm runs while none is strict, up to this many (in [1, 100000])
+      route_starts: refinements from the distinct route seeds after the first run's, at most (in [0, 100000])
     """
     fields: typing.ClassVar[list]
     def __init__(self, **kwargs) -> None:
@@ -1633,6 +1634,14 @@ class RefineOptions:
         """
     @population.setter
     def population(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def route_starts(self) -> int:
+        """
+        refinements from the distinct route seeds after the first run's, at most
+        """
+    @route_starts.setter
+    def route_starts(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def strict_swarm_runs(self) -> int:

@@ -181,6 +181,39 @@ class FinerStages {
   std::vector<std::unique_ptr<Refiner>> refiners_;
 };
 
+/// The rows of the plan's route seeds (PlanProblems::seeds) refined as plans of their own
+/// (RefineOptions::route_starts): the distinct ones, at most refine.route_starts. The swarm
+/// keeps the seeds whose start is best (the shortest routes) and ends in their basin, with
+/// jittered copies; a seed as fitted, refined, reaches its own basin's bottom, and a longer
+/// route that flies low for longer often has the lowest (docs/refinement-and-budgets.md).
+std::vector<Eigen::Index> route_starts(const PlanProblems& plan, const RefineOptions& refine) {
+  std::vector<Eigen::Index> out;
+  const DecisionMatrix& s = plan.seeds;
+  for (Eigen::Index i = 0; i < s.rows() && static_cast<int>(out.size()) < refine.route_starts; ++i) {
+    bool seen = false;
+    for (const Eigen::Index j : out) seen = seen || s.row(j) == s.row(i);
+    if (!seen) out.push_back(i);
+  }
+  return out;
+}
+
+/// Route seed `row` of `plan` refined by `refiner` in `polish` for at most `length`
+/// evaluations, a plan with `like`'s history; its evaluations are the refinement's.
+Result refine_route_start(const PlanProblems& plan, Eigen::Index row, Search& polish, Refiner& refiner,
+                          const Result& like, std::uint64_t seed, long length, Search::Clock::time_point deadline,
+                          bool check_at_cut) {
+  const Eigen::VectorXd x = plan.seeds.row(row).transpose();
+  Result start = make_result(polish.report(), x.data(), like.algorithm, like.seed);
+  start.evaluations = 0;
+  start.history_fitness = like.history_fitness;
+  start.history_constraint_value = like.history_constraint_value;
+  start.iterations = like.iterations;
+  start.restart = like.restart;
+  start.time_s = like.time_s;
+  polish.reset(splitmix64(seed ^ splitmix64(0x524F555445ull + static_cast<std::uint64_t>(row))));
+  return refine_result(polish, refiner, std::move(start), length, deadline, check_at_cut);
+}
+
 /// The seed of swarm run j > 0 of a run seeded `seed` (RefineOptions::swarm_runs): a stream
 /// of its own, apart from the restarts' (restart_seed).
 std::uint64_t swarm_run_seed(std::uint64_t seed, int j) {
@@ -221,6 +254,13 @@ Result single_run(const PlanProblems& plan, const PlannerOptions& options, std::
   Refiner refiner(search.dimension(), options.refine);
   // The evaluation count is the refinement's own length, not a budget: check where it ends.
   r = refine_result(polish, refiner, std::move(r), options.refine.evaluations, deadline, true);
+  for (const Eigen::Index i : route_starts(plan, options.refine)) {
+    if (options.cancelled()) throw Cancelled();
+    Result o = refine_route_start(plan, i, polish, refiner, r, seed, options.refine.evaluations, deadline, true);
+    const long both = r.evaluations + o.evaluations;
+    if (better_result(o, r)) r = std::move(o);
+    r.evaluations = both;
+  }
   if (plan.fine.empty() || options.resolution.evaluations == 0) return r;
   FinerStages finer(plan, options.refine);
   return finer.run(std::move(r), seed, options.resolution.evaluations, 0, deadline, true,
@@ -308,6 +348,20 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options, c
       polish.reset(splitmix64(seed));
       r = refine_result(polish, refiner, std::move(r), length, end, false);
       evaluations += r.evaluations - before;
+      // The first run's refinement goes on from the route seeds (RefineOptions::route_starts),
+      // each of the defaults' fixed length, and the finer resolutions from the best of them.
+      if (k == 0)
+        for (const Eigen::Index i : route_starts(plan, options.refine)) {
+          if (spent()) break;
+          const long most = cap > 0 ? std::min(left(), options.refine.evaluations) : options.refine.evaluations;
+          Result o = refine_route_start(plan, i, polish, refiner, r, seed, most, end, false);
+          evaluations += o.evaluations;
+          if (better_result(o, r)) {
+            const long counted = r.evaluations;
+            r = std::move(o);
+            r.evaluations = counted;
+          }
+        }
       if (!spent() && r.strict_success()) {
         const long coarse = r.evaluations;
         r = finer.run(std::move(r), seed, 0, left(), end, false, plan.fine.size());

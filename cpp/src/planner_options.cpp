@@ -53,6 +53,8 @@ const OptionFields<RefineOptions>& RefineOptions::fields() {
       {"strict_swarm_runs", &O::strict_swarm_runs,
        "without a budget: more swarm runs while none is strict, up to this many",
        FieldRange::between(1, Limits::kMaxRestarts)},
+      {"route_starts", &O::route_starts, "refinements from the distinct route seeds after the first run's, at most",
+       FieldRange::between(0, Limits::kMaxRestarts)},
   };
   return table;
 }

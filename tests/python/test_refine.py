@@ -85,3 +85,19 @@ def test_the_defaults_start_more_swarm_runs_only_while_none_is_strict():
     assert a.fitness == b.fitness and a.evaluations == b.evaluations
     with pytest.raises(ValueError, match="refine.strict_swarm_runs"):
         pyhhpso.planner_options(refine={"strict_swarm_runs": 0})
+
+
+def test_the_route_seeds_are_refined_as_starts_of_their_own():
+    # A descent whose swarm ends in a worse basin than a refined route seed's
+    # (refine.route_starts): never worse, here lower; a world without route seeds is unchanged.
+    s = generate_world("descent", 0.6, 2).scenario
+    without = pyhhpso.plan(s, seed=0, refine={"route_starts": 0})
+    starts = pyhhpso.plan(s, seed=0)
+    assert without.strict_success and starts.strict_success
+    assert starts.fitness < 0.9 * without.fitness
+    assert starts.evaluations > without.evaluations
+    a = pyhhpso.plan("4", seed=0, refine={"route_starts": 0})
+    b = pyhhpso.plan("4", seed=0)
+    assert a.fitness == b.fitness and a.evaluations == b.evaluations
+    with pytest.raises(ValueError, match="refine.route_starts"):
+        pyhhpso.planner_options(refine={"route_starts": -1})

@@ -51,6 +51,12 @@ struct RefineOptions {
   /// local refinement, another run usually is, and a world whose first run is strict pays
   /// nothing (docs/refinement-and-budgets.md). 1 = none more.
   int strict_swarm_runs = 3;
+  /// Refinements from the route seeds as fitted (RouteSeed, route_seed.hpp), at most this
+  /// many distinct ones, each of `evaluations`, after the first run's refinement; the best
+  /// plan wins. The swarm keeps the seeds whose start is best, the shortest routes, and
+  /// ends in their basin; a longer loop or bulge that flies low for longer refines to a
+  /// lower F (docs/refinement-and-budgets.md). Only worlds with route seeds pay. 0 = off.
+  int route_starts = 4;
   double initial_step = 0.01;  ///< σ0 as a fraction of each coordinate's box range
   int population = 16;         ///< λ, candidates a generation (at least 4 + 3 ln n)
   /// Under a budget each refinement runs until it converges, wider: from budget_step with
