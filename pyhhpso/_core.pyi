@@ -1570,6 +1570,8 @@ class RefineOptions:
       budget_population: candidates a generation under a budget (in [1, 10000])
       swarm_runs: swarm runs without a budget, the best of them refined (in [1, 100000])
       strict_swarm_runs: without a budget: more swarm runs while none is strict, up to this many (in [1, 100000])
+      violation_first: rank a refinement's infeasible candidates by their violation alone (Deb's rule)
+      route_violation_first: the refinements of loop route starts rank infeasible candidates by their violation alone
       route_starts: refinements from the distinct route seeds after the first run's, at most (in [0, 100000])
     """
     fields: typing.ClassVar[list]
@@ -1644,6 +1646,14 @@ class RefineOptions:
     def route_starts(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def route_violation_first(self) -> bool:
+        """
+        the refinements of loop route starts rank infeasible candidates by their violation alone
+        """
+    @route_violation_first.setter
+    def route_violation_first(self, arg1: bool) -> None:
+        ...
+    @property
     def strict_swarm_runs(self) -> int:
         """
         without a budget: more swarm runs while none is strict, up to this many
@@ -1666,6 +1676,14 @@ class RefineOptions:
         """
     @tolerance.setter
     def tolerance(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def violation_first(self) -> bool:
+        """
+        rank a refinement's infeasible candidates by their violation alone (Deb's rule)
+        """
+    @violation_first.setter
+    def violation_first(self, arg1: bool) -> None:
         ...
 class ResolutionOptions:
     """

@@ -103,10 +103,12 @@ struct PlanProblems {
   PlanProblems(const Scenario& scenario, const PlannerOptions& options, const RouteSeed* route)
       : problems(scenario, options), finer(finer_options(options)) {
     if (route && route->active()) seeds = route->fit(problems.search());
+    loops = route && route->turns() > 0;
     for (const PlannerOptions& o : finer) fine.push_back(std::make_unique<SearchProblems>(scenario, o));
   }
   SearchProblems problems;
   DecisionMatrix seeds;
+  bool loops = false;  // the seeds are loop routes (RouteSeed::turns)
   std::vector<PlannerOptions> finer;
   std::vector<std::unique_ptr<SearchProblems>> fine;
   const DecisionMatrix* route_seeds() const { return seeds.rows() > 0 ? &seeds : nullptr; }
@@ -197,6 +199,15 @@ std::vector<Eigen::Index> route_starts(const PlanProblems& plan, const RefineOpt
   return out;
 }
 
+/// The settings of the route starts' refinements: `refine`, ranking by violation first for
+/// loop routes with route_violation_first (a loop flies at the turn limit all along, where
+/// the feasible set is thin; the bulges of `descent` refined worse so).
+RefineOptions route_refine_options(const RefineOptions& refine, bool loops) {
+  RefineOptions o = refine;
+  o.violation_first = refine.violation_first || (loops && refine.route_violation_first);
+  return o;
+}
+
 /// Route seed `row` of `plan` refined by `refiner` in `polish` for at most `length`
 /// evaluations, a plan with `like`'s history; its evaluations are the refinement's.
 Result refine_route_start(const PlanProblems& plan, Eigen::Index row, Search& polish, Refiner& refiner,
@@ -254,9 +265,11 @@ Result single_run(const PlanProblems& plan, const PlannerOptions& options, std::
   Refiner refiner(search.dimension(), options.refine);
   // The evaluation count is the refinement's own length, not a budget: check where it ends.
   r = refine_result(polish, refiner, std::move(r), options.refine.evaluations, deadline, true);
+  std::optional<Refiner> route_refiner;  // built only for a world with route seeds
   for (const Eigen::Index i : route_starts(plan, options.refine)) {
+    if (!route_refiner) route_refiner.emplace(search.dimension(), route_refine_options(options.refine, plan.loops));
     if (options.cancelled()) throw Cancelled();
-    Result o = refine_route_start(plan, i, polish, refiner, r, seed, options.refine.evaluations, deadline, true);
+    Result o = refine_route_start(plan, i, polish, *route_refiner, r, seed, options.refine.evaluations, deadline, true);
     const long both = r.evaluations + o.evaluations;
     if (better_result(o, r)) r = std::move(o);
     r.evaluations = both;
@@ -315,6 +328,9 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options, c
   Search search(problems.search(), problems.report(), options);
   Search polish(problems.search(), problems.report(), refine_options(options));
   Refiner refiner(search.dimension(), options.refine.under_budget());
+  std::optional<Refiner> route_refiner;  // built only for a world with route seeds
+  if (plan.seeds.rows() > 0)
+    route_refiner.emplace(search.dimension(), route_refine_options(options.refine.under_budget(), plan.loops));
   // The finer resolutions start from a refined plan: a local step (the defaults'), not the
   // budget's wider one (docs/refinement-and-budgets.md).
   FinerStages finer(plan, options.refine);
@@ -354,7 +370,7 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options, c
         for (const Eigen::Index i : route_starts(plan, options.refine)) {
           if (spent()) break;
           const long most = cap > 0 ? std::min(left(), options.refine.evaluations) : options.refine.evaluations;
-          Result o = refine_route_start(plan, i, polish, refiner, r, seed, most, end, false);
+          Result o = refine_route_start(plan, i, polish, *route_refiner, r, seed, most, end, false);
           evaluations += o.evaluations;
           if (better_result(o, r)) {
             const long counted = r.evaluations;

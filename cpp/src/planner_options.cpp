@@ -53,6 +53,10 @@ const OptionFields<RefineOptions>& RefineOptions::fields() {
       {"strict_swarm_runs", &O::strict_swarm_runs,
        "without a budget: more swarm runs while none is strict, up to this many",
        FieldRange::between(1, Limits::kMaxRestarts)},
+      {"violation_first", &O::violation_first,
+       "rank a refinement's infeasible candidates by their violation alone (Deb's rule)"},
+      {"route_violation_first", &O::route_violation_first,
+       "the refinements of loop route starts rank infeasible candidates by their violation alone"},
       {"route_starts", &O::route_starts, "refinements from the distinct route seeds after the first run's, at most",
        FieldRange::between(0, Limits::kMaxRestarts)},
   };

@@ -64,6 +64,13 @@ Refiner::Outcome Refiner::run(Search& search, Eigen::VectorXd& x, bool strict, l
     lower_[d] = search.lower()[d];
     range_[d] = std::max(search.upper()[d] - lower_[d], 1e-9);
   }
+  // Candidates ranked as the search ranks points, or with options.violation_first and
+  // feasibility first an infeasible one by its violation alone (Deb's rule).
+  const bool violation_first = options_.violation_first && search.options().feasibility_first;
+  const auto better = [&](double fa, double cva, double fb, double cvb) {
+    if (violation_first && (cva > 0.0 || cvb > 0.0)) return cva < cvb;
+    return search.better(fa, cva, fb, cvb, r);
+  };
   // The start as the search sees it, and whether it is strict on the scenario as given.
   double best_f, best_cv;
   search.evaluate(x.data(), best_f, best_cv);
@@ -125,10 +132,9 @@ Refiner::Outcome Refiner::run(Search& search, Eigen::VectorXd& x, bool strict, l
     }
     search.evaluate_batch(xs_.data(), lambda_, f_.data(), cv_.data());
     std::iota(order_.begin(), order_.end(), 0);
-    std::sort(order_.begin(), order_.end(),
-              [&](int a, int b) { return search.better(f_[a], cv_[a], f_[b], cv_[b], r); });
+    std::sort(order_.begin(), order_.end(), [&](int a, int b) { return better(f_[a], cv_[a], f_[b], cv_[b]); });
     const int top = order_[0];
-    if (search.better(f_[top], cv_[top], best_f, best_cv, r)) {
+    if (better(f_[top], cv_[top], best_f, best_cv)) {
       best_f = f_[top];
       best_cv = cv_[top];
       best_x_ = xs_.row(top).transpose();

@@ -101,3 +101,13 @@ def test_the_route_seeds_are_refined_as_starts_of_their_own():
     assert a.fitness == b.fitness and a.evaluations == b.evaluations
     with pytest.raises(ValueError, match="refine.route_starts"):
         pyhhpso.planner_options(refine={"route_starts": -1})
+
+
+def test_loop_route_starts_rank_infeasible_candidates_by_violation():
+    # A circling descent: its loops fly at the turn limit, where ranking by penalized fitness
+    # drifted outside the thin feasible set (refine.route_violation_first).
+    s = generate_world("circling-descent", 0.6, 2).scenario
+    penalized = pyhhpso.plan(s, seed=0, refine={"route_violation_first": False})
+    by_violation = pyhhpso.plan(s, seed=0)
+    assert penalized.strict_success and by_violation.strict_success
+    assert by_violation.fitness < 0.9 * penalized.fitness

@@ -57,8 +57,15 @@ struct RefineOptions {
   /// ends in their basin; a longer loop or bulge that flies low for longer refines to a
   /// lower F (docs/refinement-and-budgets.md). Only worlds with route seeds pay. 0 = off.
   int route_starts = 4;
-  double initial_step = 0.01;  ///< σ0 as a fraction of each coordinate's box range
-  int population = 16;         ///< λ, candidates a generation (at least 4 + 3 ln n)
+  /// Rank a refinement's infeasible candidates by their violation alone (Deb's rule), not by
+  /// penalized fitness: at a slope or turn limit the feasible set is thin, and ranked by
+  /// F + r CV the mean drifts along its outside, never back in. It helps the loop worlds and
+  /// hurts most others (docs/refinement-and-budgets.md), so by default only the refinements
+  /// of loop route starts (route_violation_first) rank so.
+  bool violation_first = false;
+  bool route_violation_first = true;  ///< violation_first for the route starts of loop routes
+  double initial_step = 0.01;         ///< σ0 as a fraction of each coordinate's box range
+  int population = 16;                ///< λ, candidates a generation (at least 4 + 3 ln n)
   /// Under a budget each refinement runs until it converges, wider: from budget_step with
   /// budget_population candidates (it then reaches better basins nearby).
   double budget_step = 0.04;
