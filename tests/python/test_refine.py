@@ -29,6 +29,7 @@ def test_a_larger_budget_is_never_less_strict_nor_worse(family):
                 if r.strict_success == previous.strict_success:
                     assert r.fitness <= previous.fitness, (family, seed, budget)
             previous = r
+            previous = r
         assert previous.strict_success, (family, seed)
 
 
