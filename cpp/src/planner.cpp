@@ -364,25 +364,30 @@ Result plan_portfolio(const Scenario& scenario, const PlannerOptions& options, c
       polish.reset(splitmix64(seed));
       r = refine_result(polish, refiner, std::move(r), length, end, false);
       evaluations += r.evaluations - before;
-      // The first run's refinement goes on from the route seeds (RefineOptions::route_starts),
-      // each of the defaults' fixed length, and the finer resolutions from the best of them.
+      if (!spent() && r.strict_success()) {
+        const long coarse = r.evaluations;
+        r = finer.run(std::move(r), seed, 0, left(), end, false, plan.fine.size());
+        evaluations += r.evaluations - coarse;
+      }
+      // Then the refinement restarts from the route seeds (RefineOptions::route_starts), each
+      // of the defaults' fixed length, a better one going on at the finer resolutions.
       if (k == 0)
         for (const Eigen::Index i : route_starts(plan, options.refine)) {
           if (spent()) break;
           const long most = cap > 0 ? std::min(left(), options.refine.evaluations) : options.refine.evaluations;
           Result o = refine_route_start(plan, i, polish, *route_refiner, r, seed, most, end, false);
           evaluations += o.evaluations;
+          if (!spent() && o.strict_success() && better_result(o, r)) {
+            const long coarse = o.evaluations;
+            o = finer.run(std::move(o), seed, 0, left(), end, false, plan.fine.size());
+            evaluations += o.evaluations - coarse;
+          }
           if (better_result(o, r)) {
             const long counted = r.evaluations;
             r = std::move(o);
             r.evaluations = counted;
           }
         }
-      if (!spent() && r.strict_success()) {
-        const long coarse = r.evaluations;
-        r = finer.run(std::move(r), seed, 0, left(), end, false, plan.fine.size());
-        evaluations += r.evaluations - coarse;
-      }
     }
     if (!best || better_result(r, *best)) best = std::move(r);
   }
