@@ -29,6 +29,7 @@ def test_a_larger_budget_is_never_less_strict_nor_worse(family):
                 if r.strict_success == previous.strict_success:
                     assert r.fitness <= previous.fitness, (family, seed, budget)
             previous = r
+            previous = r
         assert previous.strict_success, (family, seed)
 
 
@@ -85,3 +86,29 @@ def test_the_defaults_start_more_swarm_runs_only_while_none_is_strict():
     assert a.fitness == b.fitness and a.evaluations == b.evaluations
     with pytest.raises(ValueError, match="refine.strict_swarm_runs"):
         pyhhpso.planner_options(refine={"strict_swarm_runs": 0})
+
+
+def test_the_route_seeds_are_refined_as_starts_of_their_own():
+    # A descent whose swarm ends in a worse basin than a refined route seed's
+    # (refine.route_starts): never worse, here lower; a world without route seeds is unchanged.
+    s = generate_world("descent", 0.6, 2).scenario
+    without = pyhhpso.plan(s, seed=0, refine={"route_starts": 0})
+    starts = pyhhpso.plan(s, seed=0)
+    assert without.strict_success and starts.strict_success
+    assert starts.fitness < 0.9 * without.fitness
+    assert starts.evaluations > without.evaluations
+    a = pyhhpso.plan("4", seed=0, refine={"route_starts": 0})
+    b = pyhhpso.plan("4", seed=0)
+    assert a.fitness == b.fitness and a.evaluations == b.evaluations
+    with pytest.raises(ValueError, match="refine.route_starts"):
+        pyhhpso.planner_options(refine={"route_starts": -1})
+
+
+def test_loop_route_starts_rank_infeasible_candidates_by_violation():
+    # A circling descent: its loops fly at the turn limit, where ranking by penalized fitness
+    # drifted outside the thin feasible set (refine.route_violation_first).
+    s = generate_world("circling-descent", 0.6, 2).scenario
+    penalized = pyhhpso.plan(s, seed=0, refine={"route_violation_first": False})
+    by_violation = pyhhpso.plan(s, seed=0)
+    assert penalized.strict_success and by_violation.strict_success
+    assert by_violation.fitness < 0.9 * penalized.fitness
