@@ -5,6 +5,8 @@
 #include <mutex>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -18,6 +20,7 @@
 #include "fcl_distance.hpp"
 #include "hhpso/error.hpp"
 #include "hhpso/limits.hpp"
+#include "segment_bounds.hpp"
 
 namespace hhpso {
 namespace {
@@ -84,23 +87,81 @@ bool collide_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
   return true;  // one hit is enough
 }
 
+/// A lower bound on the distance from a segment to a zone's prism, to skip FCL's query when
+/// it cannot be the nearest: for p on the segment and q in the prism, |p − q|² >= dxy² + dz²,
+/// dxy the segment's horizontal distance to the footprint (a polygon's: to its bounding box)
+/// and dz the gap between the z ranges.
+class ZoneBound {
+ public:
+  explicit ZoneBound(const NoFlyZone& zone)
+      : shape_(zone.shape()),
+        center_(zone.center()),
+        back_(Eigen::Rotation2Dd(-zone.yaw()).toRotationMatrix()),
+        half_(zone.length() / 2, zone.width() / 2),
+        radius_(zone.radius()),
+        lower_(zone.lower()),
+        upper_(zone.upper()),
+        z_min_(clipped_z_min(zone)),
+        z_max_(clipped_z_max(zone)) {}
+
+  double operator()(const Vector3& a, const Vector3& b) const {
+    const double dz = detail::interval_gap(std::min(a.z(), b.z()), std::max(a.z(), b.z()), z_min_, z_max_);
+    const Eigen::Vector2d p = a.head<2>() - center_, d = (b - a).head<2>();
+    double dxy = 0;
+    switch (shape_) {
+      case NoFlyZone::Shape::Box: {  // in the box's frame, where it is a rectangle
+        const Eigen::Vector2d q = back_ * p, e = back_ * d;
+        dxy = detail::segment_rect_distance(q.x(), q.y(), e.x(), e.y(), -half_.x(), half_.x(), -half_.y(), half_.y());
+        break;
+      }
+      case NoFlyZone::Shape::Cylinder:
+        dxy = std::max(detail::point_segment_distance(0, 0, p.x(), p.y(), d.x(), d.y()) - radius_, 0.0);
+        break;
+      case NoFlyZone::Shape::Polygon:
+        dxy = detail::segment_rect_distance(a.x(), a.y(), d.x(), d.y(), lower_.x(), upper_.x(), lower_.y(), upper_.y());
+        break;
+    }
+    return detail::norm2(dxy, dz);
+  }
+
+ private:
+  NoFlyZone::Shape shape_;
+  Eigen::Vector2d center_;
+  Eigen::Matrix2d back_;  // into the box's frame
+  Eigen::Vector2d half_;  // the box's half length and width
+  double radius_;
+  Eigen::Vector2d lower_, upper_;
+  double z_min_, z_max_;
+};
+
 struct DistanceData {
   double best = INFINITY;
   int zone = -1;
   fcl::DistanceRequestd request = detail::fcl_distance_request();
+  // The probe's segment and radius, and the zones, for the bounds that skip a zone.
+  Vector3 a, b;
+  double radius = 0;
+  const std::vector<ZoneBound>* bounds = nullptr;
 };
 
 bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
   auto* query = static_cast<DistanceData*>(data);
+  // The broad phase skips the zones whose bounding boxes are farther than `dist`; the bound
+  // skips a zone farther than the least distance so far (or the cutoff).
+  dist = query->best + detail::kBoundSlack;
+  void* tag = a->getUserData() ? a->getUserData() : b->getUserData();
+  const int zone = static_cast<int>(reinterpret_cast<std::intptr_t>(tag)) - 1;
+  if ((*query->bounds)[static_cast<std::size_t>(zone)](query->a, query->b) - query->radius - detail::kBoundSlack >=
+      query->best)
+    return false;
   fcl::DistanceResultd result;
   fcl::distance(a, b, query->request, result);
   const double d = std::max(result.min_distance, 0.0);  // in contact: FCL's value is -1
   if (d < query->best) {
     query->best = d;
-    void* tag = a->getUserData() ? a->getUserData() : b->getUserData();
-    query->zone = static_cast<int>(reinterpret_cast<std::intptr_t>(tag)) - 1;
+    query->zone = zone;
   }
-  dist = query->best;
+  dist = query->best + detail::kBoundSlack;
   return query->best <= 0.0;  // touching: nothing is nearer
 }
 
@@ -124,6 +185,7 @@ Object segment_probe(const Vector3& a, const Vector3& b, double r) {
 struct CollisionWorld::Impl {
   std::vector<NoFlyZone> zones;
   std::once_flag built;
+  std::vector<ZoneBound> bounds;  // of every zone, by index
   std::vector<std::unique_ptr<Object>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
 
@@ -136,9 +198,14 @@ struct CollisionWorld::Impl {
     manager.collide(&probe, &data, collide_callback);
     return data.hit;
   }
-  double distance(Object& probe, int* zone) {
+  double distance(Object& probe, const Vector3& a, const Vector3& b, double radius, int* zone, double cutoff) {
     std::call_once(built, [this] { build(); });
     DistanceData data;
+    data.best = cutoff;
+    data.a = a;
+    data.b = b;
+    data.radius = radius;
+    data.bounds = &bounds;
     if (!objects.empty()) {
       probe.computeAABB();
       manager.distance(&probe, &data, distance_callback);
@@ -154,6 +221,8 @@ CollisionWorld::CollisionWorld(const std::vector<NoFlyZone>& zones) : impl_(std:
 
 void CollisionWorld::Impl::build() {
   std::vector<Object*> raw;
+  bounds.reserve(zones.size());
+  for (const NoFlyZone& zone : zones) bounds.emplace_back(zone);
   for (std::size_t i = 0; i < zones.size(); ++i) {
     const NoFlyZone& zone = zones[i];
     // Entirely beyond the clip: no query can reach it.
@@ -202,13 +271,15 @@ int CollisionWorld::zone_hit_by_segment(const Vector3& a, const Vector3& b, doub
   return impl_->query(probe);
 }
 
-double CollisionWorld::capsule_distance(const Vector3& a, const Vector3& b, double radius, int* zone) const {
+double CollisionWorld::capsule_distance(const Vector3& a, const Vector3& b, double radius, int* zone,
+                                        double cutoff) const {
   check_query_point(a, "a");
   check_query_point(b, "b");
   if (!(radius >= 0) || !(radius <= Limits::kMaxCoordinate))
     throw InvalidInput("radius must be in [0, 1e10], got " + std::to_string(radius));
-  Object probe = segment_probe(a, b, std::max(radius, 1e-9));
-  return impl_->distance(probe, zone);
+  const double r = std::max(radius, 1e-9);
+  Object probe = segment_probe(a, b, r);
+  return impl_->distance(probe, a, b, r, zone, cutoff);
 }
 
 int CollisionWorld::first_segment_hit(const Points& polyline, double radius) const {

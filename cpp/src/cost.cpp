@@ -27,7 +27,7 @@ CostModel::CostModel(const Scenario& scenario)
   grid_ = std::make_shared<const detail::BroadPhaseGrid>(scenario_);
 }
 
-void CostModel::check_waypoints(const Points& waypoints) const {
+void check_waypoints(const Points& waypoints, const WorldBox& box) {
   if (waypoints.rows() < 2)
     throw InvalidInput("waypoints must hold at least 2 points, got " + std::to_string(waypoints.rows()));
   if (waypoints.rows() > Limits::kMaxWaypoints)
@@ -37,12 +37,14 @@ void CostModel::check_waypoints(const Points& waypoints) const {
     if (!waypoints.row(i).allFinite())
       throw InvalidInput("waypoints[" + std::to_string(i) + "] must be finite numbers");
     // Inside the world box nothing of the model can overflow (Limits).
-    if (!world_box_.contains(waypoints(i, 0), waypoints(i, 1), waypoints(i, 2)))
+    if (!box.contains(waypoints(i, 0), waypoints(i, 1), waypoints(i, 2)))
       throw InvalidInput("waypoints[" + std::to_string(i) + "] (" + std::to_string(waypoints(i, 0)) + ", " +
                          std::to_string(waypoints(i, 1)) + ", " + std::to_string(waypoints(i, 2)) +
-                         ") is outside the world box " + world_box_.describe());
+                         ") is outside the world box " + box.describe());
   }
 }
+
+void CostModel::check_waypoints(const Points& waypoints) const { hhpso::check_waypoints(waypoints, world_box_); }
 
 Eigen::Vector2d CostModel::lead_in_heading(const Points& lead_in, const Vector3& first) {
   // Walk back from `first` to the latest lead-in point horizontally apart from the one after

@@ -5,6 +5,11 @@
 #include <random>
 #include <vector>
 
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
@@ -161,14 +166,91 @@ TEST(Certification, ASegmentWhollyUnderTheGroundIsNotClear) {
   EXPECT_EQ(fcl.terrain_distance(a, b), 0.0);
 }
 
-TEST(Certification, TheTerrainMeshIsBuiltOncePerTerrain) {
+// The certification measures the terrain triangle by triangle and skips what a bound proves
+// farther: its distances are FCL's own over the whole mesh (a BVH of every grid triangle),
+// on 20,000 random segments near the ground.
+TEST(Certification, TerrainDistancesAreFclsOverTheWholeMesh) {
   const Scenario s = mixed_world();
-  const Scenario copy = s;
-  const Certifier first(s);
-  EXPECT_TRUE(s.terrain.shared_once().value != nullptr);
-  EXPECT_EQ(s.terrain.shared_once().value, copy.terrain.shared_once().value);  // the same mesh
-  const Certifier second(copy);
-  EXPECT_EQ(first.terrain_triangles(), second.terrain_triangles());
+  const Terrain& t = s.terrain;
+  std::vector<fcl::Vector3d> vertices;
+  std::vector<fcl::Triangle> triangles;
+  const auto node = [&](Eigen::Index k, Eigen::Index l) { return static_cast<std::size_t>(k * t.cols() + l); };
+  for (Eigen::Index k = 0; k < t.rows(); ++k)
+    for (Eigen::Index l = 0; l < t.cols(); ++l)
+      vertices.emplace_back(t.x0() + static_cast<double>(l) * t.spacing(),
+                            t.y0() + static_cast<double>(k) * t.spacing(), t.grid()(k, l));
+  for (Eigen::Index k = 0; k + 1 < t.rows(); ++k)
+    for (Eigen::Index l = 0; l + 1 < t.cols(); ++l) {
+      triangles.emplace_back(node(k, l), node(k, l + 1), node(k + 1, l + 1));
+      triangles.emplace_back(node(k, l), node(k + 1, l + 1), node(k + 1, l));
+    }
+  auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  mesh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  mesh->addSubModel(vertices, triangles);
+  mesh->endModel();
+  const fcl::CollisionObjectd surface(mesh);
+  const Certifier fcl(s);
+  std::mt19937_64 rng(5);
+  // Inside the grid by more than any distance measured: the skirts are never the nearest.
+  std::uniform_real_distribution<double> x(25, 75), dz(-1.0, 9.0), d(-12, 12);
+  int compared = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Vector3 a(x(rng), x(rng), 0), b = a + Vector3(d(rng), d(rng), 0);
+    a.z() = t.height(a.x(), a.y()) + dz(rng);
+    b.z() = t.height(b.x(), b.y()) + dz(rng);
+    if (!(a.z() > t.height(a.x(), a.y()))) continue;  // a sheet is measured from above
+    fcl::Transform3d pose = fcl::Transform3d::Identity();
+    pose.translation() = (a + b) / 2;
+    pose.linear() =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), (b - a).normalized()).toRotationMatrix();
+    const fcl::CollisionObjectd probe(std::make_shared<fcl::Capsuled>(1e-9, (b - a).norm()), pose);
+    fcl::DistanceRequestd request;
+    request.distance_tolerance = 1e-9;
+    fcl::DistanceResultd result;
+    fcl::distance(&probe, &surface, request, result);
+    const double whole = std::max(result.min_distance, 0.0) + (result.min_distance > 0 ? 1e-9 : 0.0);
+    ASSERT_NEAR(fcl.terrain_distance(a, b), whole, 1e-6) << "segment " << k;
+    ++compared;
+  }
+  EXPECT_GT(compared, 15000);
+}
+
+// A polyline's clearances are the least of its segments' (the certification skips segments
+// that cannot be nearer), and it is certified exactly when every segment keeps the radius.
+TEST(Certification, APolylinesClearancesAreTheLeastOfItsSegments) {
+  Scenario s = mixed_world();
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> x(0, 100), step(-8, 8), up(0.5, 20);
+  for (const double r : {0.0, 1.0}) {
+    s.limits.collision_radius = r;
+    const Certifier fcl(s);
+    int certified = 0;
+    for (int k = 0; k < 300; ++k) {
+      Points line(8, 3);
+      for (Eigen::Index i = 0; i < line.rows(); ++i) {  // a random walk
+        line(i, 0) = i ? std::clamp(line(i - 1, 0) + step(rng), 0.0, 100.0) : x(rng);
+        line(i, 1) = i ? std::clamp(line(i - 1, 1) + step(rng), 0.0, 100.0) : x(rng);
+        line(i, 2) = s.terrain.height(line(i, 0), line(i, 1)) + up(rng);
+      }
+      double zones = INFINITY, terrain = INFINITY;
+      for (Eigen::Index i = 0; i + 1 < line.rows(); ++i) {
+        const Vector3 a = line.row(i).transpose(), b = line.row(i + 1).transpose();
+        zones = std::min(zones, fcl.zone_distance(a, b));
+        terrain = std::min(terrain, fcl.terrain_distance(a, b));
+      }
+      const Certification c = fcl.certify(line);
+      // With a radius, FCL measures the vehicle's capsule (and adds the radius): its GJK
+      // strays from the segment's by up to ~1e-6 m.
+      ASSERT_NEAR(c.zone_clearance, zones, r > 0 ? kCertificationTolerance : 1e-9) << k;
+      ASSERT_NEAR(c.terrain_clearance, terrain, r > 0 ? kCertificationTolerance : 1e-9) << k;
+      const double keep = std::max(r - kCertificationTolerance, 0.0);
+      if (std::abs(std::min(zones, terrain) - keep) > kCertificationTolerance)
+        ASSERT_EQ(c.certified, std::min(zones, terrain) > keep) << k;
+      certified += c.certified;
+    }
+    EXPECT_GT(certified, 0) << r;
+    EXPECT_LT(certified, 300) << r;
+  }
 }
 
 TEST(Certification, NamesTheZoneByItsScenarioIndex) {

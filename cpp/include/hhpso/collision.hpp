@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -31,8 +32,10 @@ class CollisionWorld {
   /// FCL's distance from the capsule of the given radius (at least 1e-9) along a→b to the
   /// nearest zone: 0 when it touches one, +inf with no zone; that zone's index in `zone`
   /// (−1 with none). FCL's GJK runs to 1e-9 m: the distance is within 1e-6 m of the exact one
-  /// (zone_clearance.hpp).
-  double capsule_distance(const Vector3& a, const Vector3& b, double radius, int* zone = nullptr) const;
+  /// (zone_clearance.hpp). Only distances below `cutoff` are sought: a zone whose bounding
+  /// box is no nearer is not measured, and with none nearer the value is `cutoff` (zone −1).
+  double capsule_distance(const Vector3& a, const Vector3& b, double radius, int* zone = nullptr,
+                          double cutoff = INFINITY) const;
 
  private:
   struct Impl;

@@ -14,6 +14,10 @@ namespace detail {
 struct BroadPhaseGrid;
 }
 
+/// Throws InvalidInput unless waypoints are 2..Limits::kMaxWaypoints finite points inside
+/// `box` (the checks every evaluation and the certification make of a path).
+void check_waypoints(const Points& waypoints, const WorldBox& box);
+
 /// The five objectives and four constraints of the paper over a list of waypoints.
 ///
 /// Built once per scenario; evaluating allocates nothing. A uniform grid over the map

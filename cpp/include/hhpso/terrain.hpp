@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
-#include <mutex>
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,15 +13,6 @@
 #include "hhpso/types.hpp"
 
 namespace hhpso {
-
-namespace detail {
-/// Something built once, on first use, from an immutable object and shared by its copies
-/// (std::call_once on `once`, then `value`).
-struct SharedOnce {
-  std::once_flag once;
-  std::shared_ptr<const void> value;
-};
-}  // namespace detail
 
 /// One octave of Perlin noise: `frequency` in cycles per metre, `amplitude` in metres.
 struct PerlinLayer {
@@ -112,10 +102,6 @@ class Terrain {
   /// The same over every segment of a polyline of n points (row-major n × 3).
   double min_clearance_along(const double* points, int n) const;
 
-  /// What is built once from this grid and shared by every copy of the terrain (the FCL
-  /// triangle mesh of the certification, certification.cpp); each new grid has its own.
-  detail::SharedOnce& shared_once() const { return *shared_once_; }
-
  private:
   void finish();  // min/max, flat flag, the lookup's constants
   /// What the height lookup of a terrain that is not flat reads.
@@ -172,7 +158,6 @@ class Terrain {
   double umax_ = 1.0, vmax_ = 1.0;  // the last node in grid units
   double inv_spacing_ = 1.0;
   bool exact_inverse_ = true;  // spacing is a power of two: * inv_spacing_ == / spacing_
-  std::shared_ptr<detail::SharedOnce> shared_once_ = std::make_shared<detail::SharedOnce>();
 };
 
 }  // namespace hhpso
