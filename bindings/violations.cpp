@@ -36,7 +36,8 @@ Which constraint a Violation breaks: Climb, Glide (g1, g2: a segment), Turn, Alt
 g4: a waypoint), ZoneWaypoint (h1: an interior waypoint in a zone), ZoneSegment,
 TerrainSegment (the strict checks: a segment touching a zone, a segment less than H_safe
 above the terrain), and the world's StartClearance, GoalClearance, ClimbDistance,
-GlideDistance (no path can be strictly successful). `key` is its short name.)doc")
+GlideDistance, StartZoneClearance, GoalZoneClearance (an end within the vehicle's collision
+radius of zone `zone`): no path can be strictly successful. `key` is its short name.)doc")
       .value("Climb", ViolationKind::Climb)
       .value("Glide", ViolationKind::Glide)
       .value("Turn", ViolationKind::Turn)
@@ -48,13 +49,15 @@ GlideDistance (no path can be strictly successful). `key` is its short name.)doc
       .value("GoalClearance", ViolationKind::GoalClearance)
       .value("ClimbDistance", ViolationKind::ClimbDistance)
       .value("GlideDistance", ViolationKind::GlideDistance)
+      .value("StartZoneClearance", ViolationKind::StartZoneClearance)
+      .value("GoalZoneClearance", ViolationKind::GoalZoneClearance)
       .def_property_readonly(
           "key", [](ViolationKind k) { return hhpso::violation_kind_name(k); },
           "the short name: climb, glide, turn, altitude, zone_waypoint, ...");
 
   py::class_<Violation>(m, "Violation", R"doc(
 One broken constraint where it breaks: `kind`, `index` (the segment i -> i + 1 or the
-waypoint; -1 for the world), `zone` (ZoneWaypoint, ZoneSegment; else -1), `value` (> 0, how
+waypoint; -1 for the world), `zone` (ZoneWaypoint, ZoneSegment, StartZoneClearance, GoalZoneClearance; else -1), `value` (> 0, how
 far it is broken: the term whose largest is the evaluation's g, 1 for a zone, metres for the
 world's kinds), `measured` (the slope, turning angle, clearance or horizontal distance) and
 `limit` (alpha(z_i), beta(z_i), theta_max, H_safe or the distance needed); NaN for zones.)doc")
@@ -123,7 +126,8 @@ exact segment-zone test). The largest of each is the evaluation's g.)doc")
       "empty exactly when model.evaluate(waypoints, lead_in=lead_in).strict_success.");
   m.def("world_violations", &hhpso::world_violations, py::arg("model"),
         "What keeps every path of the model's scenario from strict success: the start or goal "
-        "below H_safe, a climb or descent steeper over the straight distance than the limits allow.");
+        "below H_safe (plus the collision radius) or within the collision radius of a zone, a climb or "
+        "descent steeper over the straight distance than the limits allow.");
   m.def(
       "worst_violation",
       [](const std::vector<Violation>& v) -> py::object {

@@ -966,7 +966,8 @@ class ViolationKind:
     g4: a waypoint), ZoneWaypoint (h1: an interior waypoint in a zone), ZoneSegment,
     TerrainSegment (the strict checks: a segment touching a zone, a segment less than H_safe
     above the terrain), and the world's StartClearance, GoalClearance, ClimbDistance,
-    GlideDistance (no path can be strictly successful). `key` is its short name.
+    GlideDistance, StartZoneClearance, GoalZoneClearance (an end within the vehicle's collision
+    radius of zone `zone`): no path can be strictly successful. `key` is its short name.
     
     Members:
     
@@ -991,6 +992,10 @@ class ViolationKind:
       ClimbDistance
     
       GlideDistance
+    
+      StartZoneClearance
+    
+      GoalZoneClearance
     """
     Altitude: typing.ClassVar[ViolationKind]
     Climb: typing.ClassVar[ViolationKind]
@@ -998,7 +1003,9 @@ class ViolationKind:
     Glide: typing.ClassVar[ViolationKind]
     GlideDistance: typing.ClassVar[ViolationKind]
     GoalClearance: typing.ClassVar[ViolationKind]
+    GoalZoneClearance: typing.ClassVar[ViolationKind]
     StartClearance: typing.ClassVar[ViolationKind]
+    StartZoneClearance: typing.ClassVar[ViolationKind]
     TerrainSegment: typing.ClassVar[ViolationKind]
     Turn: typing.ClassVar[ViolationKind]
     ZoneSegment: typing.ClassVar[ViolationKind]
@@ -1046,7 +1053,7 @@ class ViolationKind:
 class Violation:
     """
     One broken constraint where it breaks: `kind`, `index` (the segment i -> i + 1 or the
-    waypoint; -1 for the world), `zone` (ZoneWaypoint, ZoneSegment; else -1), `value` (> 0, how
+    waypoint; -1 for the world), `zone` (ZoneWaypoint, ZoneSegment, StartZoneClearance, GoalZoneClearance; else -1), `value` (> 0, how
     far it is broken: the term whose largest is the evaluation's g, 1 for a zone, metres for the
     world's kinds), `measured` (the slope, turning angle, clearance or horizontal distance) and
     `limit` (alpha(z_i), beta(z_i), theta_max, H_safe or the distance needed); NaN for zones.
@@ -2991,7 +2998,7 @@ def waypoint_times(trajectory: Trajectory, waypoints: typing.SupportsInt | typin
     """
 def world_violations(model: CostModel) -> list[Violation]:
     """
-    What keeps every path of the model's scenario from strict success: the start or goal below H_safe, a climb or descent steeper over the straight distance than the limits allow.
+    What keeps every path of the model's scenario from strict success: the start or goal below H_safe (plus the collision radius) or within the collision radius of a zone, a climb or descent steeper over the straight distance than the limits allow.
     """
 def worst_violation(violations: collections.abc.Sequence[Violation]) -> typing.Any:
     """

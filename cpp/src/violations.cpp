@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "hhpso/zone_clearance.hpp"
+
 namespace hhpso {
 namespace {
 
@@ -39,6 +41,8 @@ std::string violation_kind_name(ViolationKind kind) {
     case ViolationKind::GoalClearance: return "goal_clearance";
     case ViolationKind::ClimbDistance: return "climb_distance";
     case ViolationKind::GlideDistance: return "glide_distance";
+    case ViolationKind::StartZoneClearance: return "start_zone_clearance";
+    case ViolationKind::GoalZoneClearance: return "goal_zone_clearance";
   }
   return "unknown";
 }
@@ -144,6 +148,26 @@ std::vector<Violation> world_violations(const CostModel& model) {
   for (const auto& [kind, p] : ends) {
     const double g4 = evaluate_point(model, p->data()).g4_altitude;
     if (g4 > 0) out.push_back({kind, -1, -1, g4, lim.terrain_clearance() - g4, lim.terrain_clearance()});
+  }
+  // An end within the collision radius of a zone: every path's first or last segment fails
+  // the strict zone check (distance <= r). One violation a zone of the file, at its nearest
+  // piece.
+  const double r = lim.collision_radius;
+  const std::vector<int> sources = zone_sources(s.no_fly_zones);
+  const std::pair<ViolationKind, const Vector3*> near[2] = {{ViolationKind::StartZoneClearance, &s.start},
+                                                            {ViolationKind::GoalZoneClearance, &s.goal}};
+  for (const auto& [kind, p] : near) {
+    std::vector<Violation> found;  // by source zone, in the file's order
+    for (std::size_t i = 0; i < s.no_fly_zones.size(); ++i) {
+      const double d = zone_distance(s.no_fly_zones[i], *p);
+      if (!(d <= r)) continue;
+      if (!found.empty() && found.back().zone == sources[i]) {
+        if (d < found.back().measured) found.back() = {kind, -1, sources[i], r - d, d, r};
+      } else {
+        found.push_back({kind, -1, sources[i], r - d, d, r});
+      }
+    }
+    out.insert(out.end(), found.begin(), found.end());
   }
   // The straight horizontal distance S–T against the least the slope limits at the two ends'
   // altitudes need for the height difference (eq. 15–17).

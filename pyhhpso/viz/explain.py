@@ -70,14 +70,24 @@ def _world_reasons(s, model: CostModel) -> list[Reason]:
     reasons = []
     ends = {ViolationKind.StartClearance: ("start", s.start),
             ViolationKind.GoalClearance: ("goal", s.goal)}
+    near = {ViolationKind.StartZoneClearance: "start", ViolationKind.GoalZoneClearance: "goal"}
+    floor = "H_safe" if s.limits.collision_radius == 0 else "H_safe + the collision radius"
     for v in world_violations(model):
         if v.kind in ends:
             label, p = ends[v.kind]
             reasons.append(Reason(
                 f"{label}_below_h_safe",
-                f"{label} is {v.measured:.1f} m above terrain, below H_safe = {v.limit:g} m: "
+                f"{label} is {v.measured:.1f} m above terrain, below {floor} = {v.limit:g} m: "
                 f"no path can be strictly successful; raise the {label} to at least "
                 f"{p[2] + v.value:.1f} m", None, v.value))
+            continue
+        if v.kind in near:
+            label = near[v.kind]
+            reasons.append(Reason(
+                f"{label}_near_zone",
+                f"{label} is {v.measured:.3g} m from zone {v.zone}, within the vehicle's collision "
+                f"radius {v.limit:g} m: no path can be strictly successful; move the {label} at "
+                f"least {v.value:.3g} m farther from the zone", None, v.value))
             continue
         # Climb or glide: the horizontal distance S-T (measured) against the least the slope
         # limit needs for the height difference (limit).
@@ -211,8 +221,8 @@ def explain(scenario: ScenarioLike, result) -> list[Reason]:
     """The blocking reasons of ``result`` (a planner Result or an (n, 3) waypoint array)
     in ``scenario``; empty when the path is strictly successful.
 
-    World-level reasons (a start or goal below H_safe, a climb or descent steeper than the
-    limits over the straight distance) come first, then the worst constraint (kind
+    World-level reasons (a start or goal below H_safe or within the vehicle's collision radius
+    of a zone, a climb or descent steeper than the limits over the straight distance) come first, then the worst constraint (kind
     ``worst``: the largest term of CV, or the strict segment check that fails) and where it
     is, then the path's reasons, each kind with its worst instance and where it is. Every
     number is the core's (:func:`violations`); this only puts them in words.

@@ -211,6 +211,35 @@ TEST(Violations, TheWorldItself) {
   EXPECT_EQ(v[0].kind, ViolationKind::GlideDistance);
 }
 
+// A vehicle of radius r cannot start or end within r of a zone: the world says so, naming the
+// zone by its index in the file (a non-convex one once, at its nearest piece) and the distance.
+TEST(Violations, AnEndWithinTheCollisionRadiusOfAZone) {
+  Scenario s = flat_world();
+  s.no_fly_zones.push_back(NoFlyZone::cylinder(10, 5, 3));  // 2 m from the start
+  Eigen::MatrixX2d ell(6, 2);  // an L whose corner (94, 94) is sqrt(2) m from the goal: two pieces
+  ell << 80, 80, 94, 80, 94, 94, 89, 94, 89, 85, 80, 85;
+  for (NoFlyZone& z : NoFlyZone::polygon_pieces(ell)) s.no_fly_zones.push_back(z);
+  ASSERT_GT(s.no_fly_zones.size(), 2u);
+  s.limits.collision_radius = 0.5;
+  EXPECT_TRUE(world_violations(CostModel(s)).empty());
+  s.limits.collision_radius = 2.5;
+  auto v = world_violations(CostModel(s));
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].kind, ViolationKind::StartZoneClearance);
+  EXPECT_EQ(v[0].zone, 0);
+  EXPECT_NEAR(v[0].measured, 2.0, 1e-9);
+  EXPECT_NEAR(v[0].value, 0.5, 1e-9);
+  EXPECT_EQ(v[0].limit, 2.5);
+  EXPECT_EQ(v[1].kind, ViolationKind::GoalZoneClearance);
+  EXPECT_EQ(v[1].zone, 1);
+  EXPECT_NEAR(v[1].measured, std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(violation_kind_name(v[1].kind), "goal_zone_clearance");
+  // Every path's first segment fails the strict zone check there.
+  const CostModel model(s);
+  const Evaluation e = model.evaluate(straight(s.start, s.goal, 20));
+  EXPECT_FALSE(e.strict_success);
+}
+
 TEST(Violations, BadWaypointsAreRefused) {
   const CostModel model(flat_world());
   EXPECT_THROW(constraint_terms(model, Points(1, 3)), InvalidInput);

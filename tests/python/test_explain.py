@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 from clitools import run
 from conftest import minimal_doc
 
@@ -30,6 +31,25 @@ def test_start_below_h_safe():
     assert "start_below_h_safe" in kinds(reasons)
     text = next(r.message for r in reasons if r.kind == "start_below_h_safe")
     assert "start is 3.2 m above terrain, below H_safe = 5 m" in text
+
+
+def test_start_within_the_collision_radius_of_a_zone(write_json):
+    # A cylinder 2 m from the start: a vehicle of radius 2.5 m can never leave strictly.
+    zones = [minimal_doc()["no_fly_zones"][0], {"shape": "cylinder", "center": [10.0, 5.0], "radius": 3.0}]
+    doc = minimal_doc(no_fly_zones=zones, vehicle={"collision_radius": 2.5})
+    s = scenario(**{k: doc[k] for k in ("no_fly_zones", "vehicle")})
+    world = pyhhpso._core.world_violations(pyhhpso.CostModel(s))
+    assert [(v.kind, v.zone) for v in world] == [(pyhhpso.ViolationKind.StartZoneClearance, 1)]
+    assert world[0].measured == pytest.approx(2.0) and world[0].limit == 2.5
+    reasons = pyhhpso.explain(s, np.linspace(s.start, s.goal, 35))
+    assert reasons[0].kind == "start_near_zone"
+    assert reasons[0].message.startswith("start is 2 m from zone 1, within the vehicle's collision radius 2.5 m")
+    # The planner's report says so rather than leaving a plan that is silently not strict.
+    out = run("plan", "--scenario", write_json(doc), "--iterations", "3", "--json")
+    assert out.code == 0
+    report = json.loads(out.out)
+    assert report["strict_success"] is False
+    assert report["explanations"][0]["kind"] == "start_near_zone"
 
 
 def test_infeasible_climb_names_the_needed_length():

@@ -22,10 +22,12 @@ enum class ViolationKind {
   ZoneSegment,     ///< strict: segment `index` touches zone `zone` (SegmentZoneIntersector::hits)
   TerrainSegment,  ///< strict: segment `index` comes less than H_safe above the terrain
   // The world itself (index −1): no path of the scenario can be strictly successful.
-  StartClearance,  ///< the start is less than H_safe above the terrain
-  GoalClearance,   ///< the goal is less than H_safe above the terrain
-  ClimbDistance,   ///< the goal is higher than the climb limit allows over the straight distance
-  GlideDistance,   ///< the goal is lower than the glide limit allows over the straight distance
+  StartClearance,      ///< the start is less than H_safe above the terrain
+  GoalClearance,       ///< the goal is less than H_safe above the terrain
+  ClimbDistance,       ///< the goal is higher than the climb limit allows over the straight distance
+  GlideDistance,       ///< the goal is lower than the glide limit allows over the straight distance
+  StartZoneClearance,  ///< the start is within the vehicle's collision radius of zone `zone`
+  GoalZoneClearance,   ///< the goal is within the vehicle's collision radius of zone `zone`
 };
 
 /// The short key of a kind ("climb", "zone_segment", …): what Python and JSON call it.
@@ -36,12 +38,14 @@ std::string violation_kind_name(ViolationKind kind);
 /// height in m), so the largest value of a kind is the evaluation's g; 1 for a zone (h1
 /// counts waypoints); for the world's kinds, metres of clearance or of horizontal distance
 /// missing. `measured` is the quantity the constraint bounds (the slope, the turning angle,
-/// the clearance, the horizontal distance S–T) and `limit` its bound (α(z_i), β(z_i), θ_max,
-/// H_safe, the horizontal distance needed); both NaN for the zones.
+/// the clearance, the horizontal distance S–T, an end's distance to a zone) and `limit` its
+/// bound (α(z_i), β(z_i), θ_max, H_safe, the horizontal distance needed, the collision
+/// radius); both NaN for the path's zones.
 struct Violation {
   ViolationKind kind = ViolationKind::Climb;
   int index = -1;  ///< the waypoint or segment (segment i joins waypoints i and i + 1); −1: the world
-  int zone = -1;   ///< the zone of ZoneWaypoint and ZoneSegment (its index in the scenario file), else −1
+  int zone = -1;   ///< the zone of ZoneWaypoint, ZoneSegment and the ends' zone clearances (its index in the
+                   ///< scenario file), else −1
   double value = 0.0;
   double measured = 0.0;
   double limit = 0.0;
@@ -89,8 +93,11 @@ std::vector<Violation> violations(const CostModel& model, const Points& waypoint
                                   const Points& lead_in = Points(0, 3));
 
 /// What keeps every path of the model's scenario from strict success (the world's kinds): a
-/// start or goal below H_safe, a climb or descent to the goal steeper over the straight
-/// horizontal distance than the limits at either end's altitude allow.
+/// start or goal below H_safe (plus the collision radius), a start or goal within the
+/// vehicle's collision radius of a zone (the exact distance, zone_clearance.hpp: one
+/// violation a zone of the scenario file, at its nearest convex piece), a climb or descent to
+/// the goal steeper over the straight horizontal distance than the limits at either end's
+/// altitude allow.
 std::vector<Violation> world_violations(const CostModel& model);
 
 /// The index in `v` (a violations() list) of the worst violation: the one behind the largest
