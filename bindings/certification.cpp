@@ -31,8 +31,8 @@ nearest_zone its index in the scenario file) and to the terrain's surface.
   m.attr("CERTIFICATION_TOLERANCE") = hhpso::kCertificationTolerance;
 
   py::class_<Certifier>(m, "Certifier", R"doc(
-FCL certification of plans on one scenario: its zones as FCL prisms and its terrain as a
-triangle mesh (built once per terrain, shared by the scenario's copies).
+FCL certification of plans on one scenario: its zones as FCL prisms and its terrain as
+triangles (FCL's capsule-triangle distance where exact bounds cannot rule a triangle out).
 )doc")
       .def(py::init<const hhpso::Scenario&>(), py::arg("scenario"), py::call_guard<py::gil_scoped_release>())
       .def(
@@ -59,7 +59,7 @@ triangle mesh (built once per terrain, shared by the scenario's copies).
           },
           py::arg("a"), py::arg("b"), "FCL's distance from segment a -> b to the terrain's surface.")
       .def_property_readonly("terrain_triangles", &Certifier::terrain_triangles,
-                             "triangles in the terrain's mesh (grid and skirts)");
+                             "triangles of the terrain's surface (grid and skirts)");
   m.def(
       "zone_distance",
       [](const hhpso::NoFlyZone& zone, const py::handle& a, const py::handle& b) {

@@ -755,8 +755,8 @@ class Certification:
         ...
 class Certifier:
     """
-    FCL certification of plans on one scenario: its zones as FCL prisms and its terrain as a
-    triangle mesh (built once per terrain, shared by the scenario's copies).
+    FCL certification of plans on one scenario: its zones as FCL prisms and its terrain as
+    triangles (FCL's capsule-triangle distance where exact bounds cannot rule a triangle out).
     """
     def __init__(self, scenario: Scenario) -> None:
         ...
@@ -775,7 +775,7 @@ class Certifier:
     @property
     def terrain_triangles(self) -> int:
         """
-        triangles in the terrain's mesh (grid and skirts)
+        triangles of the terrain's surface (grid and skirts)
         """
 class Evaluation:
     """

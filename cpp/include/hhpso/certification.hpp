@@ -33,9 +33,10 @@ struct Certification {
 constexpr double kCertificationTolerance = 1e-5;
 
 /// FCL certification of plans on one scenario: its zones as FCL prisms (CollisionWorld) and
-/// its terrain as an FCL triangle mesh (a BVH of OBBRSS over the grid's two triangles a
-/// cell, built once per terrain and shared by the scenario's copies, plus flat skirts out to
-/// the world box). Immutable and safe to share between threads.
+/// its terrain as triangles (the grid's two a cell, plus flat skirts out to the world box),
+/// each measured by FCL's capsule–triangle distance where exact bounds cannot rule it out
+/// (cpp/src/terrain_surface.hpp; no mesh or BVH is built). Immutable and safe to share
+/// between threads.
 class Certifier {
  public:
   explicit Certifier(const Scenario& scenario);
@@ -54,7 +55,7 @@ class Certifier {
   /// collision queries)?
   bool capsule_hits_zone(const Vector3& a, const Vector3& b, double r) const;
   bool capsule_hits_terrain(const Vector3& a, const Vector3& b, double r) const;
-  /// Triangles in the terrain's mesh (grid and skirts).
+  /// Triangles of the terrain's surface (grid and skirts).
   std::size_t terrain_triangles() const;
 
  private:
@@ -62,8 +63,8 @@ class Certifier {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Certify `polyline` on `scenario` (a Certifier for one use; the terrain mesh is still
-/// shared with every copy of the scenario's terrain).
+/// Certify `polyline` on `scenario` (a Certifier for one use: building one reads each
+/// terrain node once).
 Certification certify(const Scenario& scenario, const Points& polyline);
 
 }  // namespace hhpso
