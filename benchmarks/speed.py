@@ -46,6 +46,9 @@ import tarfile
 import tempfile
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results_page import machine  # noqa: E402  (the page's own machine line, one home)
+
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_BASE = "c0a3cbd"  # main before the batch evaluation and the analytic strict check
 BENCHES = ["bench_fitness", "bench_planner"]
@@ -169,18 +172,6 @@ def markdown(results: dict) -> str:
             lines.append(f"| {'`--paper`' if cfg == 'paper' else 'defaults'} | {side} | {m[f'sr:{cfg}']:.1f} | "
                          f"{m[f'strict:{cfg}']:.1f} | {m[f'fitness:{cfg}']:.3f} |")
     return "\n".join(lines)
-
-
-def machine() -> str:
-    cpu = "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{os.cpu_count()} cores, {cpu}, load average {os.getloadavg()[0]:.1f} at the start"
 
 
 def main() -> int:
