@@ -27,6 +27,20 @@ table again from a kept file without running anything, which is how
     .venv/bin/python benchmarks/results_page.py docs/results/speed.md --title "..." \\
         -- python benchmarks/speed.py --from benchmarks/results/speed_c0a3cbd_<new>.json
 
+``--instructions`` counts the work instead, which does not move with the load: valgrind's
+callgrind (``--branch-sim=yes``) runs ``bench_fitness --samples 2000 --passes 1 --repeats 1
+--batch 30 --strict`` of both builds for each distribution of ξ and reads, from the call records
+of its output, the instructions and mispredicted branches (conditional and indirect) of every
+call of ``Problem::fitness``, ``Problem::fitness_batch`` and the strict ``Problem::evaluate``
+(inclusive); per evaluation is that over the evaluations (a warm-up pass and a timed one:
+4,000 fitness evaluations, 2,000 strict ones). It keeps them, whole or not at all, in
+benchmarks/results/instructions_<base>_<new>.json and prints the table; ``--from`` prints that
+table too, and takes several files (one page, both tables):
+
+    python3 benchmarks/speed.py --instructions
+    python benchmarks/speed.py --from benchmarks/results/speed_c0a3cbd_<new>.json \\
+        --from benchmarks/results/instructions_c0a3cbd_<new>.json
+
 Times are CPU time of the benchmark process (--cpu-time of both programs): on a shared
 machine the wall clock also counts the time other jobs hold the core. Alternating the two
 builds and taking medians keeps the ratios fair when the load changes (a busy sibling
@@ -151,11 +165,109 @@ ROWS += [("plan, scenario 4, hhpso `--paper` (median)", "plan_ms:paper", "plan_m
          ("plan, scenario 4, hhpso defaults (median)", "plan_ms:defaults", "plan_ms:defaults", "ms")]
 
 
+#: What --instructions runs under callgrind (the first 1,000 samples for the strict evaluation).
+CALLGRIND_SAMPLES, CALLGRIND_STRICT_SAMPLES = 2000, 1000
+CALLGRIND_ARGS = ["--samples", str(CALLGRIND_SAMPLES), "--passes", "1", "--repeats", "1", "--batch", "30", "--strict"]
+#: The functions counted, by the start of their demangled names (the overload the bench calls).
+COUNTED = {"fitness": "hhpso::Problem::fitness(double const*",
+           "batch": "hhpso::Problem::fitness_batch(",
+           "strict": "hhpso::Problem::evaluate(Eigen::Matrix<double, -1, 1"}
+
+
+def callgrind_counts(out_file: Path) -> dict[str, dict[str, int]]:
+    """For each function of COUNTED, its calls and the sum of their inclusive events (``Ir``
+    instructions, ``Bcm``/``Bim`` mispredicted conditional/indirect branches, ...), from the call
+    records of a callgrind output file: a ``calls=`` line after ``cfn=`` (the callee, its name
+    given once with its number and later by the number alone), then the call's inclusive cost."""
+    names: dict[str, str] = {}
+    events: list[str] = []
+    counts: dict[str, dict[str, int]] = {key: {"calls": 0} for key in COUNTED}
+    callee = pending = None
+    for line in out_file.read_text(encoding="utf-8", errors="replace").splitlines():
+        if pending is not None:  # the cost line of a call: its position, then the events
+            for event, value in zip(events, line.split()[1:]):
+                counts[pending][event] = counts[pending].get(event, 0) + int(value)
+            pending = None
+        elif line.startswith("events:"):
+            events = line.split()[1:]
+        elif line.startswith(("fn=", "cfn=")):
+            ref = line.split("=", 1)[1]
+            name = ref
+            if ref.startswith("("):
+                number, _, name = ref.partition(")")
+                name = name.strip() or names.get(number, "")
+                names[number] = name
+            if line.startswith("cfn="):
+                callee = next((key for key, prefix in COUNTED.items() if name.startswith(prefix)), None)
+        elif line.startswith("calls=") and callee is not None:
+            counts[callee]["calls"] += int(line[len("calls="):].split()[0])
+            pending = callee
+    return counts
+
+
+def instruction_counts(bin_dir: Path, distribution: str, tmp: Path) -> dict[str, dict[str, int]]:
+    """callgrind's counts of bench_fitness in ``bin_dir`` (see COUNTED), each with the number of
+    evaluations it made: a warm-up pass and one timed pass."""
+    out_file = tmp / f"callgrind.{bin_dir.parent.name}.{distribution}"
+    subprocess.run(["valgrind", "--tool=callgrind", "--branch-sim=yes", f"--callgrind-out-file={out_file}",
+                    str(bin_dir / "bench_fitness"), *CALLGRIND_ARGS, "--distribution", distribution],
+                   check=True, capture_output=True, text=True)
+    counts = callgrind_counts(out_file)
+    counts["fitness"]["evaluations"] = counts["batch"]["evaluations"] = 2 * CALLGRIND_SAMPLES
+    counts["strict"]["evaluations"] = 2 * CALLGRIND_STRICT_SAMPLES
+    for key in ("fitness", "strict"):  # one call an evaluation, or the division would be wrong
+        if counts[key]["calls"] != counts[key]["evaluations"]:
+            raise RuntimeError(f"{out_file}: {COUNTED[key]}...) called {counts[key]['calls']} times, "
+                               f"not {counts[key]['evaluations']}")
+    return counts
+
+
+def per_evaluation(counts: dict[str, int], what: str) -> float:
+    """Instructions (``"Ir"``) or mispredicted branches (``"mispredicted"``: conditional and
+    indirect) per evaluation; NaN where the library lacks the function."""
+    if not counts.get("calls"):
+        return float("nan")
+    total = counts.get("Bcm", 0) + counts.get("Bim", 0) if what == "mispredicted" else counts.get(what, 0)
+    return total / counts["evaluations"]
+
+
+#: The instruction table's columns: heading, side, function (a key of COUNTED).
+COLUMNS = [("old `Problem::fitness`", "old", "fitness"), ("new `Problem::fitness`", "new", "fitness"),
+           ("new `fitness_batch`", "new", "batch"), ("old strict", "old", "strict"), ("new strict", "new", "strict")]
+
+
+def instructions_markdown(results: dict) -> str:
+    """The kept callgrind counts as Markdown: per evaluation, for each distribution, the
+    instructions (with how many times fewer the new batch and strict evaluation take than the
+    old single and strict ones) and the mispredicted branches."""
+    counts = results["counts"]
+    lines = ["## The work: instructions and mispredicted branches", "",
+             f"old = {results['base']} ({results['base_commit']}), new = {results['new_commit']}; "
+             f"{results['valgrind']} callgrind `--branch-sim=yes` of `bench_fitness {' '.join(results['args'])}` "
+             "against each library, counted inclusive in the function named over all its calls and divided "
+             "by the evaluations (a warm-up pass and a timed one: 4,000 fitness evaluations, 2,000 strict "
+             "ones, `Problem::evaluate` of a vector); mispredicted branches are the conditional and the "
+             "indirect ones, as callgrind models them. Counts do not move with the load.", "",
+             "| per evaluation | " + " | ".join(c[0] for c in COLUMNS) + " |", "|---" * (len(COLUMNS) + 1) + "|"]
+    for dist, label in (("uniform", "uniform ξ"), ("near-line", "about the line")):
+        ir = [per_evaluation(counts[side][dist][key], "Ir") for _, side, key in COLUMNS]
+        cells = [f"{v:,.0f}" if v == v else "–" for v in (round(x, -2) for x in ir)]
+        if ir[2] == ir[2]:  # a library without the batch has no ratio
+            cells[2] = f"**{cells[2]}** ({ir[0] / ir[2]:.1f}× fewer)"
+        cells[4] = f"**{cells[4]}** ({ir[3] / ir[4]:.1f}×)"
+        lines.append(f"| {label}: instructions | " + " | ".join(cells) + " |")
+        bm = [per_evaluation(counts[side][dist][key], "mispredicted") for _, side, key in COLUMNS]
+        lines.append(f"| {label}: mispredicted branches | " + " | ".join(f"{v:,.0f}" if v == v else "–" for v in bm)
+                     + " |")
+    return "\n".join(lines)
+
+
 def markdown(results: dict) -> str:
     """The kept results as Markdown: the medians, the median of the pairs' ratios and their
     range, then the plans' SR, strict SR and fitness on both sides."""
     samples = results["samples"]
-    lines = [f"old = {results['base']} ({results['base_commit']}), new = {results['new_commit']}; "
+    lines = ["## CPU time, old against new", "",
+             f"old = {results['base']} ({results['base_commit']}), new = {results['new_commit']}; "
              f"{results['runs']} pairs, old and new back to back, CPU time (fitness: 10,000 ξ × 5 passes, "
              f"median of 5 repeats; plans: seeds 0..{results['seeds'] - 1}); {results['machine']}.", "",
              "| | old | new | old / new (median of the pairs) | the pairs' range |", "|---|---|---|---|---|"]
@@ -174,25 +286,59 @@ def markdown(results: dict) -> str:
     return "\n".join(lines)
 
 
+def count_instructions(results: dict, old_bin: Path, new_bin: Path) -> int:
+    """--instructions: callgrind's counts of both builds for each distribution, kept and printed."""
+    del results["runs"], results["seeds"]  # counts, not times: neither applies
+    results["valgrind"] = run(["valgrind", "--version"]).strip()
+    results["args"] = CALLGRIND_ARGS
+    counts: dict[str, dict[str, dict]] = {"old": {}, "new": {}}
+    with tempfile.TemporaryDirectory(prefix="speed-callgrind-") as tmp:
+        for side, bin_dir in (("old", old_bin), ("new", new_bin)):
+            for dist in ("uniform", "near-line"):
+                try:
+                    counts[side][dist] = instruction_counts(bin_dir, dist, Path(tmp))
+                except subprocess.CalledProcessError as e:
+                    sys.stderr.write(f"speed.py: callgrind failed: {' '.join(e.cmd)}\n{e.stderr}\n")
+                    return 2
+                except RuntimeError as e:
+                    print(f"speed.py: {e}", file=sys.stderr)
+                    return 2
+                print(f"callgrind {side} {dist} done", file=sys.stderr)
+    results["counts"] = counts
+    kept = ROOT / "benchmarks" / "results" / f"instructions_{results['base_commit']}_{results['new_commit']}.json"
+    write_whole(kept, json.dumps(results, indent=1) + "\n")
+    print(f"speed.py: kept {kept.relative_to(ROOT)}", file=sys.stderr)
+    print(instructions_markdown(results))
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--base", default=DEFAULT_BASE, help="git ref of the old code (default %(default)s)")
     ap.add_argument("--runs", type=int, default=5, help="pairs of old and new runs of each measurement (default %(default)s)")
     ap.add_argument("--seeds", type=int, default=30, help="plans a run, seeds 0..N-1 (default %(default)s)")
     ap.add_argument("--jobs", type=int, default=2, help="build jobs (default %(default)s)")
-    ap.add_argument("--from", dest="from_file", type=Path, metavar="FILE",
-                    help="print the table of a kept results file and run nothing")
+    ap.add_argument("--instructions", action="store_true",
+                    help="count instructions and mispredicted branches under callgrind instead of timing")
+    ap.add_argument("--from", dest="from_files", type=Path, metavar="FILE", action="append",
+                    help="print the table of a kept results file and run nothing (again for each file)")
     args = ap.parse_args()
-    if args.from_file:
-        try:
-            results = json.loads(args.from_file.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as e:
-            print(f"speed.py: {args.from_file}: {e}", file=sys.stderr)
-            return 2
-        print(markdown(results))
+    if args.from_files:
+        tables = []
+        for path in args.from_files:
+            try:
+                results = json.loads(path.read_text(encoding="utf-8"))
+                tables.append(instructions_markdown(results) if "counts" in results else markdown(results))
+            except (OSError, ValueError, KeyError) as e:
+                print(f"speed.py: {path}: {type(e).__name__}: {e}", file=sys.stderr)
+                return 2
+        print("\n\n".join(tables))
         return 0
     if args.runs < 1 or args.seeds < 1:
         ap.error("--runs and --seeds must be >= 1")
+    if args.instructions and not shutil.which("valgrind"):
+        print("speed.py: --instructions needs valgrind (callgrind) on PATH", file=sys.stderr)
+        return 2
 
     results = {"base": args.base, "base_commit": commit_of(args.base), "new_commit": commit_of(None),
                "date": datetime.date.today().isoformat(), "machine": machine(), "runs": args.runs,
@@ -205,6 +351,9 @@ def main() -> int:
     except subprocess.CalledProcessError as e:
         sys.stderr.write(f"speed.py: build failed: {' '.join(e.cmd)}\n{e.stdout}\n{e.stderr}\n")
         return 2
+
+    if args.instructions:
+        return count_instructions(results, old_bin, new_bin)
 
     # Old and new back to back for each measurement, in alternating order: this virtual
     # machine's speed drifts by tens of percent over minutes, which a pair shares. Each row's

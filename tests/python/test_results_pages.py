@@ -155,3 +155,55 @@ def test_the_speed_table_is_written_from_the_kept_samples():
     row = next(line for line in text.splitlines() if line.startswith("| `Problem::fitness_batch`")
                and "uniform" in line)
     assert row.strip("| ").split(" | ")[1:5] == ["6.00 µs", "1.00 µs", "**6.00×**", "6.00–6.00"]
+
+
+def test_the_instruction_counts_are_read_from_the_call_records(tmp_path):
+    # A callgrind output in its compressed form: a callee named once with its number, then by
+    # the number alone; each call's inclusive cost is the line after its calls= line.
+    speed = benchmark_module("speed")
+    out = tmp_path / "callgrind.out"
+    out.write_text("events: Ir Bc Bcm Bi Bim\n"
+                   "fn=(1) main\n"
+                   "16 5\n"
+                   "cfn=(2) hhpso::Problem::fitness(double const*, double, hhpso::Problem::Workspace&) const\n"
+                   "calls=3 88\n"
+                   "+2 900 40 6\n"
+                   "cfn=(3) hhpso::Problem::evaluate(Eigen::Matrix<double, -1, 1, 0, -1, 1> const&) const\n"
+                   "calls=1 90\n"
+                   "* 5000 300 20 8 2\n"
+                   "cfn=(2)\n"
+                   "calls=1 88\n"
+                   "-1 100 10 1\n"
+                   "fn=(2)\n"
+                   "88 7\n")
+    counts = speed.callgrind_counts(out)
+    assert counts["fitness"] == {"calls": 4, "Ir": 1000, "Bc": 50, "Bcm": 7}
+    assert counts["strict"] == {"calls": 1, "Ir": 5000, "Bc": 300, "Bcm": 20, "Bi": 8, "Bim": 2}
+    assert counts["batch"] == {"calls": 0}
+
+
+def test_the_instruction_table_is_written_from_the_kept_counts():
+    speed = benchmark_module("speed")
+
+    def side(fitness_ir, batch_calls, strict_ir):
+        return {"fitness": {"calls": 4000, "evaluations": 4000, "Ir": fitness_ir, "Bcm": 400_000},
+                "batch": {"calls": batch_calls, "evaluations": 4000, "Ir": 20_000_000, "Bcm": 60_000, "Bim": 4000},
+                "strict": {"calls": 2000, "evaluations": 2000, "Ir": strict_ir, "Bcm": 2_000_000, "Bim": 6_000_000}}
+
+    counts = {"old": {d: side(80_000_000, 0, 1_000_000_000) for d in ("uniform", "near-line")},
+              "new": {d: side(48_000_000, 134, 60_000_000) for d in ("uniform", "near-line")}}
+    text = speed.instructions_markdown({"base": "c0a3cbd", "base_commit": "c0a3cbd", "new_commit": "abc1234",
+                                        "valgrind": "valgrind-3.19.0", "args": speed.CALLGRIND_ARGS,
+                                        "counts": counts})
+    assert "old = c0a3cbd (c0a3cbd), new = abc1234; valgrind-3.19.0 callgrind" in text
+    rows = {line.split(" | ")[0].strip("| "): line.strip("| ").split(" | ")[1:] for line in text.splitlines()
+            if line.startswith("| uniform")}
+    # per evaluation, to the hundred; the batch against the old single, the strict against the old strict
+    assert rows["uniform ξ: instructions"] == ["20,000", "12,000", "**5,000** (4.0× fewer)", "500,000",
+                                               "**30,000** (16.7×)"]
+    # mispredicted: conditional and indirect; the old library has no batch
+    assert rows["uniform ξ: mispredicted branches"] == ["100", "100", "16", "4,000", "4,000"]
+    old_only = {"old": counts["old"], "new": counts["old"]}
+    text = speed.instructions_markdown({"base": "b", "base_commit": "b", "new_commit": "n", "valgrind": "v",
+                                        "args": [], "counts": old_only})
+    assert "| – |" in text and "nan" not in text
