@@ -62,6 +62,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results_page import machine  # noqa: E402  (the page's own machine line, one home)
+from results_page import write_page as write_whole  # noqa: E402  (whole or not at all)
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_BASE = "c0a3cbd"  # main before the batch evaluation and the analytic strict check
@@ -136,20 +137,6 @@ def commit_of(ref: str) -> str:
     head = run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"]).strip()
     dirty = run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"]).strip()
     return head + ("+dirty" if dirty else "")
-
-
-def write_whole(path: Path, text: str) -> None:
-    """Whole or not at all: a temporary file beside ``path``, renamed over it."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
 
 
 #: The table's rows: label, the new side's key, the old side's key (the batch is compared
