@@ -292,10 +292,16 @@ def count_instructions(results: dict, old_bin: Path, new_bin: Path) -> int:
                     return 2
                 print(f"callgrind {side} {dist} done", file=sys.stderr)
     results["counts"] = counts
-    kept = ROOT / "benchmarks" / "results" / f"instructions_{results['base_commit']}_{results['new_commit']}.json"
+    return keep(results, "instructions", instructions_markdown)
+
+
+def keep(results: dict, kind: str, table) -> int:
+    """Keep a run's results as benchmarks/results/<kind>_<base>_<new>.json (whole or not at
+    all) and print its table."""
+    kept = ROOT / "benchmarks" / "results" / f"{kind}_{results['base_commit']}_{results['new_commit']}.json"
     write_whole(kept, json.dumps(results, indent=1) + "\n")
     print(f"speed.py: kept {kept.relative_to(ROOT)}", file=sys.stderr)
-    print(instructions_markdown(results))
+    print(table(results))
     return 0
 
 
@@ -360,11 +366,7 @@ def main() -> int:
         print(f"run {r + 1}/{args.runs} done", file=sys.stderr)
 
     results["samples"] = samples
-    kept = ROOT / "benchmarks" / "results" / f"speed_{results['base_commit']}_{results['new_commit']}.json"
-    write_whole(kept, json.dumps(results, indent=1) + "\n")
-    print(f"speed.py: kept {kept.relative_to(ROOT)}", file=sys.stderr)
-    print(markdown(results))
-    return 0
+    return keep(results, "speed", markdown)
 
 
 if __name__ == "__main__":
